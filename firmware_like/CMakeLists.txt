@@ -1,0 +1,21 @@
+# firmware_like/: the application. Topic table, task table, tasks, wiring, configuration and the
+# labmm binary. The only place that names concrete backends (linux or sim).
+file(GLOB_RECURSE _firmware_sources CONFIGURE_DEPENDS
+  "${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/wiring/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp")
+add_library(labmm_firmware STATIC ${_firmware_sources})
+target_include_directories(labmm_firmware PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(labmm_firmware PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
+  PRIVATE labmm_build)
+# Every module library that exists is linked; modules appear as their issues land.
+foreach(module labmm_runtime labmm_robot labmm_vision labmm_collision labmm_motion labmm_grasp
+               labmm_linux labmm_can_wheels labmm_ur labmm_camera labmm_gripper labmm_sim)
+  if(TARGET ${module})
+    target_link_libraries(labmm_firmware PUBLIC ${module})
+  endif()
+endforeach()
+
+add_executable(labmm app/main.cpp)
+target_link_libraries(labmm PRIVATE labmm_build labmm_firmware)

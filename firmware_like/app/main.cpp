@@ -1,0 +1,31 @@
+// labmm: one process that runs the mobile manipulator, its simulation and its tools.
+// Each sub-command lives in firmware_like/commands/<name>_command.cpp.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"labmm: controller of a mobile manipulator in a self-driving chemistry lab"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  namespace fw = labmm::firmware;
+  fw::add_version_command(app, exit_code);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // bad input: CLI11 has named the argument
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "labmm: %s\n", e.what());
+    return 1;
+  }
+  return exit_code;
+}

@@ -1,0 +1,11 @@
+#pragma once
+// The labmm sub-commands. Each add_*_command() registers one CLI11 sub-command; its callback
+// stores the process exit code in `exit_code` (0 done, 1 the operation failed, 2 bad input or
+// configuration; shared/ARCHITECTURE.md's conventions).
+#include <CLI/CLI.hpp>
+
+namespace labmm::firmware {
+
+void add_version_command(CLI::App& app, int& exit_code);
+
+}  // namespace labmm::firmware

@@ -1,0 +1,38 @@
+# Every third-party dependency, found once, from Debian bookworm's packages
+# (toolchain/packages/*.txt lists them; toolchain/dev installs what is missing).
+# No network at build time: nothing here downloads.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d flann calib3d imgcodecs video videoio)
+# Bullet's own CMake config gives relative paths; its float64 pkg-config file is right and
+# defines BT_USE_DOUBLE_PRECISION.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(fcl REQUIRED)
+# Two configs share the name NLopt; the C++ one lives in its own folder.
+find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+
+# Tests.
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)   # independent FK/IK reference for core/robot tests
+
+# Benchmarks. Peers that exist only for comparison are optional: `./toolchain/dev bench`
+# installs them, and a benchmark that needs one is built only when it is found.
+find_package(benchmark QUIET)
+find_package(Boost 1.74 QUIET)                                   # Boost.Lockfree (headers)
+find_path(LABMM_CONCURRENTQUEUE_DIR concurrentqueue/concurrentqueue.h)  # <concurrentqueue/concurrentqueue.h>
+find_package(ompl QUIET)
+find_package(VISP QUIET COMPONENTS vision)
+find_program(LABMM_CYCLICTEST cyclictest)
+
+set(LABMM_HAVE_BOOST_LOCKFREE OFF)
+if(Boost_FOUND AND EXISTS "${Boost_INCLUDE_DIRS}/boost/lockfree/spsc_queue.hpp")
+  set(LABMM_HAVE_BOOST_LOCKFREE ON)
+endif()
+message(STATUS "labmm peers: boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE} concurrentqueue=${LABMM_CONCURRENTQUEUE_DIR} ompl=${ompl_FOUND} visp=${VISP_FOUND} cyclictest=${LABMM_CYCLICTEST}")
