@@ -11,7 +11,8 @@ target_link_libraries(labmm_firmware PUBLIC CLI11::CLI11 nlohmann_json::nlohmann
   PRIVATE labmm_build)
 # Every module library that exists is linked; modules appear as their issues land.
 foreach(module labmm_runtime labmm_robot labmm_vision labmm_collision labmm_motion labmm_grasp
-               labmm_linux labmm_can_wheels labmm_ur labmm_camera labmm_gripper labmm_sim)
+               labmm_linux labmm_can_wheels labmm_ur labmm_camera labmm_gripper
+               labmm_sim_ur_emulator labmm_sim_puma labmm_sim_hande labmm_sim)
   if(TARGET ${module})
     target_link_libraries(labmm_firmware PUBLIC ${module})
   endif()
