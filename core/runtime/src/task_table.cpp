@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <numeric>
 
 #include "labmm/core/runtime/wiring_error.hpp"
 
@@ -22,6 +23,8 @@ std::string ms(std::int64_t ns) {
 // Hyperperiods walked before the analysis gives up on the backlog settling (it settles after one
 // or two when the core is not overloaded; a growing backlog means utilisation > 1).
 constexpr int kMaxHyperperiods = 64;
+// Keeps the analysis (and a test run over a hyperperiod) short: 10 s of 2 ms frames.
+constexpr std::uint64_t kMaxHyperperiodFrames = 5000;
 
 }  // namespace
 
@@ -78,17 +81,14 @@ void TaskTable::check_shape(std::span<const TaskSpec> tasks, std::int64_t base_f
     utilisation_[static_cast<std::size_t>(t.core)] +=
         static_cast<double>(t.budget_us) / static_cast<double>(t.period_us);
   }
-  for (const TaskSpec& a : specs_) {
-    for (const TaskSpec& b : specs_) {
-      const std::int64_t lo = std::min(a.period_us, b.period_us);
-      const std::int64_t hi = std::max(a.period_us, b.period_us);
-      if (hi % lo != 0) {
-        throw WiringError("task table: periods not harmonic: " + task_label(a) + " " +
-                          std::to_string(a.period_us) + " us and " + task_label(b) + " " +
-                          std::to_string(b.period_us) + " us");
-      }
+  // Periods are whole base frames ("harmonic with the base frame": 500, 250, 100, 50 and 10 Hz on
+  // 2 ms); the schedule repeats after the least common multiple of them.
+  for (const TaskSpec& t : specs_) {
+    hyperperiod_frames_ = std::lcm(hyperperiod_frames_, std::uint64_t{period_frames_[t.id]});
+    if (hyperperiod_frames_ > kMaxHyperperiodFrames) {
+      throw WiringError("task table: " + task_label(t) + ": the periods' least common multiple exceeds " +
+                        std::to_string(kMaxHyperperiodFrames) + " base frames; choose periods that divide one another");
     }
-    hyperperiod_frames_ = std::max<std::uint64_t>(hyperperiod_frames_, period_frames_[a.id]);
   }
   for (auto& ids : order_) {
     if (ids.size() > kMaxTasksPerCore) {
@@ -124,7 +124,10 @@ void TaskTable::analyse_core(int core) {
   for (int h = 0; h < kMaxHyperperiods; ++h) {
     const std::int64_t origin = h * hyper_ns;
     const std::int64_t backlog = std::max<std::int64_t>(0, busy_until - origin);
-    if (backlog == carried) return;  // the walk from here repeats the previous hyperperiod
+    if (backlog == carried) {  // the walk from here repeats the previous hyperperiod
+      walked_hyperperiods_ = std::max(walked_hyperperiods_, h);
+      return;
+    }
     carried = backlog;
     for (std::int64_t f = 0; f < frames; ++f) {
       const std::int64_t release = origin + f * base_frame_ns_;

@@ -2,15 +2,26 @@
 
 #include <algorithm>
 
+#include "labmm/core/runtime/wiring_error.hpp"
+
 namespace labmm::core::runtime {
 
-VirtualExecutive::VirtualExecutive(const TaskTable& table, std::span<CyclicTask* const> tasks_by_id,
-                                   VirtualClock& world, std::uint64_t stats_every_frames)
-    : table_(&table), world_(&world), origin_ns_(world.now_ns()) {
+VirtualExecutive::VirtualExecutive(const TaskTable& table, VirtualClock& world,
+                                   std::uint64_t stats_every_frames)
+    : table_(&table),
+      world_(&world),
+      origin_ns_(world.now_ns()),
+      stats_every_frames_(stats_every_frames) {
   for (int c = 0; c < table.cores(); ++c) {
-    cores_.push_back(std::make_unique<CoreExecutive>(table, c, tasks_by_id, stats_every_frames));
     cpu_.push_back(std::make_unique<VirtualClock>(origin_ns_));
     next_frame_.push_back(0);
+  }
+}
+
+void VirtualExecutive::bind_tasks(std::span<CyclicTask* const> tasks_by_id) {
+  if (!cores_.empty()) throw WiringError("virtual executive: tasks already bound");
+  for (int c = 0; c < table_->cores(); ++c) {
+    cores_.push_back(std::make_unique<CoreExecutive>(*table_, c, tasks_by_id, stats_every_frames_));
   }
 }
 
@@ -19,6 +30,7 @@ void VirtualExecutive::init_tasks() {
 }
 
 void VirtualExecutive::run_frames(std::uint64_t frames) {
+  if (cores_.empty()) throw WiringError("virtual executive: run before bind_tasks()");
   const std::int64_t base_ns = table_->base_frame_ns();
   std::array<std::uint64_t, TaskTable::kMaxCores> end{};
   for (std::size_t c = 0; c < cores_.size(); ++c) end[c] = next_frame_[c] + frames;

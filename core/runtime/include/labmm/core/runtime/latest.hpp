@@ -70,7 +70,7 @@ class Latest : public Topic {
       Snapshot s;
       copy_slot(slots_[(g - 1) % H], s);
       if (s.generation == g) {
-        std::memcpy(&out, s.words.data(), sizeof(T));
+        std::memcpy(static_cast<void*>(&out), s.words.data(), sizeof(T));
         return {g, false};
       }
       // The writer lapped this slot while we looked: a newer value exists; take that instead.
@@ -86,7 +86,7 @@ class Latest : public Topic {
       copy_slot(slots_[(g - 1) % H], s);
       if (s.generation != g) return {0, true};  // overwritten: older values are gone too
       if (s.visible_frame <= frame) {
-        std::memcpy(&out, s.words.data(), sizeof(T));
+        std::memcpy(static_cast<void*>(&out), s.words.data(), sizeof(T));
         return {g, false};
       }
     }

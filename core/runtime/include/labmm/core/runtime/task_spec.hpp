@@ -3,7 +3,7 @@
 // the overrun policy added). Columns:
 //   id        dense index 0..n-1; the executive binds the task object by it
 //   name      printed in stats and errors (a string literal: the table outlives no one)
-//   period_us a multiple of the base frame; periods must divide one another (harmonic)
+//   period_us a whole number of base frames (the hyperperiod is their least common multiple)
 //   budget_us worst-case execution time the analysis assumes; exceeding it is an overrun
 //   priority  higher runs first within a frame; unique on its core
 //   core      which executive (0 or 1 on the 2-core target) runs it

@@ -2,7 +2,9 @@
 // TaskTable: a validated task table and its schedulability analysis. Building one checks, and
 // throws WiringError naming the offending task otherwise:
 //   - ids dense (0..n-1) and unique, cores in range, at most kMaxTasksPerCore per core;
-//   - periods positive multiples of the base frame and harmonic (each divides the next);
+//   - periods positive multiples of the base frame (the architecture's "harmonic with the 2 ms
+//     base frame": the reference table's 4 ms and 10 ms periods do not divide each other), with a
+//     hyperperiod (their least common multiple) of at most 5000 frames;
 //   - budgets positive; priorities unique per core and rate-monotonic (a faster task never has a
 //     lower priority than a slower one on the same core);
 //   - feasibility with deadline = period, from the exact response time of every task.
@@ -10,7 +12,7 @@
 // The analysis. The executive is a non-preemptive frame loop: at frame f it runs the tasks due at
 // f (f % period_frames == 0) in priority order, each to completion; a frame whose work spills past
 // the next boundary delays the next frame (so a task can be blocked by lower-priority work of an
-// earlier frame). With harmonic periods and all tasks released together at frame 0, that
+// earlier frame). With periods in whole frames and all tasks released together at frame 0, that
 // schedule is periodic over the hyperperiod, so the worst response of each task is computed
 // exactly by walking the frame table (with every job taking its budget) over hyperperiods until
 // the backlog carried into a hyperperiod repeats. Because the loop is tick-driven, this is exact,
@@ -43,12 +45,15 @@ class TaskTable {
   // Task ids of a core, highest priority first: the order a frame runs them in.
   std::span<const std::uint16_t> core_order(int core) const { return order_[static_cast<std::size_t>(core)]; }
   bool due(std::size_t id, std::uint64_t frame) const { return frame % period_frames_[id] == 0; }
-  // Frames after which the schedule repeats (the longest period, as the periods are harmonic).
+  // Frames after which the schedule repeats (the least common multiple of the periods).
   std::uint64_t hyperperiod_frames() const { return hyperperiod_frames_; }
   // Worst response (nominal release to completion) of a task when every job takes its budget.
   std::int64_t analysed_response_ns(std::size_t id) const { return response_ns_[id]; }
   // Sum over the core's tasks of budget / period.
   double utilisation(int core) const { return utilisation_[static_cast<std::size_t>(core)]; }
+  // Hyperperiods the analysis walked on the slowest-settling core before its backlog repeated: a
+  // run this many hyperperiods long (plus one) reaches every worst case.
+  int walked_hyperperiods() const { return walked_hyperperiods_; }
 
   // A human-readable table of the tasks, their analysis and utilisation (for logs and --help).
   std::string describe() const;
@@ -65,6 +70,7 @@ class TaskTable {
   std::int64_t base_frame_ns_ = 0;
   std::uint64_t hyperperiod_frames_ = 1;
   int cores_ = 0;
+  int walked_hyperperiods_ = 1;
 };
 
 }  // namespace labmm::core::runtime

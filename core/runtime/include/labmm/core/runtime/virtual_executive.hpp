@@ -20,13 +20,18 @@ namespace labmm::core::runtime {
 class VirtualExecutive {
  public:
   // `world` is the simulation's clock (its hook steps physics); it must outlive this object.
-  VirtualExecutive(const TaskTable& table, std::span<CyclicTask* const> tasks_by_id,
-                   VirtualClock& world, std::uint64_t stats_every_frames = 50);
+  // Wiring is two-step because stand-in workloads need the CPU clocks: construct, make the tasks
+  // (VirtualWorkload(cpu_clock(c))), then bind_tasks().
+  VirtualExecutive(const TaskTable& table, VirtualClock& world,
+                   std::uint64_t stats_every_frames = 50);
+
+  // tasks_by_id[i] runs TaskSpec id i (see CoreExecutive). Once.
+  void bind_tasks(std::span<CyclicTask* const> tasks_by_id);
 
   // Calls every task's init(), core by core.
   void init_tasks();
 
-  // Runs until every core has run `frames` more frames.
+  // Runs until every core has run `frames` more frames. Throws WiringError before bind_tasks().
   void run_frames(std::uint64_t frames);
 
   CoreExecutive& core(int c) { return *cores_[static_cast<std::size_t>(c)]; }
@@ -39,6 +44,7 @@ class VirtualExecutive {
   const TaskTable* table_;
   VirtualClock* world_;
   std::int64_t origin_ns_;
+  std::uint64_t stats_every_frames_;
   std::vector<std::unique_ptr<CoreExecutive>> cores_;
   std::vector<std::unique_ptr<VirtualClock>> cpu_;
   std::vector<std::uint64_t> next_frame_;
