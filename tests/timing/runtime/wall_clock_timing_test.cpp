@@ -1,0 +1,66 @@
+// The wall-clock executive for 20 s on two cores with a representative table on a 1 ms base
+// frame (a 1 kHz control task, 500 and 100 Hz work on core 0; perception-, planning- and
+// mission-like load on core 1). Bounds are loose because this VM is shared: the 1 kHz task misses
+// fewer than 0.5 % of its deadlines and never goes 50 ms without running; no frame is skipped.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <vector>
+
+#include "labmm/core/runtime/stand_in_task.hpp"
+#include "labmm/drivers/linux/wall_clock_executive.hpp"
+#include "labmm/test/test_options.hpp"
+
+namespace rt = labmm::core::runtime;
+namespace lx = labmm::drivers::linux;
+
+TEST(WallClockExecutive, KeepsTheOneKilohertzTaskOnTime) {
+  ASSERT_GE(lx::available_cpus(), 2) << "the timing test needs 2 CPUs";
+  using P = rt::OverrunPolicy;
+  const std::vector<rt::TaskSpec> specs = {
+      {0, "control_1k", 1000, 300, 50, 0, P::kHoldSafe},
+      {1, "arm_500", 2000, 400, 40, 0, P::kCount},
+      {2, "wheels_100", 10000, 600, 30, 0, P::kHoldSafe},
+      {3, "perception", 10000, 4000, 50, 1, P::kCount},
+      {4, "planning", 20000, 6000, 40, 1, P::kCount},
+      {5, "mission", 100000, 2000, 30, 1, P::kCount},
+  };
+  rt::TaskTable table(specs, 1000, 2);
+  lx::MonotonicClock clock;
+  lx::SpinWorkload load(clock);
+  std::array<rt::HeartbeatTopic, 6> beats;
+  // Each stand-in takes a fraction of its budget: core 0 about 10 %, core 1 about 30 %.
+  rt::StandInTask control("control_1k", load, 50'000, beats[0]);
+  rt::StandInTask arm("arm_500", load, 80'000, beats[1]);
+  rt::StandInTask wheels("wheels_100", load, 150'000, beats[2]);
+  rt::StandInTask perception("perception", load, 1'500'000, beats[3]);
+  rt::StandInTask planning("planning", load, 2'000'000, beats[4]);
+  rt::StandInTask mission("mission", load, 500'000, beats[5]);
+  const std::vector<rt::CyclicTask*> ptrs = {&control, &arm, &wheels, &perception, &planning, &mission};
+  lx::WallClockExecutive exec(table, ptrs);
+  const std::uint64_t seconds = labmm::test::case_count(20);
+  const std::uint64_t frames = seconds * 1000;
+  exec.start(frames);
+  exec.join();
+
+  for (int c = 0; c < 2; ++c) {
+    const auto& r = exec.rt_result(c);
+    std::printf("core %d: pinned %d fifo %d mlockall %d %s\n", c, r.pinned, r.fifo, r.memory_locked,
+                r.warnings.c_str());
+  }
+  const auto m = exec.core(0).stats_message(frames, 0);
+  const auto& s = m.tasks[0];
+  const double miss_ratio = static_cast<double>(s.deadline_misses) / static_cast<double>(s.runs);
+  std::printf("control_1k: runs %llu misses %llu (%.4f %%) overruns %llu worst response %.3f ms "
+              "p99 %.3f ms worst jitter %.3f ms p99 %.3f ms worst gap %.3f ms\n",
+              static_cast<unsigned long long>(s.runs), static_cast<unsigned long long>(s.deadline_misses),
+              100.0 * miss_ratio, static_cast<unsigned long long>(s.overruns),
+              static_cast<double>(s.worst_response_ns) / 1e6, static_cast<double>(s.p99_response_ns) / 1e6,
+              static_cast<double>(s.worst_release_jitter_ns) / 1e6,
+              static_cast<double>(s.p99_release_jitter_ns) / 1e6, static_cast<double>(s.worst_start_gap_ns) / 1e6);
+  EXPECT_EQ(s.runs, frames);  // late frames run late; none is skipped
+  EXPECT_LT(miss_ratio, 0.005);
+  EXPECT_LT(s.worst_start_gap_ns, 50'000'000);
+  const auto m1 = exec.core(1).stats_message(frames, 0);
+  EXPECT_EQ(m1.tasks[0].runs, frames / 10);  // perception, every 10 frames
+}
