@@ -25,6 +25,14 @@ class StandInTask final : public CyclicTask {
   StandInTask(const char* name, Workload& workload, std::int64_t cost_ns, HeartbeatTopic& heartbeat)
       : workload_(&workload), cost_ns_(cost_ns), heartbeat_(heartbeat, name) {}
 
+  // Varies the cost per release between min_ns and max_ns, deterministically from (seed, run),
+  // so a virtual run has a spread of responses but is the same every time.
+  void vary_cost(std::int64_t min_ns, std::int64_t max_ns, std::uint64_t seed) {
+    min_ns_ = min_ns;
+    span_ns_ = max_ns > min_ns ? max_ns - min_ns : 0;
+    seed_ = seed;
+  }
+
   // Every `every` releases (0: never), add extra_ns to the cost: an injected overrun.
   void inject_overrun(std::uint64_t every, std::int64_t extra_ns) {
     inject_every_ = every;
@@ -33,6 +41,7 @@ class StandInTask final : public CyclicTask {
 
   void step(const Tick& tick) override {
     std::int64_t cost = cost_ns_;
+    if (span_ns_ > 0) cost = min_ns_ + static_cast<std::int64_t>(mix(seed_ + tick.run) % static_cast<std::uint64_t>(span_ns_ + 1));
     if (inject_every_ != 0 && (tick.run + 1) % inject_every_ == 0) cost += extra_ns_;
     workload_->consume_ns(cost);
     heartbeat_.publish(tick, HeartbeatMsg{tick.frame, tick.run, tick.release_ns});
@@ -46,9 +55,20 @@ class StandInTask final : public CyclicTask {
   std::uint64_t hold_safe_calls() const { return hold_safe_calls_; }
 
  private:
+  // splitmix64's finaliser: cheap, well mixed, the same on every standard library.
+  static std::uint64_t mix(std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+  }
+
   Workload* workload_;
   std::int64_t cost_ns_;
   LatestWriter<HeartbeatMsg, 4> heartbeat_;
+  std::int64_t min_ns_ = 0;
+  std::int64_t span_ns_ = 0;
+  std::uint64_t seed_ = 0;
   std::uint64_t inject_every_ = 0;
   std::int64_t extra_ns_ = 0;
   std::uint64_t hold_safe_calls_ = 0;
