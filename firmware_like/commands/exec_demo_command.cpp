@@ -33,15 +33,17 @@ struct DemoOptions {
 
 constexpr std::int64_t kPhysicsDtNs = 1'000'000;
 
-double ms(std::int64_t ns) { return static_cast<double>(ns) / 1e6; }
+double ms(std::int64_t ns) {
+  return static_cast<double>(ns) / 1e6;
+}
 
 void print_live(const rt::TaskTable& table, const rt::ExecStatsMsg& m) {
   std::fprintf(stderr, "  t=%7.3f s core %u:", static_cast<double>(m.stamp_ns) / 1e9, m.core);
   for (std::uint8_t i = 0; i < m.task_count; ++i) {
     const auto& e = m.tasks[i];
     const auto name = table.spec(e.id).name;
-    std::fprintf(stderr, " %.*s %llu runs R%.2f/%.2fms%s", static_cast<int>(name.size()), name.data(),
-                 static_cast<unsigned long long>(e.runs), ms(e.worst_response_ns),
+    std::fprintf(stderr, " %.*s %llu runs R%.2f/%.2fms%s", static_cast<int>(name.size()),
+                 name.data(), static_cast<unsigned long long>(e.runs), ms(e.worst_response_ns),
                  ms(e.analysed_response_ns), e.overruns + e.deadline_misses > 0 ? " OVR" : "");
   }
   std::fprintf(stderr, "\n");
@@ -97,7 +99,8 @@ int run_demo(const DemoOptions& o) {
   exec.init_tasks();
 
   const auto base_ns = table.base_frame_ns();
-  const auto total_frames = static_cast<std::uint64_t>(o.duration_s * 1e9 / static_cast<double>(base_ns));
+  const auto total_frames =
+      static_cast<std::uint64_t>(o.duration_s * 1e9 / static_cast<double>(base_ns));
   const std::uint64_t chunk = 250;  // 0.5 s of simulated time between live lines
   std::vector<rt::LatestReader<rt::ExecStatsMsg, 2>> stats;
   for (int c = 0; c < table.cores(); ++c) stats.emplace_back(exec.core(c).stats_topic());
@@ -134,19 +137,20 @@ int run_demo(const DemoOptions& o) {
     for (const auto& e : entries) doc["tasks"].push_back(task_json(table, e));
     std::printf("%s\n", doc.dump(2).c_str());
   } else {
-    std::printf("virtual run: %.3f s simulated, %llu frames of %.1f ms, %llu physics steps\n", sim_s,
-                static_cast<unsigned long long>(total_frames), ms(base_ns),
+    std::printf("virtual run: %.3f s simulated, %llu frames of %.1f ms, %llu physics steps\n",
+                sim_s, static_cast<unsigned long long>(total_frames), ms(base_ns),
                 static_cast<unsigned long long>(physics_steps));
     std::printf("%-3s %-11s %4s %7s %8s %6s %6s %9s %9s %9s %9s\n", "id", "task", "core", "runs",
                 "overruns", "missed", "policy", "worst_ms", "p99_ms", "analys_ms", "jitter_ms");
     for (const auto& e : entries) {
       const auto& s = table.spec(e.id);
-      std::printf("%-3u %-11.*s %4d %7llu %8llu %6llu %6s %9.3f %9.3f %9.3f %9.3f\n", e.id,
-                  static_cast<int>(s.name.size()), s.name.data(), s.core,
-                  static_cast<unsigned long long>(e.runs), static_cast<unsigned long long>(e.overruns),
-                  static_cast<unsigned long long>(e.deadline_misses),
-                  s.overrun == rt::OverrunPolicy::kHoldSafe ? "hold" : "count", ms(e.worst_response_ns),
-                  ms(e.p99_response_ns), ms(e.analysed_response_ns), ms(e.worst_release_jitter_ns));
+      std::printf(
+          "%-3u %-11.*s %4d %7llu %8llu %6llu %6s %9.3f %9.3f %9.3f %9.3f\n", e.id,
+          static_cast<int>(s.name.size()), s.name.data(), s.core,
+          static_cast<unsigned long long>(e.runs), static_cast<unsigned long long>(e.overruns),
+          static_cast<unsigned long long>(e.deadline_misses),
+          s.overrun == rt::OverrunPolicy::kHoldSafe ? "hold" : "count", ms(e.worst_response_ns),
+          ms(e.p99_response_ns), ms(e.analysed_response_ns), ms(e.worst_release_jitter_ns));
     }
   }
   return 0;
@@ -156,11 +160,13 @@ int run_demo(const DemoOptions& o) {
 void add_exec_demo_command(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<DemoOptions>();
   auto* cmd = app.add_subcommand(
-      "exec-demo", "Run the executive with the reference task table in virtual time (stand-in tasks)");
+      "exec-demo",
+      "Run the executive with the reference task table in virtual time (stand-in tasks)");
   cmd->add_option("--duration", opts->duration_s, "Simulated seconds to run")
       ->check(CLI::Range(0.002, 86400.0))
       ->capture_default_str();
-  cmd->add_option("--speed", opts->speed, "Simulated seconds per wall second (0: as fast as possible)")
+  cmd->add_option("--speed", opts->speed,
+                  "Simulated seconds per wall second (0: as fast as possible)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the stand-in workloads' cost variation")

@@ -12,8 +12,8 @@ using core::runtime::TaskSpec;
 // slice never delays the arm's 2 ms setpoint. Core 0's frame work (arm + CAN) fits in one frame;
 // core 1 spills over frames by design, and the analysis bounds it.
 constexpr std::array<TaskSpec, kReferenceTaskCount> kTable = {{
-    {kArmTask, "arm", 2000, 600, 50, 0, OverrunPolicy::kCount},           // UR driver + IK, 500 Hz
-    {kCanRxTask, "can_rx", 4000, 200, 40, 0, OverrunPolicy::kCount},      // CAN feedback, 250 Hz
+    {kArmTask, "arm", 2000, 600, 50, 0, OverrunPolicy::kCount},            // UR driver + IK, 500 Hz
+    {kCanRxTask, "can_rx", 4000, 200, 40, 0, OverrunPolicy::kCount},       // CAN feedback, 250 Hz
     {kWheelsTask, "wheels", 20000, 300, 30, 0, OverrunPolicy::kHoldSafe},  // base control, 50 Hz
     {kGripperTask, "gripper", 100000, 300, 20, 0, OverrunPolicy::kCount},  // Hand-E, 10 Hz
     {kPerceptionTask, "perception", 10000, 6000, 50, 1, OverrunPolicy::kCount},  // 100 Hz
@@ -22,6 +22,8 @@ constexpr std::array<TaskSpec, kReferenceTaskCount> kTable = {{
 }};
 }  // namespace
 
-std::span<const TaskSpec> reference_task_table() { return kTable; }
+std::span<const TaskSpec> reference_task_table() {
+  return kTable;
+}
 
 }  // namespace labmm::firmware

@@ -8,9 +8,9 @@ namespace labmm::core::runtime {
 namespace {
 // Writer names must outlive the topic; one per possible core.
 constexpr const char* kStatsWriter[TaskTable::kMaxCores] = {"executive/core0", "executive/core1",
-                                                             "executive/core2", "executive/core3"};
+                                                            "executive/core2", "executive/core3"};
 constexpr const char* kStatsTopic[TaskTable::kMaxCores] = {"exec_stats/core0", "exec_stats/core1",
-                                                            "exec_stats/core2", "exec_stats/core3"};
+                                                           "exec_stats/core2", "exec_stats/core3"};
 }  // namespace
 
 CoreExecutive::CoreExecutive(const TaskTable& table, int core,
@@ -25,8 +25,8 @@ CoreExecutive::CoreExecutive(const TaskTable& table, int core,
     throw WiringError("executive: core " + std::to_string(core) + " is not in the task table");
   }
   if (tasks_.size() != table.size()) {
-    throw WiringError("executive: " + std::to_string(tasks_.size()) + " task objects for a table of " +
-                      std::to_string(table.size()));
+    throw WiringError("executive: " + std::to_string(tasks_.size()) +
+                      " task objects for a table of " + std::to_string(table.size()));
   }
   for (std::uint16_t id : table.core_order(core)) {
     if (tasks_[id] == nullptr) {

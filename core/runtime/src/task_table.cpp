@@ -42,7 +42,8 @@ TaskTable::TaskTable(std::span<const TaskSpec> tasks, std::int64_t base_frame_us
   }
 }
 
-void TaskTable::check_shape(std::span<const TaskSpec> tasks, std::int64_t base_frame_us, int cores) {
+void TaskTable::check_shape(std::span<const TaskSpec> tasks, std::int64_t base_frame_us,
+                            int cores) {
   if (base_frame_us <= 0) throw WiringError("task table: base frame must be positive");
   if (cores < 1 || cores > kMaxCores) {
     throw WiringError("task table: core count " + std::to_string(cores) + " not in 1.." +
@@ -75,7 +76,8 @@ void TaskTable::check_shape(std::span<const TaskSpec> tasks, std::int64_t base_f
                         " us is not a positive multiple of the " + std::to_string(base_frame_us) +
                         " us base frame");
     }
-    if (t.budget_us <= 0) throw WiringError("task table: " + task_label(t) + ": budget must be positive");
+    if (t.budget_us <= 0)
+      throw WiringError("task table: " + task_label(t) + ": budget must be positive");
     period_frames_[t.id] = static_cast<std::uint32_t>(t.period_us / base_frame_us);
     order_[static_cast<std::size_t>(t.core)].push_back(t.id);
     utilisation_[static_cast<std::size_t>(t.core)] +=
@@ -86,8 +88,10 @@ void TaskTable::check_shape(std::span<const TaskSpec> tasks, std::int64_t base_f
   for (const TaskSpec& t : specs_) {
     hyperperiod_frames_ = std::lcm(hyperperiod_frames_, std::uint64_t{period_frames_[t.id]});
     if (hyperperiod_frames_ > kMaxHyperperiodFrames) {
-      throw WiringError("task table: " + task_label(t) + ": the periods' least common multiple exceeds " +
-                        std::to_string(kMaxHyperperiodFrames) + " base frames; choose periods that divide one another");
+      throw WiringError("task table: " + task_label(t) +
+                        ": the periods' least common multiple exceeds " +
+                        std::to_string(kMaxHyperperiodFrames) +
+                        " base frames; choose periods that divide one another");
     }
   }
   for (auto& ids : order_) {
@@ -142,9 +146,10 @@ void TaskTable::analyse_core(int core) {
   }
   // The backlog kept growing: more work than time. Name the lowest-priority task, which suffers.
   const TaskSpec& last = specs_[ids.back()];
-  throw WiringError("infeasible task table: core " + std::to_string(core) + " is overloaded (utilisation " +
-                    std::to_string(utilisation(core)) + "); " + task_label(last) +
-                    " reaches a response of " + ms(response_ns_[last.id]) + " and growing");
+  throw WiringError("infeasible task table: core " + std::to_string(core) +
+                    " is overloaded (utilisation " + std::to_string(utilisation(core)) + "); " +
+                    task_label(last) + " reaches a response of " + ms(response_ns_[last.id]) +
+                    " and growing");
 }
 
 std::string TaskTable::describe() const {

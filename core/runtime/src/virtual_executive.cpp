@@ -39,7 +39,8 @@ void VirtualExecutive::run_frames(std::uint64_t frames) {
     std::int64_t pick_start = 0;
     for (std::size_t c = 0; c < cores_.size(); ++c) {
       if (next_frame_[c] >= end[c]) continue;
-      const std::int64_t boundary = origin_ns_ + static_cast<std::int64_t>(next_frame_[c]) * base_ns;
+      const std::int64_t boundary =
+          origin_ns_ + static_cast<std::int64_t>(next_frame_[c]) * base_ns;
       const std::int64_t start = std::max(boundary, cpu_[c]->now_ns());
       if (pick < 0 || start < pick_start) {
         pick = static_cast<int>(c);

@@ -9,7 +9,9 @@
 
 namespace labmm::drivers::linux {
 namespace {
-std::string why(int err) { return std::strerror(err); }
+std::string why(int err) {
+  return std::strerror(err);
+}
 }  // namespace
 
 RtResult configure_current_thread(const RtRequest& request) {
@@ -33,8 +35,8 @@ RtResult configure_current_thread(const RtRequest& request) {
     if (err == 0) {
       r.fifo = true;
     } else {
-      r.warnings += "SCHED_FIFO " + std::to_string(request.fifo_priority) + " refused: " + why(err) +
-                    "; same schedule under SCHED_OTHER\n";
+      r.warnings += "SCHED_FIFO " + std::to_string(request.fifo_priority) +
+                    " refused: " + why(err) + "; same schedule under SCHED_OTHER\n";
     }
   }
   if (request.lock_memory) {

@@ -29,7 +29,9 @@ void WallClockExecutive::start(std::uint64_t frames) {
   }
 }
 
-void WallClockExecutive::stop() { stop_.store(true, std::memory_order_relaxed); }
+void WallClockExecutive::stop() {
+  stop_.store(true, std::memory_order_relaxed);
+}
 
 void WallClockExecutive::join() {
   for (auto& t : threads_) {

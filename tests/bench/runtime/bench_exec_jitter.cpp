@@ -49,14 +49,16 @@ struct Percentiles {
 Percentiles of_samples_us(std::vector<std::int64_t> v) {
   std::sort(v.begin(), v.end());
   auto at = [&v](double q) {
-    const auto i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+    const auto i =
+        std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
     return static_cast<double>(v[i]) / 1e3;
   };
   return {at(0.5), at(0.99), at(0.999)};
 }
 
 // Runs cyclictest for `seconds` and adds its per-microsecond histogram to `hist`.
-bool run_cyclictest(int cpu, int seconds, std::vector<std::uint64_t>& hist, std::uint64_t& overflows) {
+bool run_cyclictest(int cpu, int seconds, std::vector<std::uint64_t>& hist,
+                    std::uint64_t& overflows) {
   const std::string cmd = std::string(LABMM_CYCLICTEST_PATH) + " -q -m -p 80 -i 1000 -t 1 -a " +
                           std::to_string(cpu) + " -D " + std::to_string(seconds) + " -h " +
                           std::to_string(hist.size() - 1) + " 2>&1";
@@ -74,7 +76,8 @@ bool run_cyclictest(int cpu, int seconds, std::vector<std::uint64_t>& hist, std:
   }
   const int status = pclose(p);
   if (status != 0 || total == 0) {
-    std::fprintf(stderr, "bench_exec_jitter: cyclictest failed (status %d): %s\n", status, cmd.c_str());
+    std::fprintf(stderr, "bench_exec_jitter: cyclictest failed (status %d): %s\n", status,
+                 cmd.c_str());
     return false;
   }
   return true;
@@ -103,9 +106,12 @@ int main(int argc, char** argv) {
   int cpu = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--seconds") seconds = std::atoi(argv[i + 1]);
-    else if (a == "--rounds") rounds = std::atoi(argv[i + 1]);
-    else if (a == "--cpu") cpu = std::atoi(argv[i + 1]);
+    if (a == "--seconds")
+      seconds = std::atoi(argv[i + 1]);
+    else if (a == "--rounds")
+      rounds = std::atoi(argv[i + 1]);
+    else if (a == "--cpu")
+      cpu = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: bench_exec_jitter [--seconds S] [--rounds N] [--cpu C]\n");
       return 2;

@@ -10,8 +10,8 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include <boost/lockfree/spsc_queue.hpp>
 #include <concurrentqueue/concurrentqueue.h>
+#include <boost/lockfree/spsc_queue.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -66,7 +66,8 @@ void pin(int cpu) {
   const auto res = lx::configure_current_thread(r);
   if (!res.warnings.empty()) std::fprintf(stderr, "bench_rings: %s", res.warnings.c_str());
   const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-  if (setpriority(PRIO_PROCESS, tid, -20) != 0) std::fprintf(stderr, "bench_rings: nice -20 refused\n");
+  if (setpriority(PRIO_PROCESS, tid, -20) != 0)
+    std::fprintf(stderr, "bench_rings: nice -20 refused\n");
 }
 
 // What a spinning side does when the queue is empty or full, for every queue alike: a pause
@@ -189,9 +190,12 @@ int main(int argc, char** argv) {
   int repeats = 7;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--items") items = std::strtoull(argv[i + 1], nullptr, 10);
-    else if (a == "--trips") trips = std::strtoull(argv[i + 1], nullptr, 10);
-    else if (a == "--repeats") repeats = std::atoi(argv[i + 1]);
+    if (a == "--items")
+      items = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (a == "--trips")
+      trips = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (a == "--repeats")
+      repeats = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: bench_rings [--items N] [--trips N] [--repeats N]\n");
       return 2;
@@ -208,9 +212,15 @@ int main(int argc, char** argv) {
     // Rotate the order so that no queue always runs first after a vCPU migration.
     for (int k = 0; k < 3; ++k) {
       switch ((r + k) % 3) {
-        case 0: measure<LabmmRing>(ours, items, trips); break;
-        case 1: measure<BoostSpsc>(boost, items, trips); break;
-        default: measure<Moodycamel>(moody, items, trips); break;
+        case 0:
+          measure<LabmmRing>(ours, items, trips);
+          break;
+        case 1:
+          measure<BoostSpsc>(boost, items, trips);
+          break;
+        default:
+          measure<Moodycamel>(moody, items, trips);
+          break;
       }
     }
   }
@@ -223,9 +233,12 @@ int main(int argc, char** argv) {
   std::printf("RESULT boost_rtt_ns_p99 %.0f ns\n", median(boost.p99));
   std::printf("RESULT moodycamel_rtt_ns_p50 %.0f ns\n", median(moody.p50));
   std::printf("RESULT moodycamel_rtt_ns_p99 %.0f ns\n", median(moody.p99));
-  std::printf("RESULT ring_vs_moodycamel_throughput_ratio %.3f x\n", median(ours.mitems) / median(moody.mitems));
-  std::printf("RESULT ring_vs_moodycamel_rtt_p50_ratio %.3f x\n", median(ours.p50) / median(moody.p50));
-  std::printf("RESULT ring_vs_boost_throughput_ratio %.3f x\n", median(ours.mitems) / median(boost.mitems));
+  std::printf("RESULT ring_vs_moodycamel_throughput_ratio %.3f x\n",
+              median(ours.mitems) / median(moody.mitems));
+  std::printf("RESULT ring_vs_moodycamel_rtt_p50_ratio %.3f x\n",
+              median(ours.p50) / median(moody.p50));
+  std::printf("RESULT ring_vs_boost_throughput_ratio %.3f x\n",
+              median(ours.mitems) / median(boost.mitems));
   std::printf("RESULT ring_vs_boost_rtt_p50_ratio %.3f x\n", median(ours.p50) / median(boost.p50));
   return 0;
 }

@@ -36,7 +36,8 @@ TEST(WallClockExecutive, KeepsTheOneKilohertzTaskOnTime) {
   rt::StandInTask perception("perception", load, 1'500'000, beats[3]);
   rt::StandInTask planning("planning", load, 2'000'000, beats[4]);
   rt::StandInTask mission("mission", load, 500'000, beats[5]);
-  const std::vector<rt::CyclicTask*> ptrs = {&control, &arm, &wheels, &perception, &planning, &mission};
+  const std::vector<rt::CyclicTask*> ptrs = {&control,    &arm,      &wheels,
+                                             &perception, &planning, &mission};
   lx::WallClockExecutive exec(table, ptrs);
   const std::uint64_t seconds = labmm::test::case_count(20);
   const std::uint64_t frames = seconds * 1000;
@@ -51,13 +52,15 @@ TEST(WallClockExecutive, KeepsTheOneKilohertzTaskOnTime) {
   const auto m = exec.core(0).stats_message(frames, 0);
   const auto& s = m.tasks[0];
   const double miss_ratio = static_cast<double>(s.deadline_misses) / static_cast<double>(s.runs);
-  std::printf("control_1k: runs %llu misses %llu (%.4f %%) overruns %llu worst response %.3f ms "
-              "p99 %.3f ms worst jitter %.3f ms p99 %.3f ms worst gap %.3f ms\n",
-              static_cast<unsigned long long>(s.runs), static_cast<unsigned long long>(s.deadline_misses),
-              100.0 * miss_ratio, static_cast<unsigned long long>(s.overruns),
-              static_cast<double>(s.worst_response_ns) / 1e6, static_cast<double>(s.p99_response_ns) / 1e6,
-              static_cast<double>(s.worst_release_jitter_ns) / 1e6,
-              static_cast<double>(s.p99_release_jitter_ns) / 1e6, static_cast<double>(s.worst_start_gap_ns) / 1e6);
+  std::printf(
+      "control_1k: runs %llu misses %llu (%.4f %%) overruns %llu worst response %.3f ms "
+      "p99 %.3f ms worst jitter %.3f ms p99 %.3f ms worst gap %.3f ms\n",
+      static_cast<unsigned long long>(s.runs), static_cast<unsigned long long>(s.deadline_misses),
+      100.0 * miss_ratio, static_cast<unsigned long long>(s.overruns),
+      static_cast<double>(s.worst_response_ns) / 1e6, static_cast<double>(s.p99_response_ns) / 1e6,
+      static_cast<double>(s.worst_release_jitter_ns) / 1e6,
+      static_cast<double>(s.p99_release_jitter_ns) / 1e6,
+      static_cast<double>(s.worst_start_gap_ns) / 1e6);
   EXPECT_EQ(s.runs, frames);  // late frames run late; none is skipped
   EXPECT_LT(miss_ratio, 0.005);
   EXPECT_LT(s.worst_start_gap_ns, 50'000'000);

@@ -40,18 +40,42 @@ void counted_free(void* p) {
 }
 }  // namespace
 
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_alloc_aligned(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_alloc_aligned(n, a); }
-void operator delete(void* p) noexcept { counted_free(p); }
-void operator delete[](void* p) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
+void* operator new(std::size_t n) {
+  return counted_alloc(n);
+}
+void* operator new[](std::size_t n) {
+  return counted_alloc(n);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  return counted_alloc_aligned(n, a);
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return counted_alloc_aligned(n, a);
+}
+void operator delete(void* p) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  counted_free(p);
+}
 
 namespace rt = labmm::core::runtime;
 
@@ -80,7 +104,9 @@ class ProducerTask final : public rt::CyclicTask {
 
 class ConsumerTask final : public rt::CyclicTask {
  public:
-  ConsumerTask(FrameRing& r, const rt::HeartbeatTopic& hb) : in_(&r), hb_(hb) { r.claim_reader("perception"); }
+  ConsumerTask(FrameRing& r, const rt::HeartbeatTopic& hb) : in_(&r), hb_(hb) {
+    r.claim_reader("perception");
+  }
   void step(const rt::Tick& tick) override {
     Frame f;
     while (in_->try_pop(f)) ++frames_;
@@ -129,7 +155,8 @@ TEST(NoAllocation, LongVirtualRunAllocatesNothing) {
   ConsumerTask perception(ring, beats[0]);
   rt::StandInTask planning("planning", core1, 5'000'000, beats[4]);
   rt::StandInTask mission("mission", core1, 800'000, beats[5]);
-  const std::vector<rt::CyclicTask*> ptrs = {&arm, &camera, &wheels, &perception, &planning, &mission};
+  const std::vector<rt::CyclicTask*> ptrs = {&arm,        &camera,   &wheels,
+                                             &perception, &planning, &mission};
   exec.bind_tasks(ptrs);
   exec.init_tasks();
   exec.run_frames(100);  // warm-up outside the window (nothing should need it; it is cheap)

@@ -27,7 +27,8 @@ std::vector<rt::TaskSpec> hand_table(std::int64_t c_budget_us = 1000) {
           {4, "E", 8000, 2000, 10, 1, P::kCount}};
 }
 
-std::string error_of(const std::vector<rt::TaskSpec>& t, std::int64_t base_us = 2000, int cores = 2) {
+std::string error_of(const std::vector<rt::TaskSpec>& t, std::int64_t base_us = 2000,
+                     int cores = 2) {
   try {
     rt::TaskTable table(t, base_us, cores);
   } catch (const rt::WiringError& e) {

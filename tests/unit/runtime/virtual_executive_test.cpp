@@ -62,7 +62,8 @@ TEST(VirtualExecutive, ExactFrameTable) {
   log.reserve(64);
   rt::VirtualClock world;
   std::vector<std::pair<std::int64_t, std::int64_t>> steps;
-  world.set_step_hook([&steps](std::int64_t from, std::int64_t to) { steps.emplace_back(from, to); });
+  world.set_step_hook(
+      [&steps](std::int64_t from, std::int64_t to) { steps.emplace_back(from, to); });
   rt::VirtualExecutive exec(table, world);
   std::vector<RecordingTask> tasks;
   for (const auto& s : specs) tasks.emplace_back(s.id, s.budget_us, exec.cpu_clock(s.core), log);
@@ -186,7 +187,8 @@ TEST(VirtualExecutive, OverrunsCountedAndPolicyApplied) {
   const auto ea2 = exec.core(0).stats(1).snapshot(1, 0);
   EXPECT_EQ(exec.core(0).stats(1).runs(), 200U);
   EXPECT_GE(ea2.deadline_misses, 1U);
-  EXPECT_GT(exec.core(0).stats(0).snapshot(0, 0).worst_release_jitter_ns, 0);  // the next frame was late
+  EXPECT_GT(exec.core(0).stats(0).snapshot(0, 0).worst_release_jitter_ns,
+            0);  // the next frame was late
 }
 
 namespace {
@@ -256,7 +258,8 @@ TEST(VirtualExecutive, StatsPublishedOnTopic) {
   std::vector<std::unique_ptr<rt::StandInTask>> tasks;
   for (const auto& s : specs) {
     loads.push_back(std::make_unique<rt::VirtualWorkload>(exec.cpu_clock(s.core)));
-    tasks.push_back(std::make_unique<rt::StandInTask>("s", *loads.back(), s.budget_us * 1000, beats[s.id]));
+    tasks.push_back(
+        std::make_unique<rt::StandInTask>("s", *loads.back(), s.budget_us * 1000, beats[s.id]));
     ptrs.push_back(tasks.back().get());
   }
   exec.bind_tasks(ptrs);

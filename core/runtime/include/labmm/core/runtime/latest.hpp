@@ -13,8 +13,8 @@
 //   how the two cores interleave, provided the reader is fewer than H publications behind.
 //   Writers outside the executive (driver threads) stamp 0: visible at once.
 //
-// T must be trivially copyable: it is copied word by word through relaxed atomics, which is the
-// data-race-free way to write a seqlock in C++ (so TSan checks it like any other code).
+// T must be trivially copyable: it is copied word by word through atomics (release stores,
+// acquire loads), the data-race-free way to write a seqlock in C++, so TSan checks it too.
 #include <array>
 #include <atomic>
 #include <cstddef>
@@ -28,7 +28,7 @@ namespace labmm::core::runtime {
 
 // What a read found.
 struct LatestRead {
-  std::uint64_t generation = 0;  // of the value copied; 0 if nothing was copied
+  std::uint64_t generation = 0;    // of the value copied; 0 if nothing was copied
   bool history_exhausted = false;  // read_as_of: every value in the history was too new
 };
 
@@ -50,10 +50,13 @@ class Latest : public Topic {
     std::memcpy(words.data(), &value, sizeof(T));
     const std::uint64_t seq = slot.seq.load(std::memory_order_relaxed);
     slot.seq.store(seq + 1, std::memory_order_relaxed);  // odd: a write is in progress
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) slot.words[i].store(words[i], std::memory_order_relaxed);
-    slot.generation.store(g, std::memory_order_relaxed);
-    slot.visible_frame.store(visible_frame, std::memory_order_relaxed);
+    // Release stores rather than a release fence: a reader that sees any of these words also sees
+    // the odd sequence number, and TSan understands them (it does not model fences). On x86 and
+    // ARMv8 (stlr) they cost about what relaxed stores do.
+    for (std::size_t i = 0; i < kWords; ++i)
+      slot.words[i].store(words[i], std::memory_order_release);
+    slot.generation.store(g, std::memory_order_release);
+    slot.visible_frame.store(visible_frame, std::memory_order_release);
     slot.seq.store(seq + 2, std::memory_order_release);
     written_ = g;
     generation_.store(g, std::memory_order_release);
@@ -111,11 +114,13 @@ class Latest : public Topic {
   static void copy_slot(const Slot& slot, Snapshot& s) noexcept {
     for (;;) {
       const std::uint64_t before = slot.seq.load(std::memory_order_acquire);
-      if ((before & 1U) != 0) continue;  // the writer is mid-copy; it never waits, so neither do we long
-      s.generation = slot.generation.load(std::memory_order_relaxed);
-      s.visible_frame = slot.visible_frame.load(std::memory_order_relaxed);
-      for (std::size_t i = 0; i < kWords; ++i) s.words[i] = slot.words[i].load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
+      if ((before & 1U) != 0)
+        continue;  // the writer is mid-copy; it never waits, so neither do we long
+      // Acquire loads keep the re-read of seq below after every word (no fence needed).
+      s.generation = slot.generation.load(std::memory_order_acquire);
+      s.visible_frame = slot.visible_frame.load(std::memory_order_acquire);
+      for (std::size_t i = 0; i < kWords; ++i)
+        s.words[i] = slot.words[i].load(std::memory_order_acquire);
       if (slot.seq.load(std::memory_order_relaxed) == before) return;
     }
   }

@@ -15,7 +15,8 @@ class LogHistogram {
   static constexpr int kSubBits = 5;
   static constexpr std::int64_t kSub = std::int64_t{1} << kSubBits;
   static constexpr int kMaxBits = 40;  // values up to ~18 minutes in ns; larger ones clamp
-  static constexpr std::size_t kBuckets = static_cast<std::size_t>((kMaxBits - kSubBits + 1) * kSub);
+  static constexpr std::size_t kBuckets =
+      static_cast<std::size_t>((kMaxBits - kSubBits + 1) * kSub);
 
   void add(std::int64_t value_ns) noexcept {
     if (value_ns < 0) value_ns = 0;
@@ -58,7 +59,8 @@ class LogHistogram {
     int top = std::bit_width(u) - 1;  // >= kSubBits
     if (top >= kMaxBits) return kBuckets - 1;
     const int shift = top - kSubBits;
-    return static_cast<std::size_t>((shift + 1) * kSub + static_cast<std::int64_t>(u >> shift) - kSub);
+    return static_cast<std::size_t>((shift + 1) * kSub + static_cast<std::int64_t>(u >> shift) -
+                                    kSub);
   }
 
   static std::int64_t upper_edge(std::size_t index) noexcept {

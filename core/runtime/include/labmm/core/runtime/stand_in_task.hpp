@@ -41,7 +41,9 @@ class StandInTask final : public CyclicTask {
 
   void step(const Tick& tick) override {
     std::int64_t cost = cost_ns_;
-    if (span_ns_ > 0) cost = min_ns_ + static_cast<std::int64_t>(mix(seed_ + tick.run) % static_cast<std::uint64_t>(span_ns_ + 1));
+    if (span_ns_ > 0)
+      cost = min_ns_ + static_cast<std::int64_t>(mix(seed_ + tick.run) %
+                                                 static_cast<std::uint64_t>(span_ns_ + 1));
     if (inject_every_ != 0 && (tick.run + 1) % inject_every_ == 0) cost += extra_ns_;
     workload_->consume_ns(cost);
     heartbeat_.publish(tick, HeartbeatMsg{tick.frame, tick.run, tick.release_ns});

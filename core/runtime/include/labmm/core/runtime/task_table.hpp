@@ -43,7 +43,9 @@ class TaskTable {
   const TaskSpec& spec(std::size_t id) const { return specs_[id]; }
   std::uint32_t period_frames(std::size_t id) const { return period_frames_[id]; }
   // Task ids of a core, highest priority first: the order a frame runs them in.
-  std::span<const std::uint16_t> core_order(int core) const { return order_[static_cast<std::size_t>(core)]; }
+  std::span<const std::uint16_t> core_order(int core) const {
+    return order_[static_cast<std::size_t>(core)];
+  }
   bool due(std::size_t id, std::uint64_t frame) const { return frame % period_frames_[id] == 0; }
   // Frames after which the schedule repeats (the least common multiple of the periods).
   std::uint64_t hyperperiod_frames() const { return hyperperiod_frames_; }

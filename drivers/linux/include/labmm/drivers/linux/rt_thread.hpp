@@ -9,8 +9,8 @@
 namespace labmm::drivers::linux {
 
 struct RtRequest {
-  int cpu = -1;           // pin to this CPU; -1: leave the mask alone
-  int fifo_priority = 0;  // SCHED_FIFO priority 1..99; 0: stay SCHED_OTHER
+  int cpu = -1;              // pin to this CPU; -1: leave the mask alone
+  int fifo_priority = 0;     // SCHED_FIFO priority 1..99; 0: stay SCHED_OTHER
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE)
 };
 

@@ -24,7 +24,7 @@ struct WallClockOptions {
   std::array<int, core::runtime::TaskTable::kMaxCores> cpu{0, 1, 2, 3};
   int fifo_priority = 80;  // above threaded IRQs (50), below watchdogs (99)
   bool lock_memory = true;
-  bool warn_to_stderr = true;  // print RtResult warnings as each thread starts
+  bool warn_to_stderr = true;                // print RtResult warnings as each thread starts
   std::int64_t start_delay_ns = 50'000'000;  // first boundary after start(): time for init()
   std::uint64_t stats_every_frames = 50;
 };
@@ -47,7 +47,9 @@ class WallClockExecutive {
   void join();
 
   std::int64_t origin_ns() const { return origin_ns_; }
-  const core::runtime::CoreExecutive& core(int c) const { return *cores_[static_cast<std::size_t>(c)]; }
+  const core::runtime::CoreExecutive& core(int c) const {
+    return *cores_[static_cast<std::size_t>(c)];
+  }
   // What each core thread obtained (valid after join()).
   const RtResult& rt_result(int c) const { return rt_[static_cast<std::size_t>(c)]; }
 
