@@ -1,6 +1,8 @@
 #include "labmm/core/robot/calibrated_model.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 
 #include "labmm/core/robot/forward_kinematics.hpp"
 #include "labmm/core/robot/jacobian.hpp"
@@ -44,7 +46,9 @@ Eigen::Matrix<double, 6, 1> pose_error(const Pose& target, const Pose& current) 
 
 IkSolutions solve_ik_calibrated(const ArmModel& cal, const ArmModel& nominal, const Pose& T,
                                 double q6_hint_rad, int newton_steps) {
-  const IkSolutions seeds = solve_ik(nominal, T, q6_hint_rad);
+  // The calibrated arm reaches a few millimetres where the nominal one cannot: seeds keep
+  // branches up to 5 % beyond the nominal reach (pulled back inside).
+  const IkSolutions seeds = detail::solve_ik_seeds(nominal, T, q6_hint_rad, kCalibratedSeedSlack);
   IkSolutions out;
   out.status = seeds.status;
   for (int k = 0; k < seeds.count; ++k) {
@@ -59,11 +63,21 @@ IkSolutions solve_ik_calibrated(const ArmModel& cal, const ArmModel& nominal, co
       const Jacobian J = jacobian_base(cal, q);
       const Eigen::Matrix<double, 6, 6> A =
           J * J.transpose() + 1e-12 * Eigen::Matrix<double, 6, 6>::Identity();
-      q += J.transpose() * Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>>(A).solve(e);
+      Joints dq = J.transpose() * Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>>(A).solve(e);
+      q += dq;
     }
     if (!(err < 1e-10)) continue;
-    Joints& dst = out.q[static_cast<std::size_t>(out.count++)];
-    for (int i = 0; i < kDof; ++i) dst[i] = wrap_to_pi(q[i]);
+    Joints wrapped;
+    for (int i = 0; i < kDof; ++i) wrapped[i] = wrap_to_pi(q[i]);
+    // Two seeds near a singularity may converge to the same branch: keep it once.
+    bool duplicate = false;
+    for (int j = 0; j < out.count && !duplicate; ++j) {
+      const Joints d = out.q[static_cast<std::size_t>(j)] - wrapped;
+      double worst = 0.0;
+      for (int i = 0; i < kDof; ++i) worst = std::max(worst, std::abs(wrap_to_pi(d[i])));
+      duplicate = worst < 1e-9;
+    }
+    if (!duplicate) out.q[static_cast<std::size_t>(out.count++)] = wrapped;
   }
   if (out.count == 0) out.status = IkStatus::kUnreachable;
   return out;

@@ -1,5 +1,6 @@
 #include "labmm/core/robot/inverse_kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,9 +17,19 @@ struct Axes {
   Eigen::Vector3d x6, y6, z6, p05;
 };
 
+// How poses at or slightly beyond a boundary are treated: solve_ik merges singular branches and
+// drops poses out of reach by more than kReachSlack; seeds for the calibrated refinement keep
+// slightly unreachable branches, pulled back inside so that both neighbours exist as seeds (a seed
+// exactly on a singularity would be a saddle for the Newton steps).
+struct Config {
+  double reach_slack;
+  double seed_cos_max;  // > 1: merge singular branches; otherwise clamp |cos θ3| to this
+  double seed_h_min_m;  // 0: merge shoulder branches; otherwise at least this h
+};
+
 void add_planar_branches(const ArmModel& m, const Axes& ax, double q1, double c1, double s1,
                          double q5, double c5, double s5, double q6, double c6, double s6,
-                         IkSolutions& out, bool& elbow_singular) {
+                         const Config& cfg, IkSolutions& out, bool& elbow_singular) {
   const double d1 = m.dh.d_m[0];
   const double a2 = m.dh.a_m[1];
   const double a3 = m.dh.a_m[2];
@@ -29,7 +40,8 @@ void add_planar_branches(const ArmModel& m, const Axes& ax, double q1, double c1
   const double px = c1 * o4.x() + s1 * o4.y();
   const double py = o4.z() - d1;
   double c3 = (px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
-  if (std::abs(c3) > 1.0 + kReachSlack) return;  // this shoulder/wrist branch cannot reach
+  if (std::abs(c3) > 1.0 + cfg.reach_slack) return;  // this shoulder/wrist branch cannot reach
+  if (cfg.seed_cos_max <= 1.0) c3 = std::clamp(c3, -cfg.seed_cos_max, cfg.seed_cos_max);
   const bool singular = std::abs(c3) >= 1.0 - kElbowSingularCos;
   if (singular) {
     c3 = c3 > 0.0 ? 1.0 : -1.0;
@@ -76,7 +88,9 @@ double wrap_to_pi(double angle_rad) {
   return angle_rad;
 }
 
-IkSolutions solve_ik(const ArmModel& m, const Pose& T, double q6_hint_rad) {
+namespace {
+
+IkSolutions solve(const ArmModel& m, const Pose& T, double q6_hint_rad, const Config& cfg) {
   IkSolutions out;
   if (!T.matrix().allFinite() || !std::isfinite(q6_hint_rad)) return out;
   const double d4 = m.dh.d_m[3];
@@ -92,8 +106,8 @@ IkSolutions solve_ik(const ArmModel& m, const Pose& T, double q6_hint_rad) {
   const double rx = ax.p05.x();
   const double ry = ax.p05.y();
   const double h2 = rx * rx + ry * ry - d4 * d4;
-  if (h2 < -2.0 * d4 * kReachSlack) return out;  // wrist point inside the cylinder of radius d4
-  const double h = h2 > 0.0 ? std::sqrt(h2) : 0.0;
+  if (h2 < -2.0 * d4 * cfg.reach_slack) return out;  // wrist point inside the radius-d4 cylinder
+  const double h = std::max(h2 > 0.0 ? std::sqrt(h2) : 0.0, cfg.seed_h_min_m);
   const bool shoulder_singular = h < kShoulderSingularM;
   const double psi = std::atan2(ry, rx);
   bool wrist_singular = false;
@@ -113,7 +127,7 @@ IkSolutions solve_ik(const ArmModel& m, const Pose& T, double q6_hint_rad) {
       // θ6 and θ234 turn about the same axis: θ6 from the hint, θ234 absorbs the rest.
       wrist_singular = true;
       add_planar_branches(m, ax, q1, c1, s1, q5_abs, c5, s5_abs, q6_hint_rad, std::cos(q6_hint_rad),
-                          std::sin(q6_hint_rad), out, elbow_singular);
+                          std::sin(q6_hint_rad), cfg, out, elbow_singular);
       continue;
     }
     // θ6: x6·z1 = c6·s5 and y6·z1 = -s6·s5. Flipping the sign of s5 turns θ6 by π.
@@ -123,8 +137,9 @@ IkSolutions solve_ik(const ArmModel& m, const Pose& T, double q6_hint_rad) {
     const double c6 = xz / n;
     const double s6 = -yz / n;
     const double q6 = std::atan2(s6, c6);
-    add_planar_branches(m, ax, q1, c1, s1, q5_abs, c5, s5_abs, q6, c6, s6, out, elbow_singular);
-    add_planar_branches(m, ax, q1, c1, s1, -q5_abs, c5, -s5_abs, q6 + kPi, -c6, -s6, out,
+    add_planar_branches(m, ax, q1, c1, s1, q5_abs, c5, s5_abs, q6, c6, s6, cfg, out,
+                        elbow_singular);
+    add_planar_branches(m, ax, q1, c1, s1, -q5_abs, c5, -s5_abs, q6 + kPi, -c6, -s6, cfg, out,
                         elbow_singular);
   }
 
@@ -141,5 +156,19 @@ IkSolutions solve_ik(const ArmModel& m, const Pose& T, double q6_hint_rad) {
   }
   return out;
 }
+
+}  // namespace
+
+IkSolutions solve_ik(const ArmModel& m, const Pose& T, double q6_hint_rad) {
+  return solve(m, T, q6_hint_rad, Config{kReachSlack, 2.0, 0.0});
+}
+
+namespace detail {
+IkSolutions solve_ik_seeds(const ArmModel& m, const Pose& T, double q6_hint_rad,
+                           double reach_slack) {
+  return solve(m, T, q6_hint_rad,
+               Config{reach_slack, 1.0 - reach_slack, reach_slack * m.dh.d_m[3]});
+}
+}  // namespace detail
 
 }  // namespace labmm::core::robot

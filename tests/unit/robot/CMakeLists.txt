@@ -4,3 +4,13 @@ labmm_add_test(NAME fk_vs_kdl_test SOURCES fk_vs_kdl_test.cpp LABELS unit
   LIBS labmm_robot orocos-kdl ARGS --cases 10000)
 labmm_add_test(NAME ik_round_trip_test SOURCES ik_round_trip_test.cpp LABELS unit SANITIZE
   LIBS labmm_robot ARGS --cases 20000)
+labmm_add_test(NAME singularity_test SOURCES singularity_test.cpp LABELS unit SANITIZE
+  LIBS labmm_robot)
+labmm_add_test(NAME jacobian_test SOURCES jacobian_test.cpp LABELS unit SANITIZE
+  LIBS labmm_robot ARGS --cases 300)
+labmm_add_test(NAME calibrated_model_test SOURCES calibrated_model_test.cpp LABELS unit SANITIZE
+  LIBS labmm_robot ARGS --cases 2000)
+labmm_add_test(NAME branch_selection_test SOURCES branch_selection_test.cpp LABELS unit SANITIZE
+  LIBS labmm_robot ARGS --cases 2000)
+labmm_add_test(NAME frames_geometry_test SOURCES frames_geometry_test.cpp LABELS unit
+  LIBS labmm_robot)

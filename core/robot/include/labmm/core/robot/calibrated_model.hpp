@@ -33,7 +33,8 @@ DhCalibration calibration_from_reported(const ArmModel& nominal,
                                         const std::array<double, kDof>& dh_alpha);
 
 // Newton refinement budget and its stopping tolerance on the pose error (m and rad).
-inline constexpr int kCalibratedNewtonSteps = 6;
+inline constexpr int kCalibratedNewtonSteps = 10;
+inline constexpr double kCalibratedSeedSlack = 0.05;
 inline constexpr double kCalibratedTolerance = 1e-12;
 
 // All branches for a calibrated arm. `nominal` must be the nominal_ur model the calibration was

@@ -53,6 +53,15 @@ struct IkSolutions {
 // singularity. Requires model.nominal_ur (a calibrated model: see calibrated_ik.hpp).
 IkSolutions solve_ik(const ArmModel& model, const Pose& T_dhbase_flange, double q6_hint_rad = 0.0);
 
+namespace detail {
+// Seeds for Newton refinement on a calibrated model (calibrated_model.hpp): like solve_ik, but
+// branches out of reach by up to reach_slack (|cos θ3| ≤ 1 + slack, wrist point up to slack·d4
+// inside the joint-1 cylinder) are kept and pulled back inside, so both neighbouring branches
+// exist as seeds instead of one seed exactly on the singularity.
+IkSolutions solve_ik_seeds(const ArmModel& model, const Pose& T_dhbase_flange, double q6_hint_rad,
+                           double reach_slack);
+}  // namespace detail
+
 // Wraps an angle into (-π, π].
 double wrap_to_pi(double angle_rad);
 
