@@ -68,9 +68,9 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("workspace", "Reachable volume and reachability map of the arm");
   struct Options {
     std::string model = "ur5e";
-    long long samples = 2000000;
+    long long samples = 4000000;
     long long seed = 1;
-    double voxel_m = 0.02;
+    double voxel_m = 0.005;
     double map_voxel_m = 0.05;
     int orientations = 16;
     std::string png;
@@ -78,9 +78,10 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--model", opt->model, "Arm model: ur5e (default) or ur5");
-  cmd->add_option("--samples", opt->samples, "Joint-space samples for the volume (default 2e6)");
+  cmd->add_option("--samples", opt->samples, "Joint-space samples for the volume (default 4e6)");
   cmd->add_option("--seed", opt->seed, "Generator seed (default 1)");
-  cmd->add_option("--voxel", opt->voxel_m, "Volume voxel edge in m (default 0.02)");
+  cmd->add_option("--voxel", opt->voxel_m,
+                  "Cross-section cell edge for the volume in m (default 0.005)");
   cmd->add_option("--map-voxel", opt->map_voxel_m, "Reachability-map voxel edge in m (0.05)");
   cmd->add_option("--orientations", opt->orientations, "Orientations per map voxel (default 16)");
   cmd->add_option("--png", opt->png, "Write the reachability-map sections to this PNG file");
@@ -91,8 +92,8 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
       const robot::ArmModel model = robot_cli::parse_model(opt->model);
       if (opt->samples < 1) throw robot_cli::BadInput("--samples: must be at least 1");
       if (opt->seed < 0) throw robot_cli::BadInput("--seed: must not be negative");
-      if (!(opt->voxel_m >= 0.002 && opt->voxel_m <= 0.5)) {
-        throw robot_cli::BadInput("--voxel: must be within 0.002..0.5 m");
+      if (!(opt->voxel_m >= 0.001 && opt->voxel_m <= 0.5)) {
+        throw robot_cli::BadInput("--voxel: must be within 0.001..0.5 m");
       }
       if (!(opt->map_voxel_m >= 0.01 && opt->map_voxel_m <= 0.5)) {
         throw robot_cli::BadInput("--map-voxel: must be within 0.01..0.5 m");
@@ -103,6 +104,9 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
       const auto seed = static_cast<std::uint64_t>(opt->seed);
       const robot::WorkspaceVolume vol = robot::reachable_volume(
           model, static_cast<std::uint64_t>(opt->samples), seed, opt->voxel_m);
+      const robot::WorkspaceVolume wrist =
+          robot::reachable_volume(model, static_cast<std::uint64_t>(opt->samples), seed,
+                                  opt->voxel_m, robot::WorkspacePoint::kWrist);
       const double half = vol.max_reach_m + opt->map_voxel_m;
       const robot::ReachabilityMap map =
           robot::reachability_map(model, half, opt->map_voxel_m, opt->orientations, seed + 1);
@@ -125,6 +129,9 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
           {"voxel_m", vol.voxel_m},
           {"samples", vol.samples},
           {"max_reach_m", vol.max_reach_m},
+          {"sphere_of_max_reach_m3", 4.0 / 3.0 * M_PI * std::pow(vol.max_reach_m, 3)},
+          {"wrist_volume_m3", wrist.volume_m3},
+          {"wrist_max_reach_m", wrist.max_reach_m},
           {"map",
            {{"voxel_m", map.voxel_m},
             {"orientations", map.orientations},
@@ -135,10 +142,13 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
       if (opt->json) {
         std::printf("%s\n", out.dump().c_str());
       } else {
-        std::printf("%s reachable volume %.3f m^3 (V(%.3g m) %.3f, V(%.3g m) %.3f, %llu samples)\n",
-                    std::string(model.name).c_str(), vol.volume_m3, vol.voxel_m, vol.volume_fine_m3,
-                    2.0 * vol.voxel_m, vol.volume_coarse_m3,
-                    static_cast<unsigned long long>(vol.samples));
+        std::printf(
+            "%s flange reachable volume %.3f m^3 (cells %.3g m; %.3f with %.3g m), max reach %.3f "
+            "m "
+            "from the shoulder; wrist centre %.3f m^3; %llu samples\n",
+            std::string(model.name).c_str(), vol.volume_m3, vol.voxel_m, vol.volume_coarse_m3,
+            2.0 * vol.voxel_m, vol.max_reach_m, wrist.volume_m3,
+            static_cast<unsigned long long>(vol.samples));
       }
       if (!png_ok) {
         std::fprintf(stderr, "labmm workspace: cannot write --png %s\n", opt->png.c_str());

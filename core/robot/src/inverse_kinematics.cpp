@@ -9,10 +9,12 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// Adds one branch (θ1, θ5, θ6 fixed) and its elbow branches. The derivation (docs/robot.md):
-// frame 1 has x1 = (c1, s1, 0), y1 = (0, 0, 1) and z1 = (s1, -c1, 0) (the joint-2 axis); joint 4's
-// origin o4 = p05 + d5·y5 with y5 = s6·x6 + c6·y6, and x4 = c5·(c6·x6 - s6·y6) - s5·z6 gives
-// θ234 in the plane of joints 2-4.
+inline void sin_cos(double a, double& s, double& c) {
+  s = std::sin(a);  // GCC fuses the pair into one sincos call
+  c = std::cos(a);
+}
+
+// The flange axes and the wrist point of the target.
 struct Axes {
   Eigen::Vector3d x6, y6, z6, p05;
 };
@@ -27,16 +29,26 @@ struct Config {
   double seed_h_min_m;  // 0: merge shoulder branches; otherwise at least this h
 };
 
+// θ234, the direction of x4 in the plane of joints 2-4. Flipping the sign of sin θ5 (with θ6
+// turned by π) negates x4, so the other wrist branch has θ234 + π.
+double plane_angle(const Axes& ax, double c1, double s1, double c5, double s5, double c6,
+                   double s6) {
+  const Eigen::Vector3d x4 = c5 * (c6 * ax.x6 - s6 * ax.y6) - s5 * ax.z6;
+  return std::atan2(x4.z(), c1 * x4.x() + s1 * x4.y());
+}
+
+// Adds one branch (θ1, θ5, θ6 fixed) and its elbow branches. The derivation (docs/robot.md):
+// frame 1 has x1 = (c1, s1, 0), y1 = (0, 0, 1) and z1 = (s1, -c1, 0) (the joint-2 axis); joint 4's
+// origin o4 = p05 + d5·y5 with y5 = s6·x6 + c6·y6, and x4 = c5·(c6·x6 - s6·y6) - s5·z6 gives
+// θ234 in the plane of joints 2-4.
 void add_planar_branches(const ArmModel& m, const Axes& ax, double q1, double c1, double s1,
-                         double q5, double c5, double s5, double q6, double c6, double s6,
-                         const Config& cfg, IkSolutions& out, bool& elbow_singular) {
+                         double q5, double q6, double c6, double s6, double q234, const Config& cfg,
+                         IkSolutions& out, bool& elbow_singular) {
   const double d1 = m.dh.d_m[0];
   const double a2 = m.dh.a_m[1];
   const double a3 = m.dh.a_m[2];
   const double d5 = m.dh.d_m[4];
   const Eigen::Vector3d o4 = ax.p05 + d5 * (s6 * ax.x6 + c6 * ax.y6);
-  const Eigen::Vector3d x4 = c5 * (c6 * ax.x6 - s6 * ax.y6) - s5 * ax.z6;
-  const double q234 = std::atan2(x4.z(), c1 * x4.x() + s1 * x4.y());
   const double px = c1 * o4.x() + s1 * o4.y();
   const double py = o4.z() - d1;
   double c3 = (px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
@@ -114,32 +126,37 @@ IkSolutions solve(const ArmModel& m, const Pose& T, double q6_hint_rad, const Co
   bool elbow_singular = false;
 
   const int n_shoulder = shoulder_singular ? 1 : 2;
+  const double gamma = std::atan2(d4, h);  // atan2(d4, -h) = π - gamma
   for (int b1 = 0; b1 < n_shoulder; ++b1) {
-    const double q1 = psi + std::atan2(d4, b1 == 0 ? h : -h);
-    const double c1 = std::cos(q1);
-    const double s1 = std::sin(q1);
+    const double q1 = psi + (b1 == 0 ? gamma : kPi - gamma);
+    double s1 = 0.0;
+    double c1 = 0.0;
+    sin_cos(q1, s1, c1);
     // θ5: z6 in frame 1 is (z6·x1, z6·y1, z6·z1) = (·, ·, cos θ5); |sin θ5| is the norm of the
     // other two components (more accurate than sqrt(1 - c²) near the singularity).
     const double c5 = s1 * ax.z6.x() - c1 * ax.z6.y();
-    const double s5_abs = std::hypot(c1 * ax.z6.x() + s1 * ax.z6.y(), ax.z6.z());
+    const double zx1 = c1 * ax.z6.x() + s1 * ax.z6.y();
+    const double s5_abs = std::sqrt(zx1 * zx1 + ax.z6.z() * ax.z6.z());
     const double q5_abs = std::atan2(s5_abs, c5);
     if (s5_abs < kWristSingularSin) {
       // θ6 and θ234 turn about the same axis: θ6 from the hint, θ234 absorbs the rest.
       wrist_singular = true;
-      add_planar_branches(m, ax, q1, c1, s1, q5_abs, c5, s5_abs, q6_hint_rad, std::cos(q6_hint_rad),
-                          std::sin(q6_hint_rad), cfg, out, elbow_singular);
+      const double c6 = std::cos(q6_hint_rad);
+      const double s6 = std::sin(q6_hint_rad);
+      add_planar_branches(m, ax, q1, c1, s1, q5_abs, q6_hint_rad, c6, s6,
+                          plane_angle(ax, c1, s1, c5, s5_abs, c6, s6), cfg, out, elbow_singular);
       continue;
     }
     // θ6: x6·z1 = c6·s5 and y6·z1 = -s6·s5. Flipping the sign of s5 turns θ6 by π.
     const double xz = s1 * ax.x6.x() - c1 * ax.x6.y();
     const double yz = s1 * ax.y6.x() - c1 * ax.y6.y();
-    const double n = std::hypot(xz, yz);
+    const double n = std::sqrt(xz * xz + yz * yz);
     const double c6 = xz / n;
     const double s6 = -yz / n;
     const double q6 = std::atan2(s6, c6);
-    add_planar_branches(m, ax, q1, c1, s1, q5_abs, c5, s5_abs, q6, c6, s6, cfg, out,
-                        elbow_singular);
-    add_planar_branches(m, ax, q1, c1, s1, -q5_abs, c5, -s5_abs, q6 + kPi, -c6, -s6, cfg, out,
+    const double q234 = plane_angle(ax, c1, s1, c5, s5_abs, c6, s6);
+    add_planar_branches(m, ax, q1, c1, s1, q5_abs, q6, c6, s6, q234, cfg, out, elbow_singular);
+    add_planar_branches(m, ax, q1, c1, s1, -q5_abs, q6 + kPi, -c6, -s6, q234 + kPi, cfg, out,
                         elbow_singular);
   }
 

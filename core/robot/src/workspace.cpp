@@ -10,40 +10,44 @@
 namespace labmm::core::robot {
 namespace {
 
-// Occupancy of a cube of side 2·half around the shoulder point, voxel edge h.
-class Occupancy {
+// The reachable set is a solid of revolution about the joint-1 axis (θ1 turns freely through
+// ±2π), so it is marked on a grid of its half-plane cross-section (r, z) and integrated as
+// Σ 2π·r·h² over the marked cells: a 2-D grid needs far fewer samples than a 3-D one.
+class CrossSection {
  public:
-  Occupancy(double half_m, double h_m)
-      : half_(half_m), h_(h_m), n_(static_cast<int>(std::ceil(2.0 * half_m / h_m))) {
-    bits_.assign(
-        static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_),
-        0);
+  CrossSection(double r_max_m, double z_half_m, double h_m)
+      : z_half_(z_half_m),
+        h_(h_m),
+        nr_(static_cast<int>(std::ceil(r_max_m / h_m))),
+        nz_(static_cast<int>(std::ceil(2.0 * z_half_m / h_m))) {
+    cells_.assign(static_cast<std::size_t>(nr_) * static_cast<std::size_t>(nz_), 0);
   }
-  void mark(const Eigen::Vector3d& p) {
-    const int ix = index(p.x());
-    const int iy = index(p.y());
-    const int iz = index(p.z());
-    if (ix < 0 || iy < 0 || iz < 0) return;
-    bits_[(static_cast<std::size_t>(iz) * static_cast<std::size_t>(n_) +
-           static_cast<std::size_t>(iy)) *
-              static_cast<std::size_t>(n_) +
-          static_cast<std::size_t>(ix)] = 1;
+  void mark(double r, double z) {
+    const int ir = static_cast<int>(r / h_);
+    const int iz = static_cast<int>(std::floor((z + z_half_) / h_));
+    if (ir < 0 || ir >= nr_ || iz < 0 || iz >= nz_) return;
+    cells_[static_cast<std::size_t>(iz) * static_cast<std::size_t>(nr_) +
+           static_cast<std::size_t>(ir)] = 1;
   }
   double volume() const {
-    std::uint64_t count = 0;
-    for (const auto b : bits_) count += b;
-    return static_cast<double>(count) * h_ * h_ * h_;
+    double v = 0.0;
+    for (int iz = 0; iz < nz_; ++iz) {
+      for (int ir = 0; ir < nr_; ++ir) {
+        if (cells_[static_cast<std::size_t>(iz) * static_cast<std::size_t>(nr_) +
+                   static_cast<std::size_t>(ir)] != 0) {
+          v += 2.0 * std::numbers::pi * (ir + 0.5) * h_ * h_ * h_;
+        }
+      }
+    }
+    return v;
   }
 
  private:
-  int index(double v) const {
-    const int i = static_cast<int>(std::floor((v + half_) / h_));
-    return i >= 0 && i < n_ ? i : -1;
-  }
-  double half_;
+  double z_half_;
   double h_;
-  int n_;
-  std::vector<std::uint8_t> bits_;
+  int nr_;
+  int nz_;
+  std::vector<std::uint8_t> cells_;
 };
 
 // Uniform random rotation (Shoemake's method from three uniforms).
@@ -61,31 +65,38 @@ Eigen::Matrix3d random_rotation(SplitMixRng& rng) {
 }  // namespace
 
 WorkspaceVolume reachable_volume(const ArmModel& model, std::uint64_t samples, std::uint64_t seed,
-                                 double voxel_m) {
+                                 double voxel_m, WorkspacePoint point) {
   // Reach bound: |a2| + |a3| plus the wrist offsets, with a margin; points are taken relative
   // to the shoulder point so the grid is symmetric.
   const double bound = std::abs(model.dh.a_m[1]) + std::abs(model.dh.a_m[2]) + model.dh.d_m[3] +
                        model.dh.d_m[4] + model.dh.d_m[5] + 0.05;
-  Occupancy fine(bound, voxel_m);
-  Occupancy coarse(bound, 2.0 * voxel_m);
+  CrossSection fine(bound, bound, voxel_m);
+  CrossSection coarse(bound, bound, 2.0 * voxel_m);
   const Eigen::Vector3d shoulder(0.0, 0.0, model.dh.d_m[0]);
   SplitMixRng rng(seed);
   WorkspaceVolume out;
   out.samples = samples;
   out.voxel_m = voxel_m;
   for (std::uint64_t n = 0; n < samples; ++n) {
-    Joints q;
-    // The flange position does not depend on θ6.
-    for (int i = 0; i < kDof - 1; ++i) q[i] = rng.uniform(model.q_min_rad[i], model.q_max_rad[i]);
-    q[5] = 0.0;
-    const Eigen::Vector3d p = fk_flange(model, q).translation() - shoulder;
+    Joints q = Joints::Zero();
+    // θ1 only turns the point about the axis and θ6 does not move the flange origin.
+    for (int i = 1; i < kDof - 1; ++i) q[i] = rng.uniform(model.q_min_rad[i], model.q_max_rad[i]);
+    Eigen::Vector3d p;
+    if (point == WorkspacePoint::kFlange) {
+      p = fk_flange(model, q).translation() - shoulder;
+    } else {
+      LinkFrames f;
+      fk_all_links(model, q, f);
+      p = f[4].translation() - shoulder;
+    }
     out.max_reach_m = std::max(out.max_reach_m, p.norm());
-    fine.mark(p);
-    coarse.mark(p);
+    const double r = std::sqrt(p.x() * p.x() + p.y() * p.y());
+    fine.mark(r, p.z());
+    coarse.mark(r, p.z());
   }
   out.volume_fine_m3 = fine.volume();
   out.volume_coarse_m3 = coarse.volume();
-  out.volume_m3 = 2.0 * out.volume_fine_m3 - out.volume_coarse_m3;
+  out.volume_m3 = out.volume_fine_m3;
   return out;
 }
 

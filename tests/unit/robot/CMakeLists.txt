@@ -14,3 +14,10 @@ labmm_add_test(NAME branch_selection_test SOURCES branch_selection_test.cpp LABE
   LIBS labmm_robot ARGS --cases 2000)
 labmm_add_test(NAME frames_geometry_test SOURCES frames_geometry_test.cpp LABELS unit
   LIBS labmm_robot)
+# The commands, run as the labmm binary (not SANITIZE: the sanitizer trees do not build labmm).
+labmm_add_test(NAME robot_cli_test SOURCES robot_cli_test.cpp LABELS unit
+  LIBS labmm_robot nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+if(TARGET robot_cli_test AND TARGET labmm)
+  target_compile_definitions(robot_cli_test PRIVATE LABMM_BINARY="$<TARGET_FILE:labmm>")
+  add_dependencies(robot_cli_test labmm)
+endif()

@@ -73,15 +73,21 @@ TEST(LinkGeometry, CapsulesFollowTheChain) {
 
 TEST(Workspace, VolumeIsDeterministicAndBoundedByTheReachSphere) {
   const auto m = robot::ur5e_model();
-  const auto a = robot::reachable_volume(m, 200000, 7, 0.05);
-  const auto b = robot::reachable_volume(m, 200000, 7, 0.05);
+  const auto a = robot::reachable_volume(m, 200000, 7, 0.01);
+  const auto b = robot::reachable_volume(m, 200000, 7, 0.01);
   EXPECT_EQ(a.volume_fine_m3, b.volume_fine_m3);
-  EXPECT_EQ(a.volume_m3, b.volume_m3);
   const double sphere = 4.0 / 3.0 * M_PI * std::pow(a.max_reach_m, 3);
-  EXPECT_GT(a.max_reach_m, 0.9);
-  EXPECT_LT(a.max_reach_m, 1.0);
-  EXPECT_GT(a.volume_fine_m3, 0.5 * sphere);
-  EXPECT_LT(a.volume_m3, sphere);
+  EXPECT_GT(a.max_reach_m, 0.95);
+  EXPECT_LT(a.max_reach_m, 0.98);
+  // The flange reaches nearly the whole ball around the shoulder.
+  EXPECT_GT(a.volume_fine_m3, 0.9 * sphere);
+  EXPECT_LT(a.volume_fine_m3, 1.02 * sphere);
+  // The wrist centre's set: the ball of radius |a2| + |a3| (and d4 sideways) minus a core.
+  const auto w = robot::reachable_volume(m, 200000, 7, 0.01, robot::WorkspacePoint::kWrist);
+  const double r_wrist = std::hypot(0.425 + 0.3922, 0.1333);
+  EXPECT_NEAR(w.max_reach_m, r_wrist, 2e-3);
+  EXPECT_GT(w.volume_fine_m3, 0.85 * 4.0 / 3.0 * M_PI * std::pow(r_wrist, 3));
+  EXPECT_LT(w.volume_fine_m3, 1.02 * 4.0 / 3.0 * M_PI * std::pow(r_wrist, 3));
 }
 
 TEST(Workspace, ReachabilityMapAgreesWithIk) {

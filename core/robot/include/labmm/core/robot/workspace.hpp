@@ -2,11 +2,13 @@
 // Workspace analysis (offline: these functions allocate their grids, they are not for cyclic
 // tasks).
 //
-// reachable_volume(): Monte-Carlo over the joint space. N configurations drawn uniformly within
-// the limits put the flange somewhere; the occupied voxels of two grids (h and 2h) give two
-// estimates, V(h) = V0 + c·h to first order (boundary voxels count whole), so 2·V(h) - V(2h) is the
-// extrapolated volume. The samples must be dense enough that interior voxels are hit
-// (docs/robot.md has the convergence figures).
+// reachable_volume(): Monte-Carlo over the joint space. The set of flange positions is a solid
+// of revolution about the joint-1 axis (θ1 spans ±2π), so N samples of θ2..θ5 drawn uniformly
+// within the limits mark cells of edge h on its (r, z) cross-section, and V = Σ 2π·r·h² over the
+// marked cells. Boundary cells count whole (V(h) overestimates by about half a cell of the
+// surface) and unsampled interior cells are missed (underestimates when N is small): V(h) and
+// V(2h) are both reported so a caller can see whether they agree (docs/robot.md has the
+// convergence figures).
 //
 // reachability_map(): per voxel of a grid, the fraction of K seeded random orientations for which
 // the flange can reach the voxel centre (analytic IK has at least one branch).
@@ -18,16 +20,21 @@
 namespace labmm::core::robot {
 
 struct WorkspaceVolume {
-  double volume_m3 = 0.0;         // extrapolated 2·V(h) - V(2h)
+  double volume_m3 = 0.0;         // V(h)
   double volume_fine_m3 = 0.0;    // V(h)
   double volume_coarse_m3 = 0.0;  // V(2h)
   double voxel_m = 0.0;           // h
-  double max_reach_m = 0.0;       // largest flange distance from the shoulder point (0, 0, d1)
+  double max_reach_m = 0.0;       // largest distance of the point from the shoulder (0, 0, d1)
   std::uint64_t samples = 0;
 };
 
+// The point whose reachable set is measured: the flange origin, or the wrist centre (joint 4's
+// origin, where the forearm ends; the set the source paper's 2.27 m³ corresponds to).
+enum class WorkspacePoint : std::uint8_t { kFlange, kWrist };
+
 WorkspaceVolume reachable_volume(const ArmModel& model, std::uint64_t samples, std::uint64_t seed,
-                                 double voxel_m = 0.02);
+                                 double voxel_m = 0.005,
+                                 WorkspacePoint point = WorkspacePoint::kFlange);
 
 // A cubic grid centred on the shoulder point (0, 0, d1), n voxels of edge voxel_m per axis.
 struct ReachabilityMap {
