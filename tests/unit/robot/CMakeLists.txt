@@ -21,3 +21,7 @@ if(TARGET robot_cli_test AND TARGET labmm)
   target_compile_definitions(robot_cli_test PRIVATE LABMM_BINARY="$<TARGET_FILE:labmm>")
   add_dependencies(robot_cli_test labmm)
 endif()
+labmm_add_test(NAME allocation_free_test SOURCES allocation_free_test.cpp LABELS unit
+  LIBS labmm_robot)
+labmm_add_test(NAME dh_model_test SOURCES dh_model_test.cpp LABELS unit SANITIZE
+  LIBS labmm_robot ARGS --cases 10000)
