@@ -1,0 +1,14 @@
+# Gripper unit tests: the RTU codec, the register map and scaling, the simulated Hand-E and the
+# driver's state machine against it (manual time, in-process port). Fast and deterministic, so
+# they also run under ASan+UBSan and TSan.
+labmm_add_test(NAME rtu_codec_test SOURCES rtu_codec_test.cpp
+  LABELS unit LIBS labmm_gripper SANITIZE)
+labmm_add_test(NAME hande_registers_test SOURCES hande_registers_test.cpp
+  LABELS unit LIBS labmm_gripper SANITIZE)
+labmm_add_test(NAME simulated_hande_test SOURCES simulated_hande_test.cpp
+  LABELS unit LIBS labmm_sim_hande SANITIZE)
+labmm_add_test(NAME hande_driver_test SOURCES hande_driver_test.cpp
+  LABELS unit LIBS labmm_sim_hande SANITIZE)
+# Replaces the global operator new to count allocations, so it stays out of the sanitizer trees.
+labmm_add_test(NAME hande_driver_no_alloc_test SOURCES hande_driver_no_alloc_test.cpp
+  LABELS unit LIBS labmm_sim_hande)
