@@ -151,8 +151,8 @@ void HandeDriver::on_reply(const rt::RegisterReply& reply, std::int64_t now_ns) 
       if (!is_read) {
         on_write_done(now_ns);
       } else if (reply.count >= kBlockRegisters) {
-        on_status(decode_status(std::span<const std::uint16_t, kBlockRegisters>(
-                      reply.values.data(), kBlockRegisters)),
+        on_status(decode_status(std::span<const std::uint16_t, kBlockRegisters>(reply.values.data(),
+                                                                                kBlockRegisters)),
                   now_ns);
       }
       return;

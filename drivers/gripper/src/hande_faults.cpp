@@ -7,7 +7,9 @@ using core::runtime::GripperObject;
 using core::runtime::GripperRecovery;
 using core::runtime::GripperState;
 
-bool is_major_fault(std::uint8_t gflt) { return gflt >= 0x0A && gflt <= 0x0F; }
+bool is_major_fault(std::uint8_t gflt) {
+  return gflt >= 0x0A && gflt <= 0x0F;
+}
 
 const char* gflt_message(std::uint8_t gflt) {
   switch (gflt) {

@@ -9,8 +9,12 @@ namespace {
 std::uint16_t pack(std::uint8_t hi, std::uint8_t lo) {
   return static_cast<std::uint16_t>((hi << 8) | lo);
 }
-std::uint8_t hi(std::uint16_t r) { return static_cast<std::uint8_t>(r >> 8); }
-std::uint8_t lo(std::uint16_t r) { return static_cast<std::uint8_t>(r & 0xFF); }
+std::uint8_t hi(std::uint16_t r) {
+  return static_cast<std::uint8_t>(r >> 8);
+}
+std::uint8_t lo(std::uint16_t r) {
+  return static_cast<std::uint8_t>(r & 0xFF);
+}
 
 // value in [lo_v, hi_v] -> 0..255, nearest.
 std::uint8_t to_byte(double value, double lo_v, double hi_v) {

@@ -11,8 +11,8 @@ namespace rt = core::runtime;
 std::unique_ptr<ModbusRtuPort> ModbusRtuPort::open(const HandeConfig& config, std::string& error) {
   modbus_t* ctx = modbus_new_rtu(config.device.c_str(), config.baud, 'N', 8, 1);
   if (ctx == nullptr) {
-    error = "cannot create a Modbus RTU context for " + config.device + ": " +
-            modbus_strerror(errno);
+    error =
+        "cannot create a Modbus RTU context for " + config.device + ": " + modbus_strerror(errno);
     return nullptr;
   }
   const auto timeout_us = static_cast<std::uint32_t>(config.response_timeout_ns / 1000);

@@ -26,8 +26,7 @@ std::size_t seal(std::span<std::uint8_t> out, std::size_t body) {
 
 bool crc_ok(std::span<const std::uint8_t> frame) {
   const std::size_t body = frame.size() - kCrcBytes;
-  const std::uint16_t got =
-      static_cast<std::uint16_t>(frame[body] | (frame[body + 1] << 8));
+  const std::uint16_t got = static_cast<std::uint16_t>(frame[body] | (frame[body + 1] << 8));
   return crc16_modbus(frame.first(body)) == got;
 }
 

@@ -60,7 +60,9 @@ std::unique_ptr<PtyPair> PtyPair::open(std::string& error) {
 PtyPair::PtyPair(int master_fd, int slave_fd, std::string slave_path)
     : master_fd_(master_fd), slave_fd_(slave_fd), slave_path_(std::move(slave_path)) {}
 
-PtyPair::~PtyPair() { close(); }
+PtyPair::~PtyPair() {
+  close();
+}
 
 void PtyPair::close() {
   if (master_fd_ >= 0) ::close(master_fd_);

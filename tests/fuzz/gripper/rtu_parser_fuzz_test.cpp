@@ -75,8 +75,7 @@ Seed make_seed(Rng& r) {
       break;
     case 1:
       s.function = g::kFunctionWriteMultiple;
-      n = g::encode_write_request(slave, address(r), std::span(values).first(1 + r.below(20)),
-                                  out);
+      n = g::encode_write_request(slave, address(r), std::span(values).first(1 + r.below(20)), out);
       break;
     case 2:
       s.request = false;

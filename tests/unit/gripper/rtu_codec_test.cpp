@@ -89,8 +89,8 @@ TEST(RtuCodec, ResponsesRoundTrip) {
   EXPECT_EQ(f.values[0], 0xF900);
   EXPECT_EQ(f.values[2], 0xBD00);
 
-  const std::size_t e = g::encode_exception(9, g::kFunctionReadHolding,
-                                            g::ModbusException::kIllegalDataAddress, out);
+  const std::size_t e =
+      g::encode_exception(9, g::kFunctionReadHolding, g::ModbusException::kIllegalDataAddress, out);
   ASSERT_EQ(e, 5U);
   ASSERT_EQ(g::parse_rtu_response(std::span(out.data(), e), g::kFunctionReadHolding, f, len),
             g::RtuParse::kOk);

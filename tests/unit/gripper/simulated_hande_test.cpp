@@ -165,7 +165,7 @@ TEST(SimulatedHande, RejectsRegistersOutsideItsBlocks) {
   std::array<std::uint16_t, 8> big{};
   EXPECT_EQ(h.read_registers(0x07D0, 4, big, 0), 2);
   EXPECT_EQ(h.read_registers(0x0000, 1, regs, 0), 2);
-  EXPECT_EQ(h.read_registers(0x03E8, 3, regs, 0), 0);  // command block reads back
+  EXPECT_EQ(h.read_registers(0x03E8, 3, regs, 0), 0);                    // command block reads back
   EXPECT_EQ(h.write_registers(0x07D0, std::span(regs).first(1), 0), 2);  // status is read-only
   EXPECT_EQ(h.write_registers(0x03EA, std::span(regs).first(2), 0), 2);  // runs off the block
 }

@@ -11,13 +11,13 @@ bool SimRegisterPort::try_start(const rt::RegisterRequest& request, std::int64_t
   if (pending_ || request.count == 0 || request.count > rt::kMaxRegisters) return false;
   if (request.op == rt::RegisterOp::kReadHolding) {
     function_ = g::kFunctionReadHolding;
-    request_size_ = g::encode_read_request(slave_.slave_id(), request.address, request.count,
-                                           request_);
+    request_size_ =
+        g::encode_read_request(slave_.slave_id(), request.address, request.count, request_);
   } else {
     function_ = g::kFunctionWriteMultiple;
-    request_size_ = g::encode_write_request(
-        slave_.slave_id(), request.address, std::span(request.values).first(request.count),
-        request_);
+    request_size_ =
+        g::encode_write_request(slave_.slave_id(), request.address,
+                                std::span(request.values).first(request.count), request_);
   }
   pending_ = request_size_ > 0;
   return pending_;
@@ -29,8 +29,7 @@ bool SimRegisterPort::try_complete(rt::RegisterReply& reply, std::int64_t now_ns
   ++exchanges_;
   reply = rt::RegisterReply{};
   std::array<std::uint8_t, g::kRtuMaxFrame> response{};
-  const std::size_t n =
-      slave_.handle(std::span(request_.data(), request_size_), now_ns, response);
+  const std::size_t n = slave_.handle(std::span(request_.data(), request_size_), now_ns, response);
   if (n == 0 || drop_next_ > 0) {
     if (drop_next_ > 0) --drop_next_;
     reply.status = rt::RegisterStatus::kTimeout;

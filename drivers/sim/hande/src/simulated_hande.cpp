@@ -17,7 +17,9 @@ bool in_block(std::uint16_t address, std::size_t count, std::uint16_t base) {
          static_cast<std::size_t>(address) + count <= std::size_t{base} + g::kBlockRegisters;
 }
 
-std::uint8_t exception(g::ModbusException e) { return static_cast<std::uint8_t>(e); }
+std::uint8_t exception(g::ModbusException e) {
+  return static_cast<std::uint8_t>(e);
+}
 
 }  // namespace
 
@@ -55,7 +57,8 @@ std::uint8_t SimulatedHande::write_registers(std::uint16_t address,
     return exception(g::ModbusException::kIllegalDataAddress);
   }
   g::RegisterBlock next = command_regs_;
-  for (std::size_t i = 0; i < values.size(); ++i) next[address - g::kCommandAddress + i] = values[i];
+  for (std::size_t i = 0; i < values.size(); ++i)
+    next[address - g::kCommandAddress + i] = values[i];
   command_regs_ = next;
   apply_command(g::decode_command(next), now_ns);
   return 0;

@@ -11,7 +11,7 @@ struct HandeConfig {
   std::string device = "/dev/ttyUSB0";  // USB-RS-485 adapter, or the pty of a tool-comm bridge
   int baud = 115200;
   std::uint8_t slave_id = 9;
-  std::int64_t response_timeout_ns = 50'000'000;  // per exchange, applied by the port
+  std::int64_t response_timeout_ns = 50'000'000;     // per exchange, applied by the port
   std::int64_t exchange_timeout_ns = 1'000'000'000;  // driver watchdog over a stuck port
   int max_retries = 2;  // re-sends after a timeout or a corrupted answer
 

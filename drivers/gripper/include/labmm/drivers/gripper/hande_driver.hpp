@@ -37,7 +37,9 @@ class HandeDriver {
   const core::runtime::GripperStatusMsg& status() const { return status_; }
   // The last status registers read, decoded.
   const HandeStatus& registers() const { return raw_; }
-  bool busy() const { return status_.command_result == core::runtime::GripperCommandResult::kPending; }
+  bool busy() const {
+    return status_.command_result == core::runtime::GripperCommandResult::kPending;
+  }
   const HandeConfig& config() const { return config_; }
 
  private:

@@ -36,12 +36,12 @@ inline constexpr std::uint8_t kStaActivating = 1;
 inline constexpr std::uint8_t kStaActivated = 3;
 
 struct HandeStatus {
-  bool activated_echo = false;  // gACT
-  bool go_to_echo = false;      // gGTO
-  std::uint8_t sta = 0;         // gSTA (bits 4-5)
-  std::uint8_t obj = 0;         // gOBJ (bits 6-7)
-  std::uint8_t gflt = 0;        // gripper fault, low nibble of byte 2
-  std::uint8_t kflt = 0;        // controller fault, high nibble of byte 2
+  bool activated_echo = false;     // gACT
+  bool go_to_echo = false;         // gGTO
+  std::uint8_t sta = 0;            // gSTA (bits 4-5)
+  std::uint8_t obj = 0;            // gOBJ (bits 6-7)
+  std::uint8_t gflt = 0;           // gripper fault, low nibble of byte 2
+  std::uint8_t kflt = 0;           // controller fault, high nibble of byte 2
   std::uint8_t position_echo = 0;  // gPR
   std::uint8_t position = 0;       // gPO
   std::uint8_t current = 0;        // gCU, about 10 mA per unit

@@ -56,8 +56,7 @@ std::size_t rtu_request_length(std::span<const std::uint8_t> bytes);
 // Parses the request at the start of `bytes`. Functions 3 and 16 are framed by their length;
 // any other function takes the whole of `bytes` as the frame (a gap-delimited frame). On kOk,
 // `length` is the frame's size in bytes.
-RtuParse parse_rtu_request(std::span<const std::uint8_t> bytes, RtuFrame& out,
-                           std::size_t& length);
+RtuParse parse_rtu_request(std::span<const std::uint8_t> bytes, RtuFrame& out, std::size_t& length);
 
 // Parses the response to a request of `function` at the start of `bytes`.
 RtuParse parse_rtu_response(std::span<const std::uint8_t> bytes, std::uint8_t function,

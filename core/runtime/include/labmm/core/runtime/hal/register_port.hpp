@@ -23,7 +23,7 @@ enum class RegisterOp : std::uint8_t {
 struct RegisterRequest {
   RegisterOp op = RegisterOp::kReadHolding;
   std::uint16_t address = 0;
-  std::uint16_t count = 0;  // 1..kMaxRegisters
+  std::uint16_t count = 0;                            // 1..kMaxRegisters
   std::array<std::uint16_t, kMaxRegisters> values{};  // for writes
 };
 

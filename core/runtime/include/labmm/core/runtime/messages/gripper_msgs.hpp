@@ -24,12 +24,12 @@ enum class GripperObject : std::uint8_t {
 
 // What a fault needs before the gripper moves again.
 enum class GripperRecovery : std::uint8_t {
-  kNone,            // no fault
-  kActivate,        // activate (rACT) first, then repeat the move (gFLT 0x05, 0x07)
-  kWait,            // wait (cool down, automatic release finishing), then repeat (0x08, 0x0B)
-  kResend,          // communication lapse: the next command clears it (0x09)
-  kReactivate,      // major fault: a rising edge of rACT (reset, then activate) (0x0A-0x0F)
-  kCheckHardware,   // reactivation did not help before: supply voltage, wiring (0x0A, 0x0C)
+  kNone,           // no fault
+  kActivate,       // activate (rACT) first, then repeat the move (gFLT 0x05, 0x07)
+  kWait,           // wait (cool down, automatic release finishing), then repeat (0x08, 0x0B)
+  kResend,         // communication lapse: the next command clears it (0x09)
+  kReactivate,     // major fault: a rising edge of rACT (reset, then activate) (0x0A-0x0F)
+  kCheckHardware,  // reactivation did not help before: supply voltage, wiring (0x0A, 0x0C)
 };
 
 // The outcome of the last command (activate / move) the driver accepted.
@@ -54,8 +54,8 @@ struct GripperStatusMsg {
   std::int64_t stamp_ns = 0;  // time of the status read this is decoded from
   GripperState state = GripperState::kUnknown;
   GripperObject object = GripperObject::kMoving;
-  bool activated = false;  // gSTA == 3
-  bool holding = false;    // object == kContactClosing
+  bool activated = false;            // gSTA == 3
+  bool holding = false;              // object == kContactClosing
   double opening_m = 0.0;            // gPO as the distance between the fingers
   double requested_opening_m = 0.0;  // gPR echo
   double current_a = 0.0;            // gCU (about 10 mA per unit)

@@ -27,7 +27,7 @@ class FingerContact {
 };
 
 struct SimulatedHandeConfig {
-  gripper::HandeConfig hande{};                      // stroke, speed and force ranges
+  gripper::HandeConfig hande{};                         // stroke, speed and force ranges
   std::int64_t activation_duration_ns = 1'500'000'000;  // the real one takes a few seconds
   double initial_opening_m = 0.025;
 };
