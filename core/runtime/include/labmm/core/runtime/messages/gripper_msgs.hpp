@@ -1,6 +1,7 @@
 #pragma once
 // Gripper topic payloads (the Robotiq Hand-E). Trivially copyable; SI units in the names.
 #include <cstdint>
+#include <type_traits>
 
 namespace labmm::core::runtime {
 
@@ -82,5 +83,8 @@ struct GripperCommandMsg {
   double speed_mps = 0.0;
   double force_n = 0.0;
 };
+
+static_assert(std::is_trivially_copyable_v<GripperStatusMsg>);
+static_assert(std::is_trivially_copyable_v<GripperCommandMsg>);
 
 }  // namespace labmm::core::runtime
