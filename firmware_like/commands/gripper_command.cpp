@@ -65,6 +65,7 @@ nlohmann::json status_json(const rt::GripperStatusMsg& s) {
        {{"exchanges_ok", s.exchanges_ok},
         {"timeouts", s.timeouts},
         {"crc_errors", s.crc_errors},
+        {"io_errors", s.io_errors},
         {"exceptions", s.exceptions},
         {"retries", s.retries}}},
   };

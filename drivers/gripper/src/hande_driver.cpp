@@ -172,8 +172,10 @@ void HandeDriver::on_reply(const rt::RegisterReply& reply, std::int64_t now_ns) 
       ++status_.crc_errors;
       break;
     case rt::RegisterStatus::kTimeout:
-    case rt::RegisterStatus::kIoError:
       ++status_.timeouts;
+      break;
+    case rt::RegisterStatus::kIoError:
+      ++status_.io_errors;
       break;
   }
   if (attempts_ < config_.max_retries) {

@@ -95,7 +95,8 @@ const char* error_message(GripperError e) {
     case GripperError::kMotionTimeout:
       return "the fingers did not stop within the motion timeout";
     case GripperError::kNoAnswer:
-      return "the gripper does not answer (timeouts or corrupted frames on every retry)";
+      return "the gripper does not answer (timeouts, corrupted frames or device errors on every "
+             "retry)";
     case GripperError::kException:
       return "the gripper rejected the request with a Modbus exception";
     case GripperError::kFault:

@@ -85,6 +85,18 @@ void ModbusRtuPort::run() {
 }
 
 void ModbusRtuPort::exchange() {
+  if (reconnect_before_next_) {
+    // The device failed (a USB adapter unplugged and back, a bridge restarted): reopen it, once
+    // per exchange, so a lasting failure costs one open() per poll and nothing more.
+    modbus_close(ctx_);
+    if (modbus_connect(ctx_) != 0) {
+      reply_ = rt::RegisterReply{};
+      reply_.status = rt::RegisterStatus::kIoError;
+      return;
+    }
+    reconnect_before_next_ = false;
+    flush_before_next_ = false;
+  }
   if (flush_before_next_) {
     modbus_flush(ctx_);  // a late answer to the previous request must not be taken for this one
     flush_before_next_ = false;
@@ -116,6 +128,7 @@ void ModbusRtuPort::exchange() {
     reply_.status = rt::RegisterStatus::kBadResponse;
   } else {
     reply_.status = rt::RegisterStatus::kIoError;
+    reconnect_before_next_ = true;
   }
 }
 

@@ -191,6 +191,24 @@ TEST_F(HandePty, ACorruptedFrameIsCountedAndRetried) {
   EXPECT_EQ(corrupted, 1U);
 }
 
+TEST_F(HandePty, ADeviceThatGoesAwayIsReportedNotHungOn) {
+  activate();
+  // The far side of the line disappears (a bridge process dies): the slave side then fails
+  // every read and write with EIO, and reopening it fails.
+  server_->with([&](auto&, auto&, auto&) { pty_->close(); });
+  const std::int64_t t0 = now_ns();
+  ASSERT_TRUE(driver_->open(0.15, 60));
+  run_command();
+  const auto& s = driver_->status();
+  EXPECT_EQ(s.command_result, GripperCommandResult::kFailed);
+  EXPECT_EQ(s.error, GripperError::kNoAnswer);
+  EXPECT_EQ(s.state, GripperState::kNoAnswer);
+  EXPECT_LT(now_ns() - t0, 1500 * kMs);
+  EXPECT_GE(s.io_errors, 3U);  // the first try and two re-sends, each after a failed reopen
+  run_for(50);                 // keeps polling (and failing) without hanging the caller
+  EXPECT_EQ(driver_->status().state, GripperState::kNoAnswer);
+}
+
 TEST_F(HandePty, BadRegisterGetsAModbusException) {
   // Straight through the port: libmodbus decodes the simulated gripper's exception response.
   rt::RegisterRequest r;

@@ -47,7 +47,8 @@ class ModbusRtuPort final : public core::runtime::RegisterPort {
   core::runtime::RegisterRequest request_{};
   // Written by the I/O thread while kRequested, read by the task once kDone.
   core::runtime::RegisterReply reply_{};
-  bool flush_before_next_ = false;  // I/O thread only: drop stale bytes after an error
+  bool flush_before_next_ = false;      // I/O thread only: drop stale bytes after an error
+  bool reconnect_before_next_ = false;  // I/O thread only: reopen the device after an I/O error
   std::thread io_;
 };
 

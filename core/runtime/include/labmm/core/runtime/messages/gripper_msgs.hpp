@@ -68,8 +68,9 @@ struct GripperStatusMsg {
   GripperError error = GripperError::kNone;
   // Link statistics since start.
   std::uint32_t exchanges_ok = 0;
-  std::uint32_t timeouts = 0;
-  std::uint32_t crc_errors = 0;
+  std::uint32_t timeouts = 0;    // no answer within the response timeout (or the watchdog's)
+  std::uint32_t crc_errors = 0;  // corrupted answers: bad CRC, or not matching the request
+  std::uint32_t io_errors = 0;   // the device failed (unplugged, closed); the port reopens it
   std::uint32_t exceptions = 0;
   std::uint32_t retries = 0;
 };
