@@ -12,3 +12,5 @@ labmm_add_test(NAME hande_driver_test SOURCES hande_driver_test.cpp
 # Replaces the global operator new to count allocations, so it stays out of the sanitizer trees.
 labmm_add_test(NAME hande_driver_no_alloc_test SOURCES hande_driver_no_alloc_test.cpp
   LABELS unit LIBS labmm_sim_hande)
+labmm_add_test(NAME hande_stream_server_test SOURCES hande_stream_server_test.cpp
+  LABELS unit LIBS labmm_sim_hande SANITIZE)
