@@ -111,6 +111,7 @@ void HandeDriver::step(std::int64_t now_ns) {
 
 void HandeDriver::start(const rt::RegisterRequest& request, std::int64_t now_ns) {
   in_flight_ = request;
+  in_flight_seq_ = status_.command_seq;
   started_ns_ = now_ns;
   port_.try_start(request, now_ns);
 }
@@ -144,6 +145,12 @@ void HandeDriver::start_next(std::int64_t now_ns) {
 
 void HandeDriver::on_reply(const rt::RegisterReply& reply, std::int64_t now_ns) {
   const bool is_read = in_flight_.op == rt::RegisterOp::kReadHolding;
+  if (!is_read && in_flight_seq_ != status_.command_seq) {
+    // The write of a command that a newer one replaced: neither advance the new command's phase
+    // nor retry it. The new command's own write goes out next.
+    if (reply.status == rt::RegisterStatus::kOk) ++status_.exchanges_ok;
+    return;
+  }
   switch (reply.status) {
     case rt::RegisterStatus::kOk:
       ++status_.exchanges_ok;

@@ -153,6 +153,34 @@ TEST(HandeDriver, ClosesOnAnObjectAndHoldsIt) {
   EXPECT_LE(rig.t - t0, 930 * kMs);
 }
 
+TEST(HandeDriver, ANewCommandReplacesOneWhoseWriteIsInFlight) {
+  Rig rig;
+  rig.hande.set_object_width_m(0.010);
+  rig.activate();
+  ASSERT_TRUE(rig.driver.close(0.15, 60));
+  rig.tick();  // the close write is in flight
+  ASSERT_TRUE(rig.driver.open(0.15, 60));
+  rig.run_command();
+  auto s = rig.driver.status();
+  EXPECT_EQ(s.command_result, GripperCommandResult::kDone);
+  EXPECT_NEAR(s.opening_m, 0.050, 1e-9);  // the open was written, and waited for
+  EXPECT_EQ(rig.recording.requests.back().op, rt::RegisterOp::kReadHolding);
+
+  // An activation asked while a move write is in flight still resets first.
+  ASSERT_TRUE(rig.driver.close(0.15, 60));
+  rig.tick();
+  rig.driver.activate();
+  const std::size_t from = rig.recording.requests.size();
+  rig.run_command();
+  EXPECT_EQ(rig.driver.status().command_result, GripperCommandResult::kDone);
+  std::vector<std::uint16_t> action_writes;
+  for (std::size_t i = from; i < rig.recording.requests.size(); ++i) {
+    const auto& r = rig.recording.requests[i];
+    if (r.op == rt::RegisterOp::kWriteMultiple) action_writes.push_back(r.values[0]);
+  }
+  EXPECT_EQ(action_writes, (std::vector<std::uint16_t>{0x0000, 0x0100}));
+}
+
 TEST(HandeDriver, RefusesArgumentsOutsideTheRanges) {
   Rig rig;
   rig.activate();

@@ -72,7 +72,9 @@ class HandeDriver {
   std::int64_t deadline_ns_ = 0;  // of the current wait phase
 
   core::runtime::RegisterRequest in_flight_{};
-  int attempts_ = 0;  // re-sends of in_flight_ so far
+  std::uint32_t in_flight_seq_ = 0;  // command_seq when it was started: a newer command makes a
+                                     // write in flight stale (its phase's write is sent anew)
+  int attempts_ = 0;                 // re-sends of in_flight_ so far
   std::int64_t started_ns_ = 0;
   bool abandoned_ = false;  // the watchdog gave up on the exchange in flight
   std::int64_t next_poll_ns_ = 0;
