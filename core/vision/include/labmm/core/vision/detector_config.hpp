@@ -1,0 +1,84 @@
+#pragma once
+// Every choice of the detection pipeline, with labmm's defaults. A configuration struct rather
+// than constructor arguments, so a benchmark or test changes one field and keeps the rest.
+#include <cstdint>
+
+namespace labmm::core::vision {
+
+enum class FeatureType : std::uint8_t { kSift, kOrb, kAkaze, kBrisk };
+enum class MatcherType : std::uint8_t {
+  kFlannKdTree,   // float descriptors (SIFT)
+  kBruteForce,    // L2 for float descriptors, Hamming for binary ones
+  kFlannLsh,      // binary descriptors
+};
+enum class MatchFilter : std::uint8_t {
+  kNone,        // ratio test only
+  kUnique,      // at most one match per template point and per scene point (the best)
+  kCrossCheck,  // kUnique and the template point's own nearest scene point is the match
+};
+enum class HomographyMethod : std::uint8_t { kRansac, kUsac };
+enum class PoseMethod : std::uint8_t {
+  kThreePoint,  // (a) the source's: three template points lifted with depth
+  kDepthPlane,  // (b) robust plane from depth, inlier rays intersected, 3-D–3-D alignment
+  kIppe,        // (c) IPPE on all inliers in metric template coordinates, LM refinement
+  kAuto,        // (b) when the depth inside the object is good, else (c)
+};
+
+struct GateConfig {
+  int min_inliers = 15;              // coarse homography inliers
+  double min_inlier_ratio = 0.2;     // of the ratio-test matches
+  int min_refined_points = 20;       // template points confirmed by the direct refinement
+  double min_refined_ratio = 0.45;   // of the template points tried
+  double min_ncc = 0.3;              // warped template vs image inside the quadrilateral
+  double min_side_px = 12.0;         // shortest side of the quadrilateral
+  double max_area_fraction = 1.5;    // quadrilateral area / image area
+  double max_aspect_distortion = 3.0;// side-ratio change against the template's
+  double min_angle_deg = 25.0;       // interior angles of the quadrilateral
+};
+
+struct DetectorConfig {
+  FeatureType feature = FeatureType::kSift;
+  MatcherType matcher = MatcherType::kFlannKdTree;
+  MatchFilter filter = MatchFilter::kUnique;
+  HomographyMethod homography = HomographyMethod::kUsac;
+  PoseMethod pose = PoseMethod::kAuto;
+  double ratio = 0.75;                  // Lowe's ratio test
+  double detect_scale = 0.5;            // features found on the image resized by this factor
+  int sift_octave_layers = 3;
+  int max_scene_features = 1500;        // 0: no limit (binary detectors need one)
+  int max_template_features = 1500;
+  double ransac_threshold_px = 4.0;     // full-resolution pixels
+  bool refine = true;                   // direct template alignment after the coarse fit
+  int refine_iterations = 2;
+  int max_track_points = 160;           // template points used by refinement and tracking
+  int min_depth_samples = 60;           // fewer valid depth pixels: (b) is not used
+  int flann_checks = 32;
+  std::uint64_t seed = 1;               // FLANN index builds and the depth-plane RANSAC
+  GateConfig gates;
+};
+
+// The source's pipeline (SIFT on the full frame, FLANN, RANSAC, 3-point pose; "at least ten
+// matches"), the baseline of every comparison.
+inline DetectorConfig source_method_config() {
+  DetectorConfig c;
+  c.feature = FeatureType::kSift;
+  c.matcher = MatcherType::kFlannKdTree;
+  c.filter = MatchFilter::kNone;
+  c.homography = HomographyMethod::kRansac;
+  c.pose = PoseMethod::kThreePoint;
+  c.detect_scale = 1.0;
+  c.max_scene_features = 0;
+  c.max_template_features = 0;
+  c.ransac_threshold_px = 5.0;
+  c.refine = false;
+  c.gates.min_inliers = 10;
+  c.gates.min_inlier_ratio = 0.0;
+  c.gates.min_ncc = -1.0;
+  c.gates.min_side_px = 0.0;
+  c.gates.max_aspect_distortion = 1e9;
+  c.gates.min_angle_deg = 0.0;
+  c.gates.max_area_fraction = 1e9;
+  return c;
+}
+
+}  // namespace labmm::core::vision

@@ -1,0 +1,66 @@
+#pragma once
+// Direct refinement of a template → image homography, used after every coarse detection and as
+// the tracker's per-frame update. The template (from the pyramid level nearest the image scale)
+// is warped into the image by the current estimate, its contrast matched to the image inside the
+// quadrilateral, and its strong corners are followed from the warped template to the image with
+// pyramidal Lucas–Kanade. A RANSAC fit and a least-squares fit on the inliers give the new
+// homography. Because every frame is aligned to the template itself, tracking does not drift,
+// and an occluded corner or a wrong estimate shows up as points that do not follow.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "labmm/core/vision/detector_config.hpp"
+#include "labmm/core/vision/planar_template.hpp"
+
+namespace labmm::core::vision {
+
+struct RefineResult {
+  bool ok = false;
+  cv::Matx33d h = cv::Matx33d::eye();
+  int tried = 0;       // template points inside the image
+  int confirmed = 0;   // points that followed and agree with h
+  double ncc = 0.0;    // zero-mean normalised correlation inside the quadrilateral
+  double rms_px = 0.0; // residual of the confirmed points
+};
+
+class HomographyRefiner {
+ public:
+  HomographyRefiner(const PlanarTemplate& tpl, const DetectorConfig& config);
+
+  // `grey` is the full-resolution 8-bit image. `lk_levels`: pyramid levels above the image
+  // (0 = none), enough to cover the error of `h_initial` (2^levels × 7 px).
+  // `with_ncc`: also measure the correlation after the last iteration (detection's gate).
+  RefineResult refine(const cv::Mat& grey, const cv::Matx33d& h_initial, int lk_levels,
+                      int iterations, bool with_ncc = true);
+
+  // The confirmed pairs of the last refine() (template pixels, image pixels).
+  const std::vector<cv::Point2f>& template_points() const { return inlier_template_; }
+  const std::vector<cv::Point2f>& image_points() const { return inlier_image_; }
+
+ private:
+  bool iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
+               bool compute_ncc);
+
+  const PlanarTemplate* tpl_;
+  DetectorConfig config_;
+  std::vector<cv::Mat> pyramid_;           // template levels 0..n (pyrDown)
+  std::vector<cv::Point2f> track_points_;  // template level-0 pixels, strongest first
+  // Reused buffers: the refine runs every frame, and large buffers returned to the OS each
+  // frame cost more than the work (glibc trims them).
+  cv::Mat warped_;
+  cv::Mat warped_norm_;
+  cv::Mat mask_;
+  std::vector<cv::Point2f> roi_points_;
+  std::vector<cv::Point2f> roi_next_;
+  std::vector<cv::Point2f> src_;
+  std::vector<cv::Point2f> dst_;
+  std::vector<unsigned char> status_;
+  std::vector<float> err_;
+  std::vector<unsigned char> inlier_mask_;
+  std::vector<int> cell_owner_;
+  std::vector<cv::Point2f> inlier_template_;
+  std::vector<cv::Point2f> inlier_image_;
+};
+
+}  // namespace labmm::core::vision

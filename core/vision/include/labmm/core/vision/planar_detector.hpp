@@ -1,0 +1,83 @@
+#pragma once
+// Detection of planar templates in one RGB-D frame: features on a downscaled copy of the image,
+// matching against each template's index, a RANSAC/USAC homography, the gates, the direct
+// refinement at full resolution, and the pose. Buffers are members and reused frame to frame.
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "labmm/core/vision/camera_intrinsics.hpp"
+#include "labmm/core/vision/detection.hpp"
+#include "labmm/core/vision/detector_config.hpp"
+#include "labmm/core/vision/feature_matcher.hpp"
+#include "labmm/core/vision/homography_refiner.hpp"
+#include "labmm/core/vision/planar_template.hpp"
+#include "labmm/core/vision/seeded_rng.hpp"
+
+namespace labmm::core::vision {
+
+// One frame as perception sees it: colour (BGR or grey, 8-bit) and optional aligned depth.
+struct FrameView {
+  cv::Mat image;   // CV_8UC3 (BGR) or CV_8UC1
+  cv::Mat depth;   // CV_16UC1, same size, or empty
+  double depth_unit_m = 0.001;
+  CameraIntrinsics camera;
+};
+
+class PlanarDetector {
+ public:
+  explicit PlanarDetector(DetectorConfig config = {});
+
+  // Returns the template's index. Features and the search index are built here, once.
+  int add_template(const PlanarTemplate& tpl);
+  int template_count() const { return static_cast<int>(templates_.size()); }
+  const PlanarTemplate& template_at(int i) const { return *templates_[static_cast<std::size_t>(i)]->tpl; }
+  const DetectorConfig& config() const { return config_; }
+
+  // The best passing detection over all templates (or `only` when ≥ 0).
+  Detection detect(const FrameView& frame, int only = -1);
+
+  // The grey full-resolution image of the last detect() (the tracker reuses it).
+  const cv::Mat& grey() const { return grey_; }
+  HomographyRefiner& refiner(int i) { return templates_[static_cast<std::size_t>(i)]->refiner; }
+
+  // Pose, inliers and confidence for a homography already refined on `grey` (also the tracker's).
+  void finish(const FrameView& frame, int template_index, const cv::Matx33d& h,
+              const std::vector<cv::Point2f>& template_points,
+              const std::vector<cv::Point2f>& image_points, Detection& d);
+
+ private:
+  struct TemplateEntry {
+    TemplateEntry(const PlanarTemplate& t, const DetectorConfig& c)
+        : tpl(std::make_unique<PlanarTemplate>(t)), refiner(*tpl, c) {}
+    std::unique_ptr<PlanarTemplate> tpl;
+    std::vector<cv::KeyPoint> keypoints;
+    int first_row = 0;  // of this template's descriptors in the shared index
+    HomographyRefiner refiner;
+  };
+
+  Detection detect_one(const FrameView& frame, int index);
+  void make_grey(const cv::Mat& image);
+
+  DetectorConfig config_;
+  FeatureExtractor extractor_;
+  std::vector<std::unique_ptr<TemplateEntry>> templates_;
+  // One search index over every template's descriptors: a scene descriptor is looked up once,
+  // not once per template, and the ratio test also rejects features two templates share.
+  cv::Mat all_descriptors_;
+  std::vector<int> row_template_;
+  std::unique_ptr<TemplateMatcher> matcher_;
+  std::vector<FeatureMatch> all_matches_;
+  SeededRng rng_;
+  cv::Mat grey_;
+  cv::Mat small_;
+  std::vector<cv::KeyPoint> scene_keypoints_;
+  cv::Mat scene_descriptors_;
+  std::vector<FeatureMatch> matches_;
+  std::vector<cv::Point2f> src_;
+  std::vector<cv::Point2f> dst_;
+  std::vector<unsigned char> mask_;
+};
+
+}  // namespace labmm::core::vision

@@ -1,0 +1,52 @@
+#pragma once
+// Continuous pose of one detected object, frame to frame (the source updates its pose "until the
+// object is no longer visible"). After a detection, each frame predicts the homography (constant
+// velocity in the image), refines it directly against the template (HomographyRefiner: drift
+// free, sub-pixel), gates the result, and computes the pose. When the gates fail — an occluding
+// gripper, the object leaving the view — the same frame falls back to a full detection, which
+// re-acquires the object or reports it lost.
+#include <cstdint>
+
+#include "labmm/core/vision/detection.hpp"
+#include "labmm/core/vision/planar_detector.hpp"
+
+namespace labmm::core::vision {
+
+enum class TrackState : std::uint8_t { kSearching, kTracking, kLost };
+
+struct TrackerConfig {
+  int lk_levels = 3;            // covers ≈ 60 px of unpredicted motion
+  int iterations = 1;           // one LK pass per frame; the LK confirmation is the gate
+  double min_confirmed_ratio = 0.5;
+  int min_confirmed = 20;
+  bool redetect_on_loss = true; // the same frame, so a loss costs one detection, not a frame
+};
+
+struct TrackUpdate {
+  Detection detection;
+  TrackState state = TrackState::kSearching;
+  bool redetected = false;      // a full detection ran in this frame
+};
+
+class PlanarTracker {
+ public:
+  PlanarTracker(PlanarDetector& detector, TrackerConfig config = {});
+
+  TrackUpdate update(const FrameView& frame);
+  void reset();
+  TrackState state() const { return state_; }
+
+ private:
+  bool track(const FrameView& frame, Detection& out);
+
+  PlanarDetector* detector_;
+  TrackerConfig config_;
+  TrackState state_ = TrackState::kSearching;
+  int template_index_ = -1;
+  cv::Matx33d h_ = cv::Matx33d::eye();
+  cv::Matx33d h_prev_ = cv::Matx33d::eye();
+  bool has_prev_ = false;
+  cv::Mat grey_;
+};
+
+}  // namespace labmm::core::vision

@@ -1,0 +1,240 @@
+#include "labmm/core/vision/homography_refiner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace labmm::core::vision {
+
+namespace {
+
+constexpr int kWindow = 17;
+constexpr int kMaxTemplateLevel = 4;
+
+cv::Point2f apply(const cv::Matx33d& h, const cv::Point2f& p) {
+  const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
+  return {static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2])};
+}
+
+// Level-L pixel → level-0 pixel, for pyrDown's pixel-centre convention.
+cv::Matx33d level_to_base(int level) {
+  const double s = std::ldexp(1.0, level);
+  const double o = 0.5 * s - 0.5;
+  return {s, 0.0, o, 0.0, s, o, 0.0, 0.0, 1.0};
+}
+
+}  // namespace
+
+HomographyRefiner::HomographyRefiner(const PlanarTemplate& tpl, const DetectorConfig& config)
+    : tpl_(&tpl), config_(config) {
+  pyramid_.push_back(tpl.grey());
+  while (static_cast<int>(pyramid_.size()) <= kMaxTemplateLevel &&
+         std::min(pyramid_.back().cols, pyramid_.back().rows) >= 32) {
+    cv::Mat down;
+    cv::pyrDown(pyramid_.back(), down);
+    pyramid_.push_back(down);
+  }
+  // Corners well spread over the whole cover: the homography is best conditioned by points near
+  // the edges, and spread points keep some alive under any partial occlusion.
+  std::vector<cv::Point2f> corners;
+  const double min_distance = std::max(3.0, std::sqrt(tpl.grey().total() / (6.0 * config.max_track_points)));
+  cv::goodFeaturesToTrack(tpl.grey(), corners, config.max_track_points * 6, 0.002, min_distance,
+                          cv::noArray(), 5, false);
+  track_points_ = corners;
+}
+
+RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h_initial,
+                                       int lk_levels, int iterations, bool with_ncc) {
+  RefineResult r;
+  cv::Matx33d h = h_initial;
+  for (int it = 0; it < iterations; ++it) {
+    const bool last = it + 1 == iterations;
+    if (!iterate(grey, h, it == 0 ? lk_levels : std::min(lk_levels, 1), r, last && with_ncc)) {
+      r.ok = false;
+      return r;
+    }
+  }
+  r.ok = true;
+  r.h = h;
+  return r;
+}
+
+bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels,
+                                RefineResult& r, bool compute_ncc) {
+  const int tw = tpl_->width_px();
+  const int th = tpl_->height_px();
+  std::array<cv::Point2f, 4> quad;
+  const std::array<cv::Point2f, 4> tc = {cv::Point2f(0, 0), cv::Point2f(static_cast<float>(tw - 1), 0),
+                                         cv::Point2f(static_cast<float>(tw - 1), static_cast<float>(th - 1)),
+                                         cv::Point2f(0, static_cast<float>(th - 1))};
+  for (std::size_t i = 0; i < 4; ++i) {
+    quad[i] = apply(h, tc[i]);
+    if (!std::isfinite(quad[i].x) || !std::isfinite(quad[i].y)) {
+      return false;
+    }
+  }
+  const int margin = (kWindow / 2 + 2) << lk_levels;
+  cv::Rect2f box = cv::boundingRect(std::vector<cv::Point2f>(quad.begin(), quad.end()));
+  cv::Rect roi(static_cast<int>(std::floor(box.x)) - margin, static_cast<int>(std::floor(box.y)) - margin,
+               static_cast<int>(std::ceil(box.width)) + 2 * margin,
+               static_cast<int>(std::ceil(box.height)) + 2 * margin);
+  roi &= cv::Rect(0, 0, grey.cols, grey.rows);
+  if (roi.width < 2 * kWindow || roi.height < 2 * kWindow) {
+    return false;
+  }
+  // Template level whose pixels are about one image pixel (no aliasing when minified).
+  const double area_img = std::abs(cv::contourArea(std::vector<cv::Point2f>(quad.begin(), quad.end())));
+  const double minification = std::sqrt(static_cast<double>(tw) * th / std::max(area_img, 1.0));
+  int level = 0;
+  while (level + 1 < static_cast<int>(pyramid_.size()) && std::ldexp(1.0, level + 1) <= minification * 1.2) {
+    ++level;
+  }
+  const cv::Matx33d to_roi(1.0, 0.0, -roi.x, 0.0, 1.0, -roi.y, 0.0, 0.0, 1.0);
+  const cv::Matx33d h_level = to_roi * h * level_to_base(level);
+  cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], warped_, h_level, roi.size(),
+                      cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  mask_.create(roi.size(), CV_8U);
+  mask_.setTo(0);
+  std::array<cv::Point, 4> q_roi;
+  // Shrunk by 2 px so the warp's blended border stays outside the statistics.
+  const cv::Point2f qc = 0.25F * (quad[0] + quad[1] + quad[2] + quad[3]);
+  for (std::size_t i = 0; i < 4; ++i) {
+    cv::Point2f d = qc - quad[i];
+    const float n = std::sqrt(d.dot(d));
+    const cv::Point2f p = quad[i] + (n > 3.0F ? d * (2.0F / n) : cv::Point2f(0, 0));
+    q_roi[i] = cv::Point(cvRound(p.x - static_cast<float>(roi.x)), cvRound(p.y - static_cast<float>(roi.y)));
+  }
+  cv::fillConvexPoly(mask_, q_roi.data(), 4, cv::Scalar(255));
+  const cv::Mat scene = grey(roi);
+  cv::Scalar m_s;
+  cv::Scalar s_s;
+  cv::Scalar m_t;
+  cv::Scalar s_t;
+  cv::meanStdDev(scene, m_s, s_s, mask_);
+  cv::meanStdDev(warped_, m_t, s_t, mask_);
+  if (s_t[0] < 1.0 || s_s[0] < 1.0) {
+    return false;
+  }
+  const double alpha = s_s[0] / s_t[0];
+  warped_.convertTo(warped_norm_, CV_8U, alpha, m_s[0] - alpha * m_t[0]);
+
+  // Template points inside the ROI, thinned to one per image cell so a small (far) object does
+  // not pile several points into one LK window.
+  const double cell = std::max(5.0, std::sqrt(area_img / std::max(1, config_.max_track_points)));
+  const int gx = static_cast<int>(roi.width / cell) + 1;
+  const int gy = static_cast<int>(roi.height / cell) + 1;
+  cell_owner_.assign(static_cast<std::size_t>(gx * gy), 0);
+  roi_points_.clear();
+  src_.clear();
+  const float border = static_cast<float>(kWindow / 2 + 1);
+  for (const auto& tp : track_points_) {
+    const cv::Point2f ip = apply(h, tp) - cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+    if (ip.x < border || ip.y < border || ip.x > static_cast<float>(roi.width) - border ||
+        ip.y > static_cast<float>(roi.height) - border) {
+      continue;
+    }
+    if (mask_.at<unsigned char>(cvRound(ip.y), cvRound(ip.x)) == 0) {
+      continue;
+    }
+    const std::size_t c = static_cast<std::size_t>(static_cast<int>(static_cast<double>(ip.y) / cell) * gx +
+                                                   static_cast<int>(static_cast<double>(ip.x) / cell));
+    if (cell_owner_[c] != 0) {
+      continue;
+    }
+    cell_owner_[c] = 1;
+    roi_points_.push_back(ip);
+    src_.push_back(tp);
+    if (static_cast<int>(src_.size()) >= config_.max_track_points) {
+      break;
+    }
+  }
+  r.tried = static_cast<int>(src_.size());
+  if (r.tried < 8) {
+    return false;
+  }
+  roi_next_ = roi_points_;
+  cv::calcOpticalFlowPyrLK(warped_norm_, scene, roi_points_, roi_next_, status_, err_,
+                           cv::Size(kWindow, kWindow), lk_levels,
+                           cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 12, 0.02),
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::size_t n = 0;
+  dst_.resize(src_.size());
+  for (std::size_t i = 0; i < src_.size(); ++i) {
+    if (status_[i] == 0) {
+      continue;
+    }
+    src_[n] = src_[i];
+    dst_[n] = roi_next_[i] + cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+    ++n;
+  }
+  src_.resize(n);
+  dst_.resize(n);
+  if (n < 8) {
+    return false;
+  }
+  const cv::Mat hm = cv::findHomography(src_, dst_, cv::RANSAC, 1.5, inlier_mask_, 500, 0.999);
+  if (hm.empty()) {
+    return false;
+  }
+  inlier_template_.clear();
+  inlier_image_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (inlier_mask_[i] != 0) {
+      inlier_template_.push_back(src_[i]);
+      inlier_image_.push_back(dst_[i]);
+    }
+  }
+  r.confirmed = static_cast<int>(inlier_template_.size());
+  if (r.confirmed < 8) {
+    return false;
+  }
+  // Least squares + Levenberg–Marquardt on the inliers only.
+  const cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
+  h = cv::Matx33d(hl.empty() ? hm : hl);
+  double sq = 0.0;
+  for (std::size_t i = 0; i < inlier_template_.size(); ++i) {
+    const cv::Point2f d = apply(h, inlier_template_[i]) - inlier_image_[i];
+    sq += static_cast<double>(d.dot(d));
+  }
+  r.rms_px = std::sqrt(sq / static_cast<double>(inlier_template_.size()));
+  if (compute_ncc) {
+    // Zero-mean normalised correlation on every second pixel of every second row: the gate needs
+    // two digits, not the full sum.
+    double sa = 0.0;
+    double sb = 0.0;
+    double saa = 0.0;
+    double sbb = 0.0;
+    double sab = 0.0;
+    double count = 0.0;
+    for (int y = 0; y < mask_.rows; y += 2) {
+      const auto* m = mask_.ptr<unsigned char>(y);
+      const auto* a = warped_norm_.ptr<unsigned char>(y);
+      const auto* b = scene.ptr<unsigned char>(y);
+      for (int x = 0; x < mask_.cols; x += 2) {
+        if (m[x] == 0) {
+          continue;
+        }
+        const double va = a[x];
+        const double vb = b[x];
+        sa += va;
+        sb += vb;
+        saa += va * va;
+        sbb += vb * vb;
+        sab += va * vb;
+        count += 1.0;
+      }
+    }
+    if (count > 16.0) {
+      const double cov = sab / count - (sa / count) * (sb / count);
+      const double va = saa / count - (sa / count) * (sa / count);
+      const double vb = sbb / count - (sb / count) * (sb / count);
+      r.ncc = cov / std::sqrt(std::max(va * vb, 1e-12));
+    }
+  }
+  return true;
+}
+
+}  // namespace labmm::core::vision

@@ -1,0 +1,228 @@
+#include "labmm/core/vision/planar_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "labmm/core/vision/pose_estimators.hpp"
+#include "labmm/core/vision/quad_gate.hpp"
+
+namespace labmm::core::vision {
+
+PlanarDetector::PlanarDetector(DetectorConfig config)
+    : config_(config), extractor_(config), rng_(config.seed) {}
+
+int PlanarDetector::add_template(const PlanarTemplate& tpl) {
+  std::vector<cv::KeyPoint> kp;
+  cv::Mat desc;
+  extractor_.extract(tpl.grey(), config_.max_template_features, kp, desc);
+  auto entry = std::make_unique<TemplateEntry>(tpl, config_);
+  entry->keypoints = std::move(kp);
+  entry->first_row = all_descriptors_.rows;
+  if (!desc.empty()) {
+    if (all_descriptors_.empty()) {
+      all_descriptors_ = desc.clone();
+    } else {
+      cv::vconcat(all_descriptors_, desc, all_descriptors_);
+    }
+  }
+  row_template_.resize(static_cast<std::size_t>(all_descriptors_.rows), static_cast<int>(templates_.size()));
+  templates_.push_back(std::move(entry));
+  matcher_ = std::make_unique<TemplateMatcher>(config_, all_descriptors_);
+  return static_cast<int>(templates_.size()) - 1;
+}
+
+void PlanarDetector::make_grey(const cv::Mat& image) {
+  if (image.channels() == 3) {
+    cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);
+  } else if (image.channels() == 4) {
+    cv::cvtColor(image, grey_, cv::COLOR_BGRA2GRAY);
+  } else {
+    image.copyTo(grey_);
+  }
+}
+
+Detection PlanarDetector::detect(const FrameView& frame, int only) {
+  make_grey(frame.image);
+  const double s = config_.detect_scale;
+  if (s > 0.0 && s < 1.0) {
+    cv::resize(grey_, small_, cv::Size(), s, s, cv::INTER_AREA);
+  } else {
+    small_ = grey_;
+  }
+  extractor_.extract(small_, config_.max_scene_features, scene_keypoints_, scene_descriptors_);
+  if (matcher_) {
+    matcher_->match(scene_descriptors_, all_matches_);
+  } else {
+    all_matches_.clear();
+  }
+  Detection best;
+  for (int i = 0; i < template_count(); ++i) {
+    if (only >= 0 && i != only) {
+      continue;
+    }
+    Detection d = detect_one(frame, i);
+    if (d.detected && (!best.detected || d.confidence > best.confidence)) {
+      best = std::move(d);
+    } else if (!best.detected && static_cast<int>(d.gate) > static_cast<int>(best.gate)) {
+      best = std::move(d);  // report the furthest gate reached
+    }
+  }
+  return best;
+}
+
+Detection PlanarDetector::detect_one(const FrameView& frame, int index) {
+  TemplateEntry& e = *templates_[static_cast<std::size_t>(index)];
+  Detection d;
+  d.template_index = index;
+  matches_.clear();
+  for (const auto& m : all_matches_) {
+    if (row_template_[static_cast<std::size_t>(m.template_index)] == index) {
+      matches_.push_back({m.template_index - e.first_row, m.scene_index, m.distance});
+    }
+  }
+
+  d.matches = static_cast<int>(matches_.size());
+  if (d.matches < std::max(4, config_.gates.min_inliers)) {
+    d.gate = GateResult::kTooFewMatches;
+    return d;
+  }
+  // Keypoints of the downscaled image back to full-resolution pixel centres.
+  const double s = (config_.detect_scale > 0.0 && config_.detect_scale < 1.0) ? config_.detect_scale : 1.0;
+  src_.clear();
+  dst_.clear();
+  for (const auto& m : matches_) {
+    src_.push_back(e.keypoints[static_cast<std::size_t>(m.template_index)].pt);
+    const cv::Point2f p = scene_keypoints_[static_cast<std::size_t>(m.scene_index)].pt;
+    dst_.emplace_back(static_cast<float>((static_cast<double>(p.x) + 0.5) / s - 0.5),
+                      static_cast<float>((static_cast<double>(p.y) + 0.5) / s - 0.5));
+  }
+  const int method = config_.homography == HomographyMethod::kUsac ? cv::USAC_MAGSAC : cv::RANSAC;
+  const cv::Mat hm = cv::findHomography(src_, dst_, method, config_.ransac_threshold_px, mask_, 2000, 0.999);
+  if (hm.empty()) {
+    d.gate = GateResult::kDegenerateHomography;
+    return d;
+  }
+  int inliers = 0;
+  for (const auto m : mask_) {
+    inliers += m != 0 ? 1 : 0;
+  }
+  d.inliers = inliers;
+  d.inlier_ratio = static_cast<double>(inliers) / d.matches;
+  if (inliers < config_.gates.min_inliers) {
+    d.gate = GateResult::kTooFewInliers;
+    return d;
+  }
+  if (d.inlier_ratio < config_.gates.min_inlier_ratio) {
+    d.gate = GateResult::kLowInlierRatio;
+    return d;
+  }
+  cv::Matx33d h(hm);
+  const cv::Size image_size = frame.image.size();
+  const double aspect = static_cast<double>(e.tpl->width_px()) / e.tpl->height_px();
+  if (!project_corners(h, e.tpl->width_px(), e.tpl->height_px(), d.corners)) {
+    d.gate = GateResult::kDegenerateHomography;
+    return d;
+  }
+  d.gate = check_quadrilateral(d.corners, image_size, aspect, config_.gates);
+  if (d.gate != GateResult::kPassed) {
+    return d;
+  }
+  std::vector<cv::Point2f> tp;
+  std::vector<cv::Point2f> ip;
+  if (config_.refine) {
+    const RefineResult r = e.refiner.refine(grey_, h, 2, config_.refine_iterations);
+    if (!r.ok || r.confirmed < config_.gates.min_refined_points ||
+        r.confirmed < config_.gates.min_refined_ratio * r.tried) {
+      d.gate = GateResult::kRefinementFailed;
+      return d;
+    }
+    d.ncc = r.ncc;
+    if (r.ncc < config_.gates.min_ncc) {
+      d.gate = GateResult::kLowCorrelation;
+      return d;
+    }
+    h = r.h;
+    tp = e.refiner.template_points();
+    ip = e.refiner.image_points();
+    d.inliers = r.confirmed;
+    d.inlier_ratio = static_cast<double>(r.confirmed) / r.tried;
+  } else {
+    for (std::size_t i = 0; i < mask_.size(); ++i) {
+      if (mask_[i] != 0) {
+        tp.push_back(src_[i]);
+        ip.push_back(dst_[i]);
+      }
+    }
+  }
+  finish(frame, index, h, tp, ip, d);
+  return d;
+}
+
+void PlanarDetector::finish(const FrameView& frame, int template_index, const cv::Matx33d& h,
+                            const std::vector<cv::Point2f>& template_points,
+                            const std::vector<cv::Point2f>& image_points, Detection& d) {
+  const TemplateEntry& e = *templates_[static_cast<std::size_t>(template_index)];
+  d.template_index = template_index;
+  d.h = h * (1.0 / h(2, 2));
+  if (!project_corners(d.h, e.tpl->width_px(), e.tpl->height_px(), d.corners)) {
+    d.detected = false;
+    d.gate = GateResult::kDegenerateHomography;
+    return;
+  }
+  const double aspect = static_cast<double>(e.tpl->width_px()) / e.tpl->height_px();
+  d.gate = check_quadrilateral(d.corners, frame.image.size(), aspect, config_.gates);
+  if (d.gate != GateResult::kPassed) {
+    d.detected = false;
+    return;
+  }
+  d.detected = true;
+  d.template_points = template_points;
+  d.image_points = image_points;
+  PoseInput in;
+  in.tpl = e.tpl.get();
+  in.camera = frame.camera;
+  in.h = d.h;
+  in.template_points = &d.template_points;
+  in.image_points = &d.image_points;
+  in.depth = frame.depth;
+  in.depth_unit_m = frame.depth_unit_m;
+  d.has_pose = false;
+  double pose_quality = 0.5;
+  // The plane RANSAC draws from a generator reseeded per frame: the same frame, the same pose.
+  rng_ = SeededRng(config_.seed);
+  switch (config_.pose) {
+    case PoseMethod::kThreePoint:
+      d.has_pose = estimate_pose_three_point(in, d.pose);
+      d.pose_method = PoseMethod::kThreePoint;
+      break;
+    case PoseMethod::kIppe:
+      d.has_pose = estimate_pose_ippe(in, d.pose);
+      d.pose_method = PoseMethod::kIppe;
+      break;
+    case PoseMethod::kDepthPlane:
+    case PoseMethod::kAuto: {
+      const DepthPlaneResult r = estimate_pose_depth_plane(in, rng_, config_.min_depth_samples, d.pose);
+      if (r.ok) {
+        d.has_pose = true;
+        d.pose_method = PoseMethod::kDepthPlane;
+        d.depth_scale = r.depth_scale;
+        pose_quality = static_cast<double>(r.plane_inliers) / std::max(1, r.samples);
+        // A depth scale far from 1 means the depth and the template's metric size disagree.
+        pose_quality *= std::exp(-std::abs(r.depth_scale - 1.0) / 0.05);
+      } else if (config_.pose == PoseMethod::kAuto) {
+        d.has_pose = estimate_pose_ippe(in, d.pose);
+        d.pose_method = PoseMethod::kIppe;
+      }
+      break;
+    }
+  }
+  const double support = 1.0 - std::exp(-static_cast<double>(d.inliers) / 20.0);
+  const double ratio = std::clamp(d.inlier_ratio, 0.0, 1.0);
+  const double ncc = (config_.refine && d.ncc >= 0.0) ? std::clamp(d.ncc, 0.0, 1.0) : 1.0;
+  d.confidence = support * (0.5 + 0.5 * ratio) * (0.5 + 0.5 * ncc) * (d.has_pose ? (0.8 + 0.2 * pose_quality) : 0.6);
+}
+
+}  // namespace labmm::core::vision

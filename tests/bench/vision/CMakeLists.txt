@@ -1,0 +1,12 @@
+# bench_perception: the synthetic RGB-D benchmark of issue 4 (labmm's default pipeline, the
+# source's SIFT + FLANN + 3-point method, and ViSP's planar RGB-D pose as a pose peer).
+set(_sources bench_perception.cpp)
+if(VISP_FOUND)
+  list(APPEND _sources visp_peer.cpp)
+endif()
+labmm_add_benchmark(NAME bench_perception SOURCES ${_sources} LIBS labmm_vision)
+if(TARGET bench_perception AND VISP_FOUND)
+  target_compile_definitions(bench_perception PRIVATE LABMM_HAVE_VISP=1)
+  target_include_directories(bench_perception SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(bench_perception PRIVATE ${VISP_LIBRARIES})
+endif()

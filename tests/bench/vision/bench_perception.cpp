@@ -1,0 +1,355 @@
+// bench_perception: issue 4's deterministic synthetic RGB-D benchmark.
+//
+// Renders seeded scenes (real opencv-doc photos as objects, backgrounds and distractors; blur,
+// noise, JPEG, occlusion; a D435-like depth model) and runs, on the same frames in the same
+// process and on one core: labmm's default pipeline (detection, then tracking on the
+// sequences), the source's method (SIFT on the full frame + FLANN + RANSAC + 3-point pose, a
+// full detection every frame), and ViSP's planar RGB-D pose fed labmm's corners (a pose peer).
+//
+//   bench_perception [--frames N] [--sequences M] [--seed S]
+//
+// Figures (RESULT lines, last): see docs/vision.md.
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include "labmm/core/vision/benchmark_assets.hpp"
+#include "labmm/core/vision/planar_detector.hpp"
+#include "labmm/core/vision/planar_tracker.hpp"
+#include "labmm/core/vision/pose_estimators.hpp"
+#include "labmm/core/vision/quad_gate.hpp"
+#include "labmm/core/vision/rgbd_renderer.hpp"
+#include "labmm/core/vision/scene_sampler.hpp"
+#ifdef LABMM_HAVE_VISP
+#include "visp_peer.hpp"
+#endif
+
+namespace {
+
+using namespace labmm::core::vision;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) {
+    return std::nan("");
+  }
+  std::sort(v.begin(), v.end());
+  const double idx = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(idx));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) {
+    return std::nan("");
+  }
+  double s = 0.0;
+  for (const double x : v) {
+    s += x;
+  }
+  return s / static_cast<double>(v.size());
+}
+
+// Counts and errors of one method.
+struct Stats {
+  int present = 0;
+  int detections = 0;
+  int correct = 0;
+  std::vector<double> pos_mm;
+  std::vector<double> rot_deg;
+  std::vector<double> redetect_ms;
+  std::vector<double> update_ms;
+  int track_frames = 0;
+  int track_ok = 0;
+
+  double precision() const { return detections > 0 ? static_cast<double>(correct) / detections : 0.0; }
+  double recall() const { return present > 0 ? static_cast<double>(correct) / present : 0.0; }
+};
+
+struct PoseErr {
+  std::vector<double> pos_mm;
+  std::vector<double> rot_deg;
+};
+
+bool detection_correct(const Detection& d, const SceneTruth& truth, const PlanarTemplate& tpl) {
+  if (!d.detected || !truth.present || d.template_index != truth.object_index) {
+    return false;
+  }
+  std::array<cv::Point2d, 4> gt{};
+  if (!project_corners(truth.h, tpl.width_px(), tpl.height_px(), gt)) {
+    return false;
+  }
+  const double diag = cv::norm(gt[0] - gt[2]);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    worst = std::max(worst, cv::norm(d.corners[i] - gt[i]));
+  }
+  return worst <= std::max(4.0, 0.04 * diag);
+}
+
+void add_pose_error(const ObjectPose& p, const SceneTruth& truth, std::vector<double>& pos_mm,
+                    std::vector<double>& rot_deg) {
+  pos_mm.push_back(cv::norm(p.t_m - truth.t_m) * 1000.0);
+  rot_deg.push_back(rotation_error_deg(p.r, truth.r));
+}
+
+void print_method(const char* prefix, const Stats& s, bool tracking) {
+  const std::vector<double>& upd = tracking ? s.update_ms : s.redetect_ms;
+  std::printf("RESULT %spose_update_ms_p50 %.3f ms\n", prefix, percentile(upd, 0.5));
+  std::printf("RESULT %spose_update_ms_p99 %.3f ms\n", prefix, percentile(upd, 0.99));
+  std::printf("RESULT %sredetect_ms_p50 %.3f ms\n", prefix, percentile(s.redetect_ms, 0.5));
+  std::printf("RESULT %sprecision %.5f fraction\n", prefix, s.precision());
+  std::printf("RESULT %srecall %.5f fraction\n", prefix, s.recall());
+  std::printf("RESULT %spose_error_mm_mean %.3f mm\n", prefix, mean(s.pos_mm));
+  std::printf("RESULT %spose_error_mm_median %.3f mm\n", prefix, percentile(s.pos_mm, 0.5));
+  std::printf("RESULT %spose_error_mm_p90 %.3f mm\n", prefix, percentile(s.pos_mm, 0.9));
+  std::printf("RESULT %srot_error_deg_mean %.3f deg\n", prefix, mean(s.rot_deg));
+  std::printf("RESULT %srot_error_deg_median %.3f deg\n", prefix, percentile(s.rot_deg, 0.5));
+  std::printf("RESULT %srot_error_deg_p90 %.3f deg\n", prefix, percentile(s.rot_deg, 0.9));
+  std::printf("RESULT %stracking_accuracy %.5f fraction\n", prefix,
+              s.track_frames > 0 ? static_cast<double>(s.track_ok) / s.track_frames : 0.0);
+  std::printf("RESULT %sfps %.2f Hz\n", prefix, 1000.0 / mean(upd));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 300;
+  int sequences = -1;
+  std::uint64_t seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if ((a == "--frames" || a == "--sequences" || a == "--seed") && i + 1 < argc) {
+      const long long v = std::atoll(argv[++i]);
+      if (v < 0) {
+        std::fprintf(stderr, "bench_perception: %s must be ≥ 0\n", a.c_str());
+        return 2;
+      }
+      if (a == "--frames") {
+        frames = static_cast<int>(v);
+      } else if (a == "--sequences") {
+        sequences = static_cast<int>(v);
+      } else {
+        seed = static_cast<std::uint64_t>(v);
+      }
+    } else {
+      std::fprintf(stderr, "usage: bench_perception [--frames N] [--sequences M] [--seed S]\n");
+      return 2;
+    }
+  }
+  if (sequences < 0) {
+    sequences = std::max(2, frames / 60);
+  }
+  // One core, and no returning of large buffers to the OS between frames (glibc's dynamic mmap
+  // threshold otherwise makes every frame pay for fresh pages).
+  cv::setNumThreads(1);
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+
+  const BenchmarkAssets assets = load_benchmark_assets();
+  if (!assets.ok()) {
+    std::fprintf(stderr, "bench_perception: cannot read opencv-doc image %s (install opencv-doc)\n",
+                 assets.missing.c_str());
+    return 2;
+  }
+  const CameraIntrinsics camera;
+  SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors);
+
+  PlanarDetector labmm_det{DetectorConfig{}};
+  PlanarDetector seed_det{source_method_config()};
+  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
+    const PlanarTemplate t(assets.object_names[i], assets.objects[i].texture, assets.objects[i].width_m,
+                           assets.objects[i].height_m);
+    labmm_det.add_template(t);
+    seed_det.add_template(t);
+  }
+  PlanarTracker tracker(labmm_det);
+  RgbdRenderer renderer;
+  RenderedFrame rendered;
+
+  Stats lab;
+  Stats src;
+  PoseErr visp;
+  PoseErr visp_trk;
+  PoseErr est_a;
+  PoseErr est_b;
+  PoseErr est_c;
+  int visp_fail = 0;
+  int occluded_present = 0;
+  int occluded_correct = 0;
+  std::vector<double> depth_scale_err;
+
+  SeededRng rng(seed);
+  // Single frames: full detection, every method.
+  for (int f = 0; f < frames; ++f) {
+    const SampledScene sc = sampler.sample_frame(rng);
+    renderer.render(sc.scene, rendered);
+    FrameView view{rendered.colour, rendered.depth_mm, 0.001, camera};
+    const SceneTruth& gt = sc.truth;
+
+    auto t0 = Clock::now();
+    const Detection d = labmm_det.detect(view);
+    lab.redetect_ms.push_back(ms_since(t0));
+    t0 = Clock::now();
+    const Detection ds = seed_det.detect(view);
+    src.redetect_ms.push_back(ms_since(t0));
+
+    for (auto* pr : {&lab, &src}) {
+      pr->present += gt.present ? 1 : 0;
+    }
+    const PlanarTemplate* tpl = gt.present ? &labmm_det.template_at(gt.object_index) : nullptr;
+    lab.detections += d.detected ? 1 : 0;
+    src.detections += ds.detected ? 1 : 0;
+    if (gt.present && gt.occluded_fraction > 0.0) {
+      ++occluded_present;
+    }
+    if (tpl != nullptr && detection_correct(d, gt, *tpl)) {
+      ++lab.correct;
+      occluded_correct += gt.occluded_fraction > 0.0 ? 1 : 0;
+      if (d.has_pose) {
+        add_pose_error(d.pose, gt, lab.pos_mm, lab.rot_deg);
+      }
+      // The three estimators side by side on the same refined homography and inliers.
+      PoseInput in;
+      in.tpl = tpl;
+      in.camera = camera;
+      in.h = d.h;
+      in.template_points = &d.template_points;
+      in.image_points = &d.image_points;
+      in.depth = rendered.depth_mm;
+      ObjectPose p;
+      if (estimate_pose_three_point(in, p)) {
+        add_pose_error(p, gt, est_a.pos_mm, est_a.rot_deg);
+      }
+      SeededRng prng(seed);
+      const DepthPlaneResult pr = estimate_pose_depth_plane(in, prng, 60, p);
+      if (pr.ok) {
+        add_pose_error(p, gt, est_b.pos_mm, est_b.rot_deg);
+        depth_scale_err.push_back(std::abs(pr.depth_scale - (1.0 + sc.scene.depth.scale_bias)) * 100.0);
+      }
+      if (estimate_pose_ippe(in, p)) {
+        add_pose_error(p, gt, est_c.pos_mm, est_c.rot_deg);
+      }
+#ifdef LABMM_HAVE_VISP
+      std::array<cv::Point2d, 4> cm{};
+      const auto cp = tpl->corner_pixels();
+      for (std::size_t i = 0; i < 4; ++i) {
+        cm[i] = tpl->to_metres(cp[i]);
+      }
+      if (labmm::bench::visp_planar_pose(rendered.depth_mm, d.corners, cm, camera, p)) {
+        add_pose_error(p, gt, visp.pos_mm, visp.rot_deg);
+      } else {
+        ++visp_fail;
+      }
+#endif
+    }
+    if (tpl != nullptr && detection_correct(ds, gt, *tpl)) {
+      ++src.correct;
+      if (ds.has_pose) {
+        add_pose_error(ds.pose, gt, src.pos_mm, src.rot_deg);
+      }
+    }
+    if (f % 50 == 0) {
+      std::fprintf(stderr, "frame %d/%d\n", f, frames);
+    }
+  }
+
+  // Moving-object sequences: labmm tracks; the source's method detects every frame.
+  for (int q = 0; q < sequences; ++q) {
+    const std::vector<SampledScene> seq = sampler.sample_sequence(rng);
+    tracker.reset();
+    for (const SampledScene& sc : seq) {
+      renderer.render(sc.scene, rendered);
+      FrameView view{rendered.colour, rendered.depth_mm, 0.001, camera};
+      const SceneTruth& gt = sc.truth;
+      auto t0 = Clock::now();
+      const TrackUpdate u = tracker.update(view);
+      const double ms = ms_since(t0);
+      lab.update_ms.push_back(ms);
+      t0 = Clock::now();
+      const Detection ds = seed_det.detect(view);
+      src.update_ms.push_back(ms_since(t0));
+
+      const PlanarTemplate* tpl = gt.present ? &labmm_det.template_at(gt.object_index) : nullptr;
+      lab.present += gt.present ? 1 : 0;
+      src.present += gt.present ? 1 : 0;
+      lab.detections += u.detection.detected ? 1 : 0;
+      src.detections += ds.detected ? 1 : 0;
+      if (gt.present) {
+        ++lab.track_frames;
+        ++src.track_frames;
+      }
+      if (tpl != nullptr && detection_correct(u.detection, gt, *tpl)) {
+        ++lab.correct;
+        if (u.detection.has_pose) {
+          const double e = cv::norm(u.detection.pose.t_m - gt.t_m) * 1000.0;
+          lab.track_ok += e <= 6.0 ? 1 : 0;
+#ifdef LABMM_HAVE_VISP
+          std::array<cv::Point2d, 4> cm{};
+          const auto cp = tpl->corner_pixels();
+          for (std::size_t i = 0; i < 4; ++i) {
+            cm[i] = tpl->to_metres(cp[i]);
+          }
+          ObjectPose p;
+          if (labmm::bench::visp_planar_pose(rendered.depth_mm, u.detection.corners, cm, camera, p)) {
+            add_pose_error(p, gt, visp_trk.pos_mm, visp_trk.rot_deg);
+          }
+#endif
+        }
+      }
+      if (tpl != nullptr && detection_correct(ds, gt, *tpl)) {
+        ++src.correct;
+        if (ds.has_pose) {
+          src.track_ok += cv::norm(ds.pose.t_m - gt.t_m) * 1000.0 <= 6.0 ? 1 : 0;
+        }
+      }
+    }
+    std::fprintf(stderr, "sequence %d/%d\n", q + 1, sequences);
+  }
+
+  std::printf("frames %d, sequences %d x %d frames, seed %llu, one core\n", frames, sequences,
+              SamplerConfig{}.sequence_frames, static_cast<unsigned long long>(seed));
+  std::printf("labmm: %d present, %d detections, %d correct; occluded single frames %d/%d correct\n",
+              lab.present, lab.detections, lab.correct, occluded_correct, occluded_present);
+  std::printf("estimators on labmm's detections: (a) %.2f mm %.2f deg, (b) %.2f mm %.2f deg, (c) %.2f mm "
+              "%.2f deg (mean mm, median deg); depth scale error %.3f %% median\n",
+              mean(est_a.pos_mm), percentile(est_a.rot_deg, 0.5), mean(est_b.pos_mm),
+              percentile(est_b.rot_deg, 0.5), mean(est_c.pos_mm), percentile(est_c.rot_deg, 0.5),
+              percentile(depth_scale_err, 0.5));
+  print_method("", lab, true);
+  print_method("seed_method_", src, true);
+  std::printf("RESULT pose_update_vs_seed_method_ratio %.4f x\n",
+              percentile(lab.update_ms, 0.5) / percentile(src.update_ms, 0.5));
+  std::printf("RESULT redetect_vs_seed_method_ratio %.4f x\n",
+              percentile(lab.redetect_ms, 0.5) / percentile(src.redetect_ms, 0.5));
+  std::printf("RESULT three_point_pose_error_mm_mean %.3f mm\n", mean(est_a.pos_mm));
+  std::printf("RESULT three_point_rot_error_deg_median %.3f deg\n", percentile(est_a.rot_deg, 0.5));
+  std::printf("RESULT depth_plane_pose_error_mm_mean %.3f mm\n", mean(est_b.pos_mm));
+  std::printf("RESULT depth_plane_rot_error_deg_median %.3f deg\n", percentile(est_b.rot_deg, 0.5));
+  std::printf("RESULT ippe_pose_error_mm_mean %.3f mm\n", mean(est_c.pos_mm));
+  std::printf("RESULT ippe_rot_error_deg_median %.3f deg\n", percentile(est_c.rot_deg, 0.5));
+#ifdef LABMM_HAVE_VISP
+  std::printf("RESULT visp_pose_error_mm_mean %.3f mm\n", mean(visp.pos_mm));
+  std::printf("RESULT visp_pose_error_mm_median %.3f mm\n", percentile(visp.pos_mm, 0.5));
+  std::printf("RESULT visp_rot_error_deg_median %.3f deg\n", percentile(visp.rot_deg, 0.5));
+  std::printf("RESULT visp_tracking_pose_error_mm_mean %.3f mm\n", mean(visp_trk.pos_mm));
+  std::printf("RESULT visp_failures %d count\n", visp_fail);
+  std::printf("RESULT pose_error_vs_visp_ratio %.4f x\n", mean(lab.pos_mm) / mean(visp.pos_mm));
+#endif
+  return 0;
+}
