@@ -120,6 +120,10 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   }
   const double alpha = s_s[0] / s_t[0];
   warped_.convertTo(warped_norm_, CV_8U, alpha, m_s[0] - alpha * m_t[0]);
+  // Outside the cover the warped template is empty; fill it with the image itself, so that the
+  // coarse LK levels (whose windows reach past the cover) see no false edge there.
+  cv::bitwise_not(mask_, outside_);
+  scene.copyTo(warped_norm_, outside_);
 
   // Template points inside the ROI, thinned to one per image cell so a small (far) object does
   // not pile several points into one LK window.
@@ -136,7 +140,14 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
         ip.y > static_cast<float>(roi.height) - border) {
       continue;
     }
-    if (mask_.at<unsigned char>(cvRound(ip.y), cvRound(ip.x)) == 0) {
+    // The whole LK window must lie on the cover: outside it the warped template is black and
+    // the image shows the background, and such a point never follows.
+    const int hx = kWindow / 2;
+    const int px = cvRound(ip.x);
+    const int py = cvRound(ip.y);
+    if (mask_.at<unsigned char>(py, px) == 0 || mask_.at<unsigned char>(py - hx, px - hx) == 0 ||
+        mask_.at<unsigned char>(py - hx, px + hx) == 0 || mask_.at<unsigned char>(py + hx, px - hx) == 0 ||
+        mask_.at<unsigned char>(py + hx, px + hx) == 0) {
       continue;
     }
     const std::size_t c = static_cast<std::size_t>(static_cast<int>(static_cast<double>(ip.y) / cell) * gx +
@@ -172,6 +183,7 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   }
   src_.resize(n);
   dst_.resize(n);
+  r.followed = static_cast<int>(n);
   if (n < 8) {
     return false;
   }

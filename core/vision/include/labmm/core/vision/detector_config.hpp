@@ -25,8 +25,8 @@ enum class PoseMethod : std::uint8_t {
 };
 
 struct GateConfig {
-  int min_inliers = 15;              // coarse homography inliers
-  double min_inlier_ratio = 0.2;     // of the ratio-test matches
+  int min_inliers = 10;              // coarse homography inliers (the refinement verifies)
+  double min_inlier_ratio = 0.15;    // of the ratio-test matches
   int min_refined_points = 20;       // template points confirmed by the direct refinement
   double min_refined_ratio = 0.45;   // of the template points tried
   double min_ncc = 0.3;              // warped template vs image inside the quadrilateral
@@ -46,7 +46,7 @@ struct DetectorConfig {
   double detect_scale = 0.5;            // features found on the image resized by this factor
   int sift_octave_layers = 3;
   int max_scene_features = 1500;        // 0: no limit (binary detectors need one)
-  int max_template_features = 1500;
+  int max_template_features = 0;        // 0: all (a capped template keeps only fine-scale features)
   double ransac_threshold_px = 4.0;     // full-resolution pixels
   bool refine = true;                   // direct template alignment after the coarse fit
   int refine_iterations = 2;

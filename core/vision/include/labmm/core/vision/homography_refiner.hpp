@@ -19,6 +19,7 @@ struct RefineResult {
   bool ok = false;
   cv::Matx33d h = cv::Matx33d::eye();
   int tried = 0;       // template points inside the image
+  int followed = 0;    // points LK followed
   int confirmed = 0;   // points that followed and agree with h
   double ncc = 0.0;    // zero-mean normalised correlation inside the quadrilateral
   double rms_px = 0.0; // residual of the confirmed points
@@ -51,6 +52,7 @@ class HomographyRefiner {
   cv::Mat warped_;
   cv::Mat warped_norm_;
   cv::Mat mask_;
+  cv::Mat outside_;
   std::vector<cv::Point2f> roi_points_;
   std::vector<cv::Point2f> roi_next_;
   std::vector<cv::Point2f> src_;

@@ -15,7 +15,7 @@ namespace labmm::core::vision {
 enum class TrackState : std::uint8_t { kSearching, kTracking, kLost };
 
 struct TrackerConfig {
-  int lk_levels = 3;            // covers ≈ 60 px of unpredicted motion
+  int lk_levels = 2;            // covers ≈ 30 px of unpredicted motion
   int iterations = 1;           // one LK pass per frame; the LK confirmation is the gate
   double min_confirmed_ratio = 0.5;
   int min_confirmed = 20;
