@@ -7,5 +7,6 @@
 namespace labmm::firmware {
 
 void add_version_command(CLI::App& app, int& exit_code);
+void add_detect_command(CLI::App& app, int& exit_code);
 
 }  // namespace labmm::firmware

@@ -23,8 +23,8 @@ BenchmarkAssets load_benchmark_assets() {
     a.objects.push_back({img, o.width_m, o.width_m * img.rows / img.cols});
     a.object_names.emplace_back(o.name);
   }
-  for (const char* n : {"home.jpg", "building.jpg", "fruits.jpg", "aero3.jpg", "board.jpg", "stuff.jpg",
-                        "left01.jpg", "pic1.png", "leuvenA.jpg"}) {
+  for (const char* n : {"home.jpg", "building.jpg", "fruits.jpg", "aero3.jpg", "board.jpg",
+                        "stuff.jpg", "left01.jpg", "pic1.png", "leuvenA.jpg"}) {
     cv::Mat img = load_opencv_doc_image(n, cv::IMREAD_COLOR);
     if (img.empty()) {
       a.missing = n;

@@ -105,7 +105,8 @@ DepthPlaneResult estimate_pose_depth_plane(const PoseInput& in, SeededRng& rng, 
       const cv::Vec3d t = hinv * cv::Vec3d(u, v, 1.0);
       const double a = t[0] / t[2];
       const double b = t[1] / t[2];
-      if (a < kShrink * tw || a > (1.0 - kShrink) * tw || b < kShrink * th || b > (1.0 - kShrink) * th) {
+      if (a < kShrink * tw || a > (1.0 - kShrink) * tw || b < kShrink * th ||
+          b > (1.0 - kShrink) * th) {
         continue;
       }
       pts.push_back(in.camera.ray(u, v) * (row[u] * in.depth_unit_m));
@@ -163,7 +164,8 @@ DepthPlaneResult estimate_pose_depth_plane(const PoseInput& in, SeededRng& rng, 
         resid.push_back(std::abs(plane.n.dot(pts[i]) - plane.d));
       }
     }
-    std::nth_element(resid.begin(), resid.begin() + static_cast<std::ptrdiff_t>(resid.size() / 2), resid.end());
+    std::nth_element(resid.begin(), resid.begin() + static_cast<std::ptrdiff_t>(resid.size() / 2),
+                     resid.end());
     const double mad = resid[resid.size() / 2];
     tau = std::max(3.0 * 1.4826 * mad, 0.0005);
   }

@@ -115,7 +115,8 @@ void TemplateMatcher::match(const cv::Mat& scene_descriptors, std::vector<Featur
   }
   std::size_t n = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    if (best_for_template_[static_cast<std::size_t>(out[i].template_index)] != static_cast<int>(i)) {
+    if (best_for_template_[static_cast<std::size_t>(out[i].template_index)] !=
+        static_cast<int>(i)) {
       continue;
     }
     if (config_.filter == MatchFilter::kCrossCheck) {

@@ -40,7 +40,8 @@ HomographyRefiner::HomographyRefiner(const PlanarTemplate& tpl, const DetectorCo
   // Corners well spread over the whole cover: the homography is best conditioned by points near
   // the edges, and spread points keep some alive under any partial occlusion.
   std::vector<cv::Point2f> corners;
-  const double min_distance = std::max(3.0, std::sqrt(tpl.grey().total() / (6.0 * config.max_track_points)));
+  const double min_distance =
+      std::max(3.0, std::sqrt(tpl.grey().total() / (6.0 * config.max_track_points)));
   cv::goodFeaturesToTrack(tpl.grey(), corners, config.max_track_points * 6, 0.002, min_distance,
                           cv::noArray(), 5, false);
   track_points_ = corners;
@@ -62,14 +63,15 @@ RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h
   return r;
 }
 
-bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels,
-                                RefineResult& r, bool compute_ncc) {
+bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
+                                bool compute_ncc) {
   const int tw = tpl_->width_px();
   const int th = tpl_->height_px();
   std::array<cv::Point2f, 4> quad;
-  const std::array<cv::Point2f, 4> tc = {cv::Point2f(0, 0), cv::Point2f(static_cast<float>(tw - 1), 0),
-                                         cv::Point2f(static_cast<float>(tw - 1), static_cast<float>(th - 1)),
-                                         cv::Point2f(0, static_cast<float>(th - 1))};
+  const std::array<cv::Point2f, 4> tc = {
+      cv::Point2f(0, 0), cv::Point2f(static_cast<float>(tw - 1), 0),
+      cv::Point2f(static_cast<float>(tw - 1), static_cast<float>(th - 1)),
+      cv::Point2f(0, static_cast<float>(th - 1))};
   for (std::size_t i = 0; i < 4; ++i) {
     quad[i] = apply(h, tc[i]);
     if (!std::isfinite(quad[i].x) || !std::isfinite(quad[i].y)) {
@@ -78,7 +80,8 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   }
   const int margin = (kWindow / 2 + 2) << lk_levels;
   cv::Rect2f box = cv::boundingRect(std::vector<cv::Point2f>(quad.begin(), quad.end()));
-  cv::Rect roi(static_cast<int>(std::floor(box.x)) - margin, static_cast<int>(std::floor(box.y)) - margin,
+  cv::Rect roi(static_cast<int>(std::floor(box.x)) - margin,
+               static_cast<int>(std::floor(box.y)) - margin,
                static_cast<int>(std::ceil(box.width)) + 2 * margin,
                static_cast<int>(std::ceil(box.height)) + 2 * margin);
   roi &= cv::Rect(0, 0, grey.cols, grey.rows);
@@ -86,10 +89,12 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     return false;
   }
   // Template level whose pixels are about one image pixel (no aliasing when minified).
-  const double area_img = std::abs(cv::contourArea(std::vector<cv::Point2f>(quad.begin(), quad.end())));
+  const double area_img =
+      std::abs(cv::contourArea(std::vector<cv::Point2f>(quad.begin(), quad.end())));
   const double minification = std::sqrt(static_cast<double>(tw) * th / std::max(area_img, 1.0));
   int level = 0;
-  while (level + 1 < static_cast<int>(pyramid_.size()) && std::ldexp(1.0, level + 1) <= minification * 1.2) {
+  while (level + 1 < static_cast<int>(pyramid_.size()) &&
+         std::ldexp(1.0, level + 1) <= minification * 1.2) {
     ++level;
   }
   const cv::Matx33d to_roi(1.0, 0.0, -roi.x, 0.0, 1.0, -roi.y, 0.0, 0.0, 1.0);
@@ -105,7 +110,8 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     cv::Point2f d = qc - quad[i];
     const float n = std::sqrt(d.dot(d));
     const cv::Point2f p = quad[i] + (n > 3.0F ? d * (2.0F / n) : cv::Point2f(0, 0));
-    q_roi[i] = cv::Point(cvRound(p.x - static_cast<float>(roi.x)), cvRound(p.y - static_cast<float>(roi.y)));
+    q_roi[i] = cv::Point(cvRound(p.x - static_cast<float>(roi.x)),
+                         cvRound(p.y - static_cast<float>(roi.y)));
   }
   cv::fillConvexPoly(mask_, q_roi.data(), 4, cv::Scalar(255));
   const cv::Mat scene = grey(roi);
@@ -135,7 +141,8 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   src_.clear();
   const float border = static_cast<float>(kWindow / 2 + 1);
   for (const auto& tp : track_points_) {
-    const cv::Point2f ip = apply(h, tp) - cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+    const cv::Point2f ip =
+        apply(h, tp) - cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
     if (ip.x < border || ip.y < border || ip.x > static_cast<float>(roi.width) - border ||
         ip.y > static_cast<float>(roi.height) - border) {
       continue;
@@ -146,12 +153,14 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     const int px = cvRound(ip.x);
     const int py = cvRound(ip.y);
     if (mask_.at<unsigned char>(py, px) == 0 || mask_.at<unsigned char>(py - hx, px - hx) == 0 ||
-        mask_.at<unsigned char>(py - hx, px + hx) == 0 || mask_.at<unsigned char>(py + hx, px - hx) == 0 ||
+        mask_.at<unsigned char>(py - hx, px + hx) == 0 ||
+        mask_.at<unsigned char>(py + hx, px - hx) == 0 ||
         mask_.at<unsigned char>(py + hx, px + hx) == 0) {
       continue;
     }
-    const std::size_t c = static_cast<std::size_t>(static_cast<int>(static_cast<double>(ip.y) / cell) * gx +
-                                                   static_cast<int>(static_cast<double>(ip.x) / cell));
+    const std::size_t c =
+        static_cast<std::size_t>(static_cast<int>(static_cast<double>(ip.y) / cell) * gx +
+                                 static_cast<int>(static_cast<double>(ip.x) / cell));
     if (cell_owner_[c] != 0) {
       continue;
     }
@@ -167,10 +176,10 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     return false;
   }
   roi_next_ = roi_points_;
-  cv::calcOpticalFlowPyrLK(warped_norm_, scene, roi_points_, roi_next_, status_, err_,
-                           cv::Size(kWindow, kWindow), lk_levels,
-                           cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 12, 0.02),
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(
+      warped_norm_, scene, roi_points_, roi_next_, status_, err_, cv::Size(kWindow, kWindow),
+      lk_levels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 12, 0.02),
+      cv::OPTFLOW_USE_INITIAL_FLOW);
   std::size_t n = 0;
   dst_.resize(src_.size());
   for (std::size_t i = 0; i < src_.size(); ++i) {

@@ -28,7 +28,8 @@ int PlanarDetector::add_template(const PlanarTemplate& tpl) {
       cv::vconcat(all_descriptors_, desc, all_descriptors_);
     }
   }
-  row_template_.resize(static_cast<std::size_t>(all_descriptors_.rows), static_cast<int>(templates_.size()));
+  row_template_.resize(static_cast<std::size_t>(all_descriptors_.rows),
+                       static_cast<int>(templates_.size()));
   templates_.push_back(std::move(entry));
   matcher_ = std::make_unique<TemplateMatcher>(config_, all_descriptors_);
   return static_cast<int>(templates_.size()) - 1;
@@ -90,7 +91,8 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index) {
     return d;
   }
   // Keypoints of the downscaled image back to full-resolution pixel centres.
-  const double s = (config_.detect_scale > 0.0 && config_.detect_scale < 1.0) ? config_.detect_scale : 1.0;
+  const double s =
+      (config_.detect_scale > 0.0 && config_.detect_scale < 1.0) ? config_.detect_scale : 1.0;
   src_.clear();
   dst_.clear();
   for (const auto& m : matches_) {
@@ -100,7 +102,8 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index) {
                       static_cast<float>((static_cast<double>(p.y) + 0.5) / s - 0.5));
   }
   const int method = config_.homography == HomographyMethod::kUsac ? cv::USAC_MAGSAC : cv::RANSAC;
-  const cv::Mat hm = cv::findHomography(src_, dst_, method, config_.ransac_threshold_px, mask_, 2000, 0.999);
+  const cv::Mat hm =
+      cv::findHomography(src_, dst_, method, config_.ransac_threshold_px, mask_, 2000, 0.999);
   if (hm.empty()) {
     d.gate = GateResult::kDegenerateHomography;
     return d;
@@ -204,7 +207,8 @@ void PlanarDetector::finish(const FrameView& frame, int template_index, const cv
       break;
     case PoseMethod::kDepthPlane:
     case PoseMethod::kAuto: {
-      const DepthPlaneResult r = estimate_pose_depth_plane(in, rng_, config_.min_depth_samples, d.pose);
+      const DepthPlaneResult r =
+          estimate_pose_depth_plane(in, rng_, config_.min_depth_samples, d.pose);
       if (r.ok) {
         d.has_pose = true;
         d.pose_method = PoseMethod::kDepthPlane;
@@ -222,7 +226,8 @@ void PlanarDetector::finish(const FrameView& frame, int template_index, const cv
   const double support = 1.0 - std::exp(-static_cast<double>(d.inliers) / 20.0);
   const double ratio = std::clamp(d.inlier_ratio, 0.0, 1.0);
   const double ncc = (config_.refine && d.ncc >= 0.0) ? std::clamp(d.ncc, 0.0, 1.0) : 1.0;
-  d.confidence = support * (0.5 + 0.5 * ratio) * (0.5 + 0.5 * ncc) * (d.has_pose ? (0.8 + 0.2 * pose_quality) : 0.6);
+  d.confidence = support * (0.5 + 0.5 * ratio) * (0.5 + 0.5 * ncc) *
+                 (d.has_pose ? (0.8 + 0.2 * pose_quality) : 0.6);
 }
 
 }  // namespace labmm::core::vision

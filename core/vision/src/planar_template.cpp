@@ -7,7 +7,8 @@
 
 namespace labmm::core::vision {
 
-PlanarTemplate::PlanarTemplate(std::string name, const cv::Mat& image, double width_m, double height_m)
+PlanarTemplate::PlanarTemplate(std::string name, const cv::Mat& image, double width_m,
+                               double height_m)
     : name_(std::move(name)), width_m_(width_m), height_m_(height_m) {
   if (image.empty() || image.cols < 16 || image.rows < 16) {
     throw std::invalid_argument("template image '" + name_ + "' is empty or smaller than 16×16");

@@ -42,7 +42,8 @@ bool PlanarTracker::track(const FrameView& frame, Detection& out) {
   out.inliers = r.confirmed;
   out.inlier_ratio = static_cast<double>(r.confirmed) / r.tried;
   out.ncc = -1.0;  // not measured while tracking
-  detector_->finish(frame, template_index_, r.h, refiner.template_points(), refiner.image_points(), out);
+  detector_->finish(frame, template_index_, r.h, refiner.template_points(), refiner.image_points(),
+                    out);
   return out.detected;
 }
 

@@ -7,24 +7,39 @@ namespace labmm::core::vision {
 
 namespace {
 
-double cross(const cv::Point2d& a, const cv::Point2d& b) { return a.x * b.y - a.y * b.x; }
-double length(const cv::Point2d& a) { return std::sqrt(a.x * a.x + a.y * a.y); }
+double cross(const cv::Point2d& a, const cv::Point2d& b) {
+  return a.x * b.y - a.y * b.x;
+}
+double length(const cv::Point2d& a) {
+  return std::sqrt(a.x * a.x + a.y * a.y);
+}
 
 }  // namespace
 
 const char* to_string(GateResult g) {
   switch (g) {
-    case GateResult::kPassed: return "passed";
-    case GateResult::kTooFewMatches: return "too_few_matches";
-    case GateResult::kTooFewInliers: return "too_few_inliers";
-    case GateResult::kLowInlierRatio: return "low_inlier_ratio";
-    case GateResult::kDegenerateHomography: return "degenerate_homography";
-    case GateResult::kNotConvex: return "not_convex";
-    case GateResult::kMirrored: return "mirrored";
-    case GateResult::kImplausibleSize: return "implausible_size";
-    case GateResult::kImplausibleAspect: return "implausible_aspect";
-    case GateResult::kRefinementFailed: return "refinement_failed";
-    case GateResult::kLowCorrelation: return "low_correlation";
+    case GateResult::kPassed:
+      return "passed";
+    case GateResult::kTooFewMatches:
+      return "too_few_matches";
+    case GateResult::kTooFewInliers:
+      return "too_few_inliers";
+    case GateResult::kLowInlierRatio:
+      return "low_inlier_ratio";
+    case GateResult::kDegenerateHomography:
+      return "degenerate_homography";
+    case GateResult::kNotConvex:
+      return "not_convex";
+    case GateResult::kMirrored:
+      return "mirrored";
+    case GateResult::kImplausibleSize:
+      return "implausible_size";
+    case GateResult::kImplausibleAspect:
+      return "implausible_aspect";
+    case GateResult::kRefinementFailed:
+      return "refinement_failed";
+    case GateResult::kLowCorrelation:
+      return "low_correlation";
   }
   return "unknown";
 }

@@ -121,7 +121,8 @@ void RgbdRenderer::render(const RenderScene& scene, RenderedFrame& out) {
     const double tw = p.texture.cols;
     const double th = p.texture.rows;
     const std::array<cv::Vec3d, 4> tc = {cv::Vec3d{-0.5, -0.5, 1}, cv::Vec3d{tw - 0.5, -0.5, 1},
-                                         cv::Vec3d{tw - 0.5, th - 0.5, 1}, cv::Vec3d{-0.5, th - 0.5, 1}};
+                                         cv::Vec3d{tw - 0.5, th - 0.5, 1},
+                                         cv::Vec3d{-0.5, th - 0.5, 1}};
     double x0 = 1e18;
     double y0 = 1e18;
     double x1 = -1e18;
@@ -194,7 +195,8 @@ void RgbdRenderer::render(const RenderScene& scene, RenderedFrame& out) {
   colour_f.convertTo(out.colour, CV_8UC3);  // saturating, rounds to nearest
   if (scene.photometric.jpeg_quality > 0) {
     std::vector<unsigned char> buf;
-    cv::imencode(".jpg", out.colour, buf, {cv::IMWRITE_JPEG_QUALITY, scene.photometric.jpeg_quality});
+    cv::imencode(".jpg", out.colour, buf,
+                 {cv::IMWRITE_JPEG_QUALITY, scene.photometric.jpeg_quality});
     out.colour = cv::imdecode(buf, cv::IMREAD_COLOR);
   }
   apply_depth_model(scene.depth, scene.noise_seed ^ 0xA5A5A5A5ULL, out.depth_true_m, out.depth_mm);

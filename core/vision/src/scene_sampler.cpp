@@ -114,7 +114,8 @@ bool SceneSampler::pose_ok(int object, const cv::Matx33d& r, const cv::Vec3d& t)
   return true;
 }
 
-bool SceneSampler::sample_object_pose(SeededRng& rng, int object, cv::Matx33d& r, cv::Vec3d& t) const {
+bool SceneSampler::sample_object_pose(SeededRng& rng, int object, cv::Matx33d& r,
+                                      cv::Vec3d& t) const {
   for (int attempt = 0; attempt < 500; ++attempt) {
     const double dist = rng.uniform(config_.min_distance_m, config_.max_distance_m);
     const double u = rng.uniform(0.0, camera_.width_px - 1.0);
@@ -169,7 +170,8 @@ void SceneSampler::base_scene(SeededRng& rng, RenderScene& s, double behind_m) c
   s.planes.clear();
   // The background surface: a wall or table behind everything, tilted by up to 30°.
   const cv::Vec3d tilt_axis = unit_vector(rng);
-  const cv::Matx33d rb = axis_angle(cv::Vec3d(tilt_axis[0], tilt_axis[1], 0.0), rng.uniform(0.0, 30.0) * kDegToRad);
+  const cv::Matx33d rb =
+      axis_angle(cv::Vec3d(tilt_axis[0], tilt_axis[1], 0.0), rng.uniform(0.0, 30.0) * kDegToRad);
   s.background_normal = rb * cv::Vec3d(0, 0, -1);
   s.background_d = s.background_normal.dot(cv::Vec3d(0, 0, behind_m + 0.45));
   if (config_.clutter && !backgrounds_.empty()) {
@@ -178,7 +180,8 @@ void SceneSampler::base_scene(SeededRng& rng, RenderScene& s, double behind_m) c
     s.background = cv::Mat();
   }
   if (config_.clutter && !distractors_.empty()) {
-    const int k = static_cast<int>(rng.index(static_cast<std::uint64_t>(config_.max_distractors + 1)));
+    const int k =
+        static_cast<int>(rng.index(static_cast<std::uint64_t>(config_.max_distractors + 1)));
     for (int i = 0; i < k; ++i) {
       TexturedPlane p;
       p.texture = random_crop(rng, distractors_[rng.index(distractors_.size())], 0.4);
@@ -200,7 +203,8 @@ void SceneSampler::base_scene(SeededRng& rng, RenderScene& s, double behind_m) c
   s.noise_seed = rng.next_u64();
 }
 
-void SceneSampler::place_object(int object, const cv::Matx33d& r, const cv::Vec3d& t, SampledScene& out) const {
+void SceneSampler::place_object(int object, const cv::Matx33d& r, const cv::Vec3d& t,
+                                SampledScene& out) const {
   const SceneObject& o = objects_[static_cast<std::size_t>(object)];
   TexturedPlane p;
   p.texture = o.texture;
@@ -217,7 +221,8 @@ void SceneSampler::place_object(int object, const cv::Matx33d& r, const cv::Vec3
   out.truth.h = RgbdRenderer::plane_homography(camera_.k(), p);
 }
 
-void SceneSampler::add_occluder(SeededRng& rng, double fraction, int side, SampledScene& out) const {
+void SceneSampler::add_occluder(SeededRng& rng, double fraction, int side,
+                                SampledScene& out) const {
   const SceneObject& o = objects_[static_cast<std::size_t>(out.truth.object_index)];
   // A strip over `fraction` of the cover from one side, extending past it like a finger or a
   // jaw. It lies on the cover's plane scaled toward the camera by alpha: it projects onto exactly
@@ -266,7 +271,8 @@ SampledScene SceneSampler::sample_frame(SeededRng& rng) const {
   cv::Matx33d r;
   cv::Vec3d t;
   const bool posed = present && sample_object_pose(rng, object, r, t);
-  const double dist = posed ? cv::norm(t) : rng.uniform(config_.min_distance_m, config_.max_distance_m);
+  const double dist =
+      posed ? cv::norm(t) : rng.uniform(config_.min_distance_m, config_.max_distance_m);
   base_scene(rng, out.scene, dist + 0.05);
   if (posed) {
     place_object(object, r, t, out);
@@ -296,7 +302,8 @@ std::vector<SampledScene> SceneSampler::sample_sequence(SeededRng& rng) const {
   v *= rng.uniform(0.03, 0.12) / cv::norm(v);
   cv::Vec3d w_axis = unit_vector(rng);
   double w_rate = rng.uniform(5.0, 25.0) * kDegToRad;
-  const int occ_start = n / 6 + static_cast<int>(rng.index(static_cast<std::uint64_t>(std::max(1, n / 6))));
+  const int occ_start =
+      n / 6 + static_cast<int>(rng.index(static_cast<std::uint64_t>(std::max(1, n / 6))));
   const int occ_len = 8 + static_cast<int>(rng.index(8));
   const double occ_fraction = rng.uniform(config_.min_occlusion, config_.max_occlusion);
   const int occ_side = static_cast<int>(rng.index(4));

@@ -47,7 +47,8 @@ void apply_photometric(const PhotometricModel& m, std::uint64_t seed, cv::Mat& c
       for (int c = 0; c < 3; ++c) {
         double v = static_cast<double>(row[x][c]) * vig * m.gain + m.bias;
         if (noisy) {
-          const double var = m.read_noise_dn * m.read_noise_dn + m.shot_noise_gain * std::max(v, 0.0);
+          const double var =
+              m.read_noise_dn * m.read_noise_dn + m.shot_noise_gain * std::max(v, 0.0);
           v += std::sqrt(var) * rng.normal();
         }
         row[x][c] = static_cast<float>(std::clamp(v, 0.0, 255.0));

@@ -44,7 +44,8 @@ bool lift(const PoseInput& in, double u, double v, cv::Vec3d& p) {
   if (n == 0) {
     return false;
   }
-  std::nth_element(vals.begin(), vals.begin() + static_cast<std::ptrdiff_t>(n / 2), vals.begin() + static_cast<std::ptrdiff_t>(n));
+  std::nth_element(vals.begin(), vals.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                   vals.begin() + static_cast<std::ptrdiff_t>(n));
   p = in.camera.ray(x, y) * (vals[n / 2] * in.depth_unit_m);
   return true;
 }

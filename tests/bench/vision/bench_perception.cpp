@@ -77,7 +77,9 @@ struct Stats {
   int track_frames = 0;
   int track_ok = 0;
 
-  double precision() const { return detections > 0 ? static_cast<double>(correct) / detections : 0.0; }
+  double precision() const {
+    return detections > 0 ? static_cast<double>(correct) / detections : 0.0;
+  }
   double recall() const { return present > 0 ? static_cast<double>(correct) / present : 0.0; }
 };
 
@@ -173,8 +175,8 @@ int main(int argc, char** argv) {
   PlanarDetector labmm_det{DetectorConfig{}};
   PlanarDetector seed_det{source_method_config()};
   for (std::size_t i = 0; i < assets.objects.size(); ++i) {
-    const PlanarTemplate t(assets.object_names[i], assets.objects[i].texture, assets.objects[i].width_m,
-                           assets.objects[i].height_m);
+    const PlanarTemplate t(assets.object_names[i], assets.objects[i].texture,
+                           assets.objects[i].width_m, assets.objects[i].height_m);
     labmm_det.add_template(t);
     seed_det.add_template(t);
   }
@@ -240,7 +242,8 @@ int main(int argc, char** argv) {
       const DepthPlaneResult pr = estimate_pose_depth_plane(in, prng, 60, p);
       if (pr.ok) {
         add_pose_error(p, gt, est_b.pos_mm, est_b.rot_deg);
-        depth_scale_err.push_back(std::abs(pr.depth_scale - (1.0 + sc.scene.depth.scale_bias)) * 100.0);
+        depth_scale_err.push_back(std::abs(pr.depth_scale - (1.0 + sc.scene.depth.scale_bias)) *
+                                  100.0);
       }
       if (estimate_pose_ippe(in, p)) {
         add_pose_error(p, gt, est_c.pos_mm, est_c.rot_deg);
@@ -306,7 +309,8 @@ int main(int argc, char** argv) {
             cm[i] = tpl->to_metres(cp[i]);
           }
           ObjectPose p;
-          if (labmm::bench::visp_planar_pose(rendered.depth_mm, u.detection.corners, cm, camera, p)) {
+          if (labmm::bench::visp_planar_pose(rendered.depth_mm, u.detection.corners, cm, camera,
+                                             p)) {
             add_pose_error(p, gt, visp_trk.pos_mm, visp_trk.rot_deg);
           }
 #endif
@@ -324,13 +328,15 @@ int main(int argc, char** argv) {
 
   std::printf("frames %d, sequences %d x %d frames, seed %llu, one core\n", frames, sequences,
               SamplerConfig{}.sequence_frames, static_cast<unsigned long long>(seed));
-  std::printf("labmm: %d present, %d detections, %d correct; occluded single frames %d/%d correct\n",
-              lab.present, lab.detections, lab.correct, occluded_correct, occluded_present);
-  std::printf("estimators on labmm's detections: (a) %.2f mm %.2f deg, (b) %.2f mm %.2f deg, (c) %.2f mm "
-              "%.2f deg (mean mm, median deg); depth scale error %.3f %% median\n",
-              mean(est_a.pos_mm), percentile(est_a.rot_deg, 0.5), mean(est_b.pos_mm),
-              percentile(est_b.rot_deg, 0.5), mean(est_c.pos_mm), percentile(est_c.rot_deg, 0.5),
-              percentile(depth_scale_err, 0.5));
+  std::printf(
+      "labmm: %d present, %d detections, %d correct; occluded single frames %d/%d correct\n",
+      lab.present, lab.detections, lab.correct, occluded_correct, occluded_present);
+  std::printf(
+      "estimators on labmm's detections: (a) %.2f mm %.2f deg, (b) %.2f mm %.2f deg, (c) %.2f mm "
+      "%.2f deg (mean mm, median deg); depth scale error %.3f %% median\n",
+      mean(est_a.pos_mm), percentile(est_a.rot_deg, 0.5), mean(est_b.pos_mm),
+      percentile(est_b.rot_deg, 0.5), mean(est_c.pos_mm), percentile(est_c.rot_deg, 0.5),
+      percentile(depth_scale_err, 0.5));
   print_method("", lab, true);
   print_method("seed_method_", src, true);
   std::printf("RESULT pose_update_vs_seed_method_ratio %.4f x\n",

@@ -14,11 +14,13 @@ namespace labmm::bench {
 bool visp_planar_pose(const cv::Mat& depth_mm, const std::array<cv::Point2d, 4>& corners,
                       const std::array<cv::Point2d, 4>& corners_m,
                       const core::vision::CameraIntrinsics& camera, core::vision::ObjectPose& out) {
-  vpImage<float> depth(static_cast<unsigned int>(depth_mm.rows), static_cast<unsigned int>(depth_mm.cols));
+  vpImage<float> depth(static_cast<unsigned int>(depth_mm.rows),
+                       static_cast<unsigned int>(depth_mm.cols));
   for (int v = 0; v < depth_mm.rows; ++v) {
     const auto* row = depth_mm.ptr<std::uint16_t>(v);
     for (int u = 0; u < depth_mm.cols; ++u) {
-      depth[static_cast<unsigned int>(v)][static_cast<unsigned int>(u)] = static_cast<float>(row[u]) * 0.001F;
+      depth[static_cast<unsigned int>(v)][static_cast<unsigned int>(u)] =
+          static_cast<float>(row[u]) * 0.001F;
     }
   }
   std::vector<vpImagePoint> ip;

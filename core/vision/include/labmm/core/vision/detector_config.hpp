@@ -7,9 +7,9 @@ namespace labmm::core::vision {
 
 enum class FeatureType : std::uint8_t { kSift, kOrb, kAkaze, kBrisk };
 enum class MatcherType : std::uint8_t {
-  kFlannKdTree,   // float descriptors (SIFT)
-  kBruteForce,    // L2 for float descriptors, Hamming for binary ones
-  kFlannLsh,      // binary descriptors
+  kFlannKdTree,  // float descriptors (SIFT)
+  kBruteForce,   // L2 for float descriptors, Hamming for binary ones
+  kFlannLsh,     // binary descriptors
 };
 enum class MatchFilter : std::uint8_t {
   kNone,        // ratio test only
@@ -25,15 +25,15 @@ enum class PoseMethod : std::uint8_t {
 };
 
 struct GateConfig {
-  int min_inliers = 10;              // coarse homography inliers (the refinement verifies)
-  double min_inlier_ratio = 0.15;    // of the ratio-test matches
-  int min_refined_points = 20;       // template points confirmed by the direct refinement
-  double min_refined_ratio = 0.45;   // of the template points tried
-  double min_ncc = 0.3;              // warped template vs image inside the quadrilateral
-  double min_side_px = 12.0;         // shortest side of the quadrilateral
-  double max_area_fraction = 1.5;    // quadrilateral area / image area
-  double max_aspect_distortion = 3.0;// side-ratio change against the template's
-  double min_angle_deg = 25.0;       // interior angles of the quadrilateral
+  int min_inliers = 10;                // coarse homography inliers (the refinement verifies)
+  double min_inlier_ratio = 0.15;      // of the ratio-test matches
+  int min_refined_points = 20;         // template points confirmed by the direct refinement
+  double min_refined_ratio = 0.45;     // of the template points tried
+  double min_ncc = 0.3;                // warped template vs image inside the quadrilateral
+  double min_side_px = 12.0;           // shortest side of the quadrilateral
+  double max_area_fraction = 1.5;      // quadrilateral area / image area
+  double max_aspect_distortion = 3.0;  // side-ratio change against the template's
+  double min_angle_deg = 25.0;         // interior angles of the quadrilateral
 };
 
 struct DetectorConfig {
@@ -42,18 +42,18 @@ struct DetectorConfig {
   MatchFilter filter = MatchFilter::kUnique;
   HomographyMethod homography = HomographyMethod::kUsac;
   PoseMethod pose = PoseMethod::kAuto;
-  double ratio = 0.75;                  // Lowe's ratio test
-  double detect_scale = 0.5;            // features found on the image resized by this factor
+  double ratio = 0.75;        // Lowe's ratio test
+  double detect_scale = 0.5;  // features found on the image resized by this factor
   int sift_octave_layers = 3;
-  int max_scene_features = 1500;        // 0: no limit (binary detectors need one)
-  int max_template_features = 0;        // 0: all (a capped template keeps only fine-scale features)
-  double ransac_threshold_px = 4.0;     // full-resolution pixels
-  bool refine = true;                   // direct template alignment after the coarse fit
+  int max_scene_features = 1500;     // 0: no limit (binary detectors need one)
+  int max_template_features = 0;     // 0: all (a capped template keeps only fine-scale features)
+  double ransac_threshold_px = 4.0;  // full-resolution pixels
+  bool refine = true;                // direct template alignment after the coarse fit
   int refine_iterations = 2;
-  int max_track_points = 160;           // template points used by refinement and tracking
-  int min_depth_samples = 60;           // fewer valid depth pixels: (b) is not used
+  int max_track_points = 160;  // template points used by refinement and tracking
+  int min_depth_samples = 60;  // fewer valid depth pixels: (b) is not used
   int flann_checks = 32;
-  std::uint64_t seed = 1;               // FLANN index builds and the depth-plane RANSAC
+  std::uint64_t seed = 1;  // FLANN index builds and the depth-plane RANSAC
   GateConfig gates;
 };
 

@@ -18,11 +18,11 @@ namespace labmm::core::vision {
 struct RefineResult {
   bool ok = false;
   cv::Matx33d h = cv::Matx33d::eye();
-  int tried = 0;       // template points inside the image
-  int followed = 0;    // points LK followed
-  int confirmed = 0;   // points that followed and agree with h
-  double ncc = 0.0;    // zero-mean normalised correlation inside the quadrilateral
-  double rms_px = 0.0; // residual of the confirmed points
+  int tried = 0;        // template points inside the image
+  int followed = 0;     // points LK followed
+  int confirmed = 0;    // points that followed and agree with h
+  double ncc = 0.0;     // zero-mean normalised correlation inside the quadrilateral
+  double rms_px = 0.0;  // residual of the confirmed points
 };
 
 class HomographyRefiner {

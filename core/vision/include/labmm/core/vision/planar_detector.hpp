@@ -19,8 +19,8 @@ namespace labmm::core::vision {
 
 // One frame as perception sees it: colour (BGR or grey, 8-bit) and optional aligned depth.
 struct FrameView {
-  cv::Mat image;   // CV_8UC3 (BGR) or CV_8UC1
-  cv::Mat depth;   // CV_16UC1, same size, or empty
+  cv::Mat image;  // CV_8UC3 (BGR) or CV_8UC1
+  cv::Mat depth;  // CV_16UC1, same size, or empty
   double depth_unit_m = 0.001;
   CameraIntrinsics camera;
 };
@@ -32,7 +32,9 @@ class PlanarDetector {
   // Returns the template's index. Features and the search index are built here, once.
   int add_template(const PlanarTemplate& tpl);
   int template_count() const { return static_cast<int>(templates_.size()); }
-  const PlanarTemplate& template_at(int i) const { return *templates_[static_cast<std::size_t>(i)]->tpl; }
+  const PlanarTemplate& template_at(int i) const {
+    return *templates_[static_cast<std::size_t>(i)]->tpl;
+  }
   const DetectorConfig& config() const { return config_; }
 
   // The best passing detection over all templates (or `only` when ≥ 0).

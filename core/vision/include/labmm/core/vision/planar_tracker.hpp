@@ -15,17 +15,17 @@ namespace labmm::core::vision {
 enum class TrackState : std::uint8_t { kSearching, kTracking, kLost };
 
 struct TrackerConfig {
-  int lk_levels = 2;            // covers ≈ 30 px of unpredicted motion
-  int iterations = 1;           // one LK pass per frame; the LK confirmation is the gate
+  int lk_levels = 2;   // covers ≈ 30 px of unpredicted motion
+  int iterations = 1;  // one LK pass per frame; the LK confirmation is the gate
   double min_confirmed_ratio = 0.5;
   int min_confirmed = 20;
-  bool redetect_on_loss = true; // the same frame, so a loss costs one detection, not a frame
+  bool redetect_on_loss = true;  // the same frame, so a loss costs one detection, not a frame
 };
 
 struct TrackUpdate {
   Detection detection;
   TrackState state = TrackState::kSearching;
-  bool redetected = false;      // a full detection ran in this frame
+  bool redetected = false;  // a full detection ran in this frame
 };
 
 class PlanarTracker {

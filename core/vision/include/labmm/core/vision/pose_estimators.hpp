@@ -15,10 +15,10 @@ namespace labmm::core::vision {
 struct PoseInput {
   const PlanarTemplate* tpl = nullptr;
   CameraIntrinsics camera;
-  cv::Matx33d h = cv::Matx33d::eye();                    // template pixels → image pixels
+  cv::Matx33d h = cv::Matx33d::eye();                         // template pixels → image pixels
   const std::vector<cv::Point2f>* template_points = nullptr;  // inlier pairs
   const std::vector<cv::Point2f>* image_points = nullptr;
-  cv::Mat depth;              // CV_16U aligned to the image, or empty
+  cv::Mat depth;  // CV_16U aligned to the image, or empty
   double depth_unit_m = 0.001;
 };
 
@@ -28,10 +28,10 @@ bool estimate_pose_three_point(const PoseInput& in, ObjectPose& out);
 
 struct DepthPlaneResult {
   bool ok = false;
-  int samples = 0;            // valid depth pixels inside the quadrilateral
+  int samples = 0;  // valid depth pixels inside the quadrilateral
   int plane_inliers = 0;
-  double depth_scale = 1.0;   // measured/metric: the depth's scale error against the template
-  double rms_m = 0.0;         // plane residual of the inliers
+  double depth_scale = 1.0;  // measured/metric: the depth's scale error against the template
+  double rms_m = 0.0;        // plane residual of the inliers
 };
 
 // (b) Robust plane fit (seeded RANSAC, then iterated least squares with a MAD threshold) to the

@@ -17,9 +17,9 @@ class RgbdRenderer {
   static cv::Matx33d plane_homography(const cv::Matx33d& k, const TexturedPlane& p);
 
  private:
-  cv::Mat colour_ss_;   // CV_32FC3 supersampled colour
-  cv::Mat depth_ss_;    // CV_32FC1 supersampled z-buffer
-  cv::Mat id_ss_;       // CV_16UC1
+  cv::Mat colour_ss_;  // CV_32FC3 supersampled colour
+  cv::Mat depth_ss_;   // CV_32FC1 supersampled z-buffer
+  cv::Mat id_ss_;      // CV_16UC1
   cv::Mat background_ss_;
 };
 

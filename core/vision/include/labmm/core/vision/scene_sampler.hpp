@@ -22,16 +22,16 @@ struct SceneObject {
 struct SamplerConfig {
   double min_distance_m = 0.3;
   double max_distance_m = 1.0;
-  double max_tilt_deg = 45.0;        // between the cover's normal and the line of sight
-  double absent_fraction = 0.2;      // single frames without the object
+  double max_tilt_deg = 45.0;    // between the cover's normal and the line of sight
+  double absent_fraction = 0.2;  // single frames without the object
   double occlusion_probability = 0.25;
-  double min_occlusion = 0.10;       // fraction of the cover hidden by a closer patch
+  double min_occlusion = 0.10;  // fraction of the cover hidden by a closer patch
   double max_occlusion = 0.30;
   int max_distractors = 2;
-  bool clutter = true;               // background photos and distractor planes
-  bool photometric = true;           // blur, gain, vignetting, noise, JPEG
-  bool depth_noise = true;           // the D435-like model
-  int sequence_frames = 60;          // moving-object sequences
+  bool clutter = true;       // background photos and distractor planes
+  bool photometric = true;   // blur, gain, vignetting, noise, JPEG
+  bool depth_noise = true;   // the D435-like model
+  int sequence_frames = 60;  // moving-object sequences
   double fps = 30.0;
 };
 

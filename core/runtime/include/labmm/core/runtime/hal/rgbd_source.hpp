@@ -35,18 +35,18 @@ struct PinholeIntrinsics {
 };
 
 struct RgbdFrame {
-  std::int64_t stamp_ns = 0;     // exposure time on the labmm clock
-  std::uint64_t sequence = 0;    // increments by one per frame; a gap means dropped frames
+  std::int64_t stamp_ns = 0;   // exposure time on the labmm clock
+  std::uint64_t sequence = 0;  // increments by one per frame; a gap means dropped frames
   ImageView8 colour;
   DepthView16 depth;
   PinholeIntrinsics intrinsics;
 };
 
 enum class FrameStatus : std::uint8_t {
-  kOk,          // `frame` holds a new frame
-  kNoFrame,     // nothing new yet (never blocks)
-  kEndOfStream, // a recorded sequence has ended
-  kError,       // the device failed; reopen it
+  kOk,           // `frame` holds a new frame
+  kNoFrame,      // nothing new yet (never blocks)
+  kEndOfStream,  // a recorded sequence has ended
+  kError,        // the device failed; reopen it
 };
 
 class RgbdSource {

@@ -1,0 +1,82 @@
+// Tracking a moving object through seeded render sequences: smooth 6-DoF motion, an occlusion
+// of 10–30 % by a closer patch, and five frames with the object out of view. The tracker must
+// follow (no full detection on most frames), stay within the source's 6 mm, report the loss and
+// re-acquire. `--cases N` sets the number of sequences.
+#include <gtest/gtest.h>
+
+#include "labmm/core/vision/benchmark_assets.hpp"
+#include "labmm/core/vision/planar_tracker.hpp"
+#include "labmm/core/vision/rgbd_renderer.hpp"
+#include "labmm/core/vision/scene_sampler.hpp"
+#include "labmm/test/test_options.hpp"
+
+namespace v = labmm::core::vision;
+
+TEST(PlanarTracker, FollowsThroughOcclusionLosesAndReacquires) {
+  const v::BenchmarkAssets assets = v::load_benchmark_assets();
+  ASSERT_TRUE(assets.ok()) << assets.missing;
+  const v::CameraIntrinsics camera;
+  v::SamplerConfig cfg;
+  cfg.sequence_frames = 45;
+  const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
+                                cfg);
+  v::PlanarDetector detector;
+  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
+    const auto& o = assets.objects[i];
+    detector.add_template(
+        v::PlanarTemplate(assets.object_names[i], o.texture, o.width_m, o.height_m));
+  }
+  v::PlanarTracker tracker(detector);
+  v::RgbdRenderer renderer;
+  v::RenderedFrame frame;
+  v::SeededRng rng(labmm::test::seed());
+  const auto sequences = labmm::test::case_count(2);
+  for (std::uint64_t q = 0; q < sequences; ++q) {
+    const std::vector<v::SampledScene> seq = sampler.sample_sequence(rng);
+    ASSERT_EQ(seq.size(), 45U);
+    tracker.reset();
+    int present = 0;
+    int within_6mm = 0;
+    int tracked = 0;
+    int occluded = 0;
+    int occluded_ok = 0;
+    bool was_absent = false;
+    int frames_to_reacquire = -1;
+    for (std::size_t k = 0; k < seq.size(); ++k) {
+      const v::SampledScene& sc = seq[k];
+      renderer.render(sc.scene, frame);
+      const v::FrameView view{frame.colour, frame.depth_mm, 0.001, camera};
+      const v::TrackUpdate u = tracker.update(view);
+      if (!sc.truth.present) {
+        EXPECT_FALSE(u.detection.detected)
+            << "sequence " << q << " frame " << k << ": absent object reported";
+        EXPECT_NE(u.state, v::TrackState::kTracking);
+        was_absent = true;
+        frames_to_reacquire = 0;
+        continue;
+      }
+      ++present;
+      const bool ok = u.detection.detected && u.detection.has_pose &&
+                      cv::norm(u.detection.pose.t_m - sc.truth.t_m) <= 0.006;
+      within_6mm += ok ? 1 : 0;
+      tracked += (u.state == v::TrackState::kTracking && !u.redetected) ? 1 : 0;
+      if (sc.truth.occluded_fraction > 0.0) {
+        ++occluded;
+        occluded_ok += ok ? 1 : 0;
+      }
+      if (was_absent && frames_to_reacquire >= 0) {
+        if (ok) {
+          was_absent = false;
+        } else {
+          ++frames_to_reacquire;
+        }
+      }
+    }
+    EXPECT_GE(within_6mm, present - 1) << "sequence " << q;
+    EXPECT_GE(tracked, present * 8 / 10) << "most frames should be tracked, not re-detected";
+    EXPECT_GT(occluded, 0);
+    EXPECT_GE(occluded_ok, occluded - 1);
+    EXPECT_FALSE(was_absent) << "not re-acquired after the object came back";
+    EXPECT_LE(frames_to_reacquire, 1);
+  }
+}

@@ -1,0 +1,7 @@
+# core/vision unit tests. Pure logic (pose maths, gates, the generator) is fast and runs under
+# the sanitizers too; the OpenCV-heavy ones (renders, detection on photos) run in Release only.
+labmm_add_test(NAME vision_geometry_test SOURCES geometry_test.cpp LABELS unit LIBS labmm_vision SANITIZE)
+labmm_add_test(NAME vision_renderer_test SOURCES renderer_test.cpp LABELS unit LIBS labmm_vision)
+labmm_add_test(NAME vision_real_photo_test SOURCES real_photo_test.cpp LABELS unit LIBS labmm_vision)
+labmm_add_test(NAME vision_pose_accuracy_test SOURCES pose_accuracy_test.cpp LABELS unit
+               LIBS labmm_vision ARGS --cases 10)
