@@ -9,6 +9,7 @@
 #include "labmm/core/vision/benchmark_assets.hpp"
 #include "labmm/core/vision/rgbd_renderer.hpp"
 #include "labmm/core/vision/scene_sampler.hpp"
+#include "labmm/core/vision/synthetic_camera.hpp"
 #include "labmm/test/test_options.hpp"
 
 namespace v = labmm::core::vision;
@@ -159,4 +160,34 @@ TEST(SceneSampler, SeededScenesRepeatAndOcclusionIsExact) {
     // little.
     EXPECT_NEAR(1.0 - visible / full, a.truth.occluded_fraction, 0.06);
   }
+}
+
+TEST(SyntheticCamera, RendersTheWorldFromTheCameraPoseThroughTheHal) {
+  // The plane of tilted_plane_scene() in the camera frame, put into a world where the camera
+  // sits at (0.1, 0.2, 0.3) turned by 0.2 rad about z: the view must be the same image.
+  const v::RenderScene in_camera = tilted_plane_scene();
+  cv::Matx33d world_r_cam;
+  cv::Rodrigues(cv::Vec3d(0, 0, 0.2), world_r_cam);
+  const cv::Vec3d world_t_cam(0.1, 0.2, 0.3);
+  v::RenderScene world = in_camera;
+  world.planes[0].r = world_r_cam * in_camera.planes[0].r;
+  world.planes[0].t_m = world_r_cam * in_camera.planes[0].t_m + world_t_cam;
+  world.background_normal = world_r_cam * in_camera.background_normal;
+  world.background_d = in_camera.background_d + world.background_normal.dot(world_t_cam);
+  v::SyntheticCamera camera(world);
+  labmm::core::runtime::RgbdFrame frame;
+  EXPECT_EQ(camera.try_next(frame), labmm::core::runtime::FrameStatus::kNoFrame);
+  camera.capture(world_r_cam, world_t_cam, 123);
+  ASSERT_EQ(camera.try_next(frame), labmm::core::runtime::FrameStatus::kOk);
+  EXPECT_EQ(frame.stamp_ns, 123);
+  EXPECT_EQ(frame.sequence, 1U);
+  EXPECT_EQ(camera.try_next(frame), labmm::core::runtime::FrameStatus::kNoFrame);
+  v::RgbdRenderer r;
+  v::RenderedFrame direct;
+  r.render(in_camera, direct);
+  EXPECT_LE(cv::norm(direct.colour, camera.last().colour, cv::NORM_INF), 1.0);
+  EXPECT_LE(cv::norm(direct.depth_mm, camera.last().depth_mm, cv::NORM_INF), 1.0);
+  ASSERT_EQ(frame.colour.width, 640);
+  EXPECT_EQ(frame.colour.data, camera.last().colour.data);
+  EXPECT_NEAR(frame.intrinsics.fx_px, 615.0, 1e-12);
 }
