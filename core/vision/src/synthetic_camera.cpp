@@ -38,7 +38,8 @@ runtime::FrameStatus SyntheticCamera::try_next(runtime::RgbdFrame& frame) {
                   static_cast<std::int32_t>(frame_.colour.step)};
   frame.depth = {reinterpret_cast<const std::uint16_t*>(frame_.depth_mm.data), frame_.depth_mm.cols,
                  frame_.depth_mm.rows, static_cast<std::int32_t>(frame_.depth_mm.step), 0.001};
-  frame.intrinsics = {view_.camera.fx_px, view_.camera.fy_px, view_.camera.cx_px, view_.camera.cy_px};
+  frame.intrinsics = {view_.camera.fx_px, view_.camera.fy_px, view_.camera.cx_px,
+                      view_.camera.cy_px};
   return runtime::FrameStatus::kOk;
 }
 

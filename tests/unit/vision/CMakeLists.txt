@@ -5,3 +5,7 @@ labmm_add_test(NAME vision_renderer_test SOURCES renderer_test.cpp LABELS unit L
 labmm_add_test(NAME vision_real_photo_test SOURCES real_photo_test.cpp LABELS unit LIBS labmm_vision)
 labmm_add_test(NAME vision_pose_accuracy_test SOURCES pose_accuracy_test.cpp LABELS unit
                LIBS labmm_vision ARGS --cases 10)
+if(TARGET labmm_camera)
+  labmm_add_test(NAME camera_recorded_sequence_test SOURCES recorded_sequence_test.cpp LABELS unit
+                 LIBS labmm_camera labmm_vision)
+endif()
