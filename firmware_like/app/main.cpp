@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   fw::add_workspace_command(app, exit_code);
   fw::add_exec_demo_command(app, exit_code);
   fw::add_gripper_command(app, exit_code);
+  fw::add_detect_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -12,5 +12,6 @@ void add_ik_command(CLI::App& app, int& exit_code);
 void add_workspace_command(CLI::App& app, int& exit_code);
 void add_exec_demo_command(CLI::App& app, int& exit_code);
 void add_gripper_command(CLI::App& app, int& exit_code);
+void add_detect_command(CLI::App& app, int& exit_code);
 
 }  // namespace labmm::firmware
