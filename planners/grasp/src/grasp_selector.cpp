@@ -316,6 +316,7 @@ struct GraspSelector::Impl {
         return;
       }
     }
+    if (pick_index >= merged_count) return;
     const Candidate& c = merged[static_cast<std::size_t>(pick_index++)];
     for (int i = 0; i < start_count; ++i) {
       if (same_basin(starts[static_cast<std::size_t>(i)].origin, c)) return;
@@ -601,6 +602,10 @@ GraspSelector::GraspSelector(const robot::ArmModel& model, const robot::ArmFrame
 }
 
 GraspSelector::~GraspSelector() = default;
+
+int GraspSelector::evaluations_spent() const {
+  return impl_->evaluations;
+}
 
 bool GraspSelector::start(const GraspRequest& request) {
   if (request.families == nullptr || request.family_count < 1 ||

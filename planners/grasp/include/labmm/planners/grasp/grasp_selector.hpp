@@ -94,6 +94,8 @@ class GraspSelector {
   const GraspChoice& select(const GraspRequest& request);
 
   const GraspChoice& result() const { return result_; }
+  // Evaluations spent so far on the selection in progress (or the last one).
+  int evaluations_spent() const;
   // Forget the previous choice (the next `follow` request starts fresh).
   void reset_follow() { has_previous_ = false; }
   const SelectorConfig& config() const { return config_; }
