@@ -15,7 +15,8 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kPenalty = -1e3;  // objective of a point the branch cannot reach
 constexpr int kMaxDims = 4;
-constexpr int kConstraintCount = 3;  // clearance, singularity floor, tilt cone
+constexpr int kConstraintCount = 3;        // clearance, singularity floor, tilt cone
+constexpr int kMaxLocalEvaluations = 256;  // per start (SelectorConfig::local_evaluations)
 
 struct Candidate {
   double objective = -std::numeric_limits<double>::infinity();
@@ -34,9 +35,9 @@ struct Best {
 
 struct Start {
   Candidate origin{};
-  GraspParams resume{};  // where the next run begins
-  int evals_left = 0;
-  double step_scale = 1.0;
+  GraspParams base{};  // where the run begins (fixed, so that a resumed run replays exactly)
+  bool started = false;
+  int evals_left = 0;  // fresh evaluations this start may still spend
   bool done = false;
   Best best{};
 };
@@ -100,8 +101,16 @@ struct GraspSelector::Impl {
   std::array<int, kMaxDims> dims{};  // parameter index (0 yaw, 1 offset, 2 tilt x, 3 tilt y)
   int dim_count = 0;
   GraspParams run_base{};
-  int run_evals = 0;
-  int run_max = 0;
+  // A run cut by the end of a slice is re-run from the same start in the next slice: NLopt is
+  // deterministic, so it asks for the same points again and this memo answers them for free.
+  struct MemoEntry {
+    std::array<double, kMaxDims> x{};
+    double f = 0.0;
+    std::array<double, kConstraintCount> c{};
+  };
+  std::array<MemoEntry, kMaxLocalEvaluations> memo{};
+  int memo_count = 0;
+  int memo_index = 0;
   nlopt_opt run_opt = nullptr;
   std::array<double, kMaxDims> last_x{};
   bool last_valid = false;
@@ -291,8 +300,7 @@ struct GraspSelector::Impl {
     Start& s = starts[static_cast<std::size_t>(start_count++)];
     s = Start{};
     s.origin = c;
-    s.resume = c.params;
-    s.evals_left = std::max(0, cfg().local_evaluations);
+    s.evals_left = std::clamp(cfg().local_evaluations, 0, kMaxLocalEvaluations);
     if (best != nullptr) s.best = *best;
   }
 
@@ -389,16 +397,40 @@ struct GraspSelector::Impl {
     if (same) return;
     for (int i = 0; i < dim_count; ++i) last_x[static_cast<std::size_t>(i)] = x[i];
     last_valid = true;
+    if (memo_index < memo_count) {
+      const MemoEntry& e = memo[static_cast<std::size_t>(memo_index)];
+      bool replay = true;
+      for (int i = 0; replay && i < dim_count; ++i)
+        replay = e.x[static_cast<std::size_t>(i)] == x[i];
+      if (replay) {
+        ++memo_index;
+        last_f = e.f;
+        last_c = e.c;
+        return;
+      }
+      memo_count = memo_index;  // diverged (should not happen): evaluate from here on
+    }
     const GraspParams p = params_of(x);
     const double cone = cone_constraint(*run_family, p);
-    if (run_evals >= run_max || !spend()) {
-      // The bound is hard: NLopt may ask once more than maxeval in some paths.
+    if (run->evals_left <= 0 || !spend()) {
+      // Out of this slice (or of the start's budget): stop; the next slice replays up to here.
       nlopt_force_stop(run_opt);
       last_f = kPenalty;
       last_c = {1.0, 1.0, cone};
       return;
     }
-    ++run_evals;
+    --run->evals_left;
+    evaluate_fresh(x, p, cone);
+    if (memo_count < kMaxLocalEvaluations) {
+      MemoEntry& e = memo[static_cast<std::size_t>(memo_count++)];
+      for (int i = 0; i < dim_count; ++i) e.x[static_cast<std::size_t>(i)] = x[i];
+      e.f = last_f;
+      e.c = last_c;
+      memo_index = memo_count;
+    }
+  }
+
+  void evaluate_fresh(const double* /*x*/, const GraspParams& p, double cone) {
     ConfigScore s;
     double clearance = 0.0;
     if (!score_branch(*run_family, p, run->origin.branch, s, clearance)) {
@@ -436,12 +468,19 @@ struct GraspSelector::Impl {
     for (unsigned i = 0; i < m; ++i) result[i] = self->last_c[i];
   }
 
-  // Runs (or resumes) start `run` with at most `budget` evaluations.
-  void local_run(Start& s, int budget) {
+  // Runs start s until it converges, spends its evaluations or the slice ends (then the next
+  // slice re-runs it, the memo replaying what was already evaluated).
+  void local_run(Start& s) {
     run = &s;
     run_family = &req.families[s.origin.family];
     const GraspFamily& f = *run_family;
-    run_base = s.best.valid ? s.best.params : s.resume;
+    if (!s.started) {
+      s.started = true;
+      s.base = s.best.valid ? s.best.params : s.origin.params;
+      memo_count = 0;
+    }
+    memo_index = 0;
+    run_base = s.base;
     dim_count = 0;
     std::array<double, kMaxDims> lb{};
     std::array<double, kMaxDims> ub{};
@@ -455,7 +494,7 @@ struct GraspSelector::Impl {
       lb[i] = lo;
       ub[i] = hi;
       x[i] = std::clamp(param_ref(run_base, d), lo, hi);
-      dx[i] = std::min(step * s.step_scale, 0.5 * (hi - lo));
+      dx[i] = std::min(step, 0.5 * (hi - lo));
       xtol[i] = tol;
     };
     const double y0 = run_base.yaw_rad;
@@ -480,27 +519,19 @@ struct GraspSelector::Impl {
     }
     if (opts_algorithm != cfg().algorithm) build_opts();
     run_opt = opts[static_cast<std::size_t>(dim_count - 1)];
-    run_max = std::min(budget, s.evals_left);
-    run_evals = 0;
     last_valid = false;
     nlopt_set_lower_bounds(run_opt, lb.data());
     nlopt_set_upper_bounds(run_opt, ub.data());
     nlopt_set_initial_step(run_opt, dx.data());
     nlopt_set_xtol_abs(run_opt, xtol.data());
-    nlopt_set_maxeval(run_opt, run_max);
+    // NLopt counts the replayed evaluations too; the start's own budget is enforced above.
+    nlopt_set_maxeval(run_opt, std::clamp(cfg().local_evaluations, 1, kMaxLocalEvaluations));
     nlopt_set_force_stop(run_opt, 0);
     nlopt_srand(static_cast<unsigned long>(cfg().seed));  // determinism (shared/ARCHITECTURE.md)
     double f_opt = 0.0;
     const nlopt_result r = nlopt_optimize(run_opt, x.data(), &f_opt);
-    s.evals_left -= run_evals;
-    const bool cut_by_slice = r == NLOPT_MAXEVAL_REACHED && run_max < s.evals_left + run_evals;
-    if (cut_by_slice || (r == NLOPT_FORCED_STOP && s.evals_left > 0)) {
-      s.resume = params_of(x.data());
-      s.step_scale *= 0.5;
-    } else {
-      s.done = true;
-    }
-    if (s.evals_left <= 0) s.done = true;
+    // Forced stop with evaluations left: the slice ended; anything else: the start is finished.
+    if (r != NLOPT_FORCED_STOP || s.evals_left <= 0) s.done = true;
     run = nullptr;
   }
 
@@ -671,12 +702,8 @@ StepResult GraspSelector::step(int max_evaluations) {
           s.phase = Phase::kFinish;
           break;
         }
-        // A run needs a few evaluations to build its first model: wait for the next slice
-        // rather than start one with crumbs (unless this slice began with crumbs).
-        if (s.slice_left <= 0 || (s.slice_left < kMaxDims + 2 && s.slice_used > 0)) {
-          return StepResult::kWorking;
-        }
-        s.local_run(s.starts[static_cast<std::size_t>(s.local_index)], s.slice_left);
+        if (s.slice_left <= 0) return StepResult::kWorking;
+        s.local_run(s.starts[static_cast<std::size_t>(s.local_index)]);
         break;
       }
       case Phase::kFinish:

@@ -224,10 +224,12 @@ TEST(GraspSelector, StepsNeverSpendMoreThanTheirBudget) {
       ASSERT_TRUE(c.ok());
       EXPECT_EQ(c.evaluations, spent);
       fx.expect_constraints_met(sel, T_o, c);
-      // Sliced and to-completion selections agree closely (a cut run resumes from its best).
+      // A sliced selection replays its cut runs: it is the one run to completion, bit for bit.
       grasp::GraspSelector whole(fx.model, fx.frames, &fx.clearance, manipulability_only());
       const grasp::GraspChoice w = whole.select(fx.request(T_o));
-      EXPECT_GT(c.score.manipulability, 0.95 * w.score.manipulability) << "budget " << budget;
+      EXPECT_EQ(w.evaluations, c.evaluations) << "budget " << budget;
+      EXPECT_EQ(0, std::memcmp(w.score.q_rad.data(), c.score.q_rad.data(), sizeof(double) * 6))
+          << "budget " << budget;
     }
   }
 }

@@ -11,8 +11,9 @@
 //      scene, plus the previous choice when following;
 //   3. local: NLopt from each start on its branch (LN_COBYLA with the clearance, singularity-floor
 //      and tilt-cone constraints; or LN_BOBYQA / LN_SBPLX on a penalised objective), a bounded
-//      number of evaluations per start, nlopt::srand(seed) before each run; a start cut by the end
-//      of a slice resumes from its best point in the next slice;
+//      number of evaluations per start, nlopt::srand(seed) before each run; a run cut by the end
+//      of a slice is re-run in the next slice from the same start, a memo answering the points
+//      NLopt asks again, so a sliced selection equals the one run to completion, bit for bit;
 //   4. finish: for an axial family the symmetry copies (θ6 ± k·period) are compared, the best
 //      feasible result wins unless following and the previous branch is within `hysteresis` of it.
 // The selector's own code does not allocate after construction; NLopt allocates its work arrays
