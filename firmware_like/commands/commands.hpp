@@ -13,5 +13,6 @@ void add_workspace_command(CLI::App& app, int& exit_code);
 void add_exec_demo_command(CLI::App& app, int& exit_code);
 void add_gripper_command(CLI::App& app, int& exit_code);
 void add_detect_command(CLI::App& app, int& exit_code);
+void add_grasp_command(CLI::App& app, int& exit_code);
 
 }  // namespace labmm::firmware
