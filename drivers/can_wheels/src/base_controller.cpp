@@ -238,7 +238,8 @@ void BaseController::run_running(std::int64_t now_ns) {
   if (!timed_out) {
     target = kinematics_.wheel_speeds({command_.vx_mps, command_.vy_mps, command_.omega_radps});
   }
-  state_.saturation_scale = core::robot::MecanumKinematics::saturate(target, config_.max_wheel_radps);
+  state_.saturation_scale =
+      core::robot::MecanumKinematics::saturate(target, config_.max_wheel_radps);
   send_setpoints(limiter_.step(target));
   send(make_system(system_api::kHeartbeat));
   send_polls();

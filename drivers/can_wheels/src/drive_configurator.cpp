@@ -53,7 +53,8 @@ CanFrame DriveConfigurator::write_frame(int action) const {
   if (k == 0) return make_voltage_disable(dev);
   if (k == 1) return make_speed_disable(dev);
   const auto& item = items_[static_cast<std::size_t>((k - 2) / 2)];
-  if ((k - 2) % 2 == 0) return make_frame(item.api_class, item.api_index, dev, item.bytes.data(), item.len);
+  if ((k - 2) % 2 == 0)
+    return make_frame(item.api_class, item.api_index, dev, item.bytes.data(), item.len);
   return make_read(item.api_class, item.api_index, dev);
 }
 

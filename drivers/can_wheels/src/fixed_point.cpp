@@ -20,10 +20,18 @@ Int to_fixed(double value, double one) {
 
 }  // namespace
 
-std::int32_t to_q16_16(double value) { return to_fixed<std::int32_t>(value, 65536.0); }
-double from_q16_16(std::int32_t raw) { return static_cast<double>(raw) / 65536.0; }
-std::int16_t to_q8_8(double value) { return to_fixed<std::int16_t>(value, 256.0); }
-double from_q8_8(std::int16_t raw) { return static_cast<double>(raw) / 256.0; }
+std::int32_t to_q16_16(double value) {
+  return to_fixed<std::int32_t>(value, 65536.0);
+}
+double from_q16_16(std::int32_t raw) {
+  return static_cast<double>(raw) / 65536.0;
+}
+std::int16_t to_q8_8(double value) {
+  return to_fixed<std::int16_t>(value, 256.0);
+}
+double from_q8_8(std::int16_t raw) {
+  return static_cast<double>(raw) / 256.0;
+}
 
 void put_le32(std::uint8_t* out, std::int32_t value) {
   const auto u = static_cast<std::uint32_t>(value);
@@ -34,9 +42,9 @@ void put_le32(std::uint8_t* out, std::int32_t value) {
 }
 
 std::int32_t get_le32(const std::uint8_t* in) {
-  const std::uint32_t u = static_cast<std::uint32_t>(in[0]) | (static_cast<std::uint32_t>(in[1]) << 8) |
-                          (static_cast<std::uint32_t>(in[2]) << 16) |
-                          (static_cast<std::uint32_t>(in[3]) << 24);
+  const std::uint32_t u =
+      static_cast<std::uint32_t>(in[0]) | (static_cast<std::uint32_t>(in[1]) << 8) |
+      (static_cast<std::uint32_t>(in[2]) << 16) | (static_cast<std::uint32_t>(in[3]) << 24);
   return static_cast<std::int32_t>(u);
 }
 

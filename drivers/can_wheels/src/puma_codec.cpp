@@ -1,6 +1,5 @@
 #include "labmm/drivers/can_wheels/puma_codec.hpp"
 
-
 #include "labmm/drivers/can_wheels/fixed_point.hpp"
 
 namespace labmm::drivers::can_wheels {
@@ -66,7 +65,9 @@ CanFrame make_clear_power_flag(std::uint8_t device) {
   return make_write_u8(ApiClass::kStatus, status_api::kPower, device, 1);
 }
 
-CanFrame make_ack(std::uint8_t device) { return make_read(ApiClass::kAck, 0, device); }
+CanFrame make_ack(std::uint8_t device) {
+  return make_read(ApiClass::kAck, 0, device);
+}
 
 CanFrame make_system(std::uint8_t system_index, std::uint8_t device) {
   CanFrame f;

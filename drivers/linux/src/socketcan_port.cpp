@@ -72,7 +72,8 @@ namespace {
 }  // namespace
 
 bool passes_filters(const CanPortOptions& options, std::uint32_t raw_can_id) {
-  if ((raw_can_id & CAN_ERR_FLAG) != 0) return (raw_can_id & options.error_mask & CAN_ERR_MASK) != 0;
+  if ((raw_can_id & CAN_ERR_FLAG) != 0)
+    return (raw_can_id & options.error_mask & CAN_ERR_MASK) != 0;
   if (options.filter_count == 0) return true;
   for (std::size_t i = 0; i < options.filter_count; ++i) {
     const ::can_filter k = to_kernel_filter(options.filters[i]);
@@ -83,7 +84,9 @@ bool passes_filters(const CanPortOptions& options, std::uint32_t raw_can_id) {
 
 SocketCanPort::SocketCanPort(const CanPortOptions& options) : options_(options) {}
 
-SocketCanPort::~SocketCanPort() { close(); }
+SocketCanPort::~SocketCanPort() {
+  close();
+}
 
 bool SocketCanPort::open() {
   close();

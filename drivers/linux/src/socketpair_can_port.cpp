@@ -12,7 +12,9 @@ namespace labmm::drivers::linux {
 using core::runtime::CanFrame;
 using core::runtime::CanStatus;
 
-SocketpairCanPort::~SocketpairCanPort() { close(); }
+SocketpairCanPort::~SocketpairCanPort() {
+  close();
+}
 
 bool SocketpairCanPort::connect(SocketpairCanPort& a, SocketpairCanPort& b) {
   a.close();

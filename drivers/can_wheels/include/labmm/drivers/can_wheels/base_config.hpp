@@ -10,7 +10,7 @@ namespace labmm::drivers::can_wheels {
 
 struct BaseConfig {
   // The SocketCAN interface the wiring opens (the controller itself only sees a CanPort).
-  std::array<char, 16> interface{'c', 'a', 'n', '0'};
+  std::array<char, 16> interface { 'c', 'a', 'n', '0' };
   std::array<std::uint8_t, 4> device{3, 5, 2, 4};
   // +1: a positive motor speed drives the robot forward. The right-hand drives are mounted
   // mirrored.
@@ -28,7 +28,7 @@ struct BaseConfig {
   // After a bus-off with no CAN_ERR_RESTARTED frame, a received data frame also ends the wait.
   std::int64_t bus_off_min_wait_ns = 50'000'000;
 
-  double max_wheel_radps = 14.5;        // about 1.1 m/s at r = 0.0759 m
+  double max_wheel_radps = 14.5;         // about 1.1 m/s at r = 0.0759 m
   double max_wheel_accel_radps2 = 20.0;  // about 1.5 m/s^2
 
   // Drive speed loop (written and read back at start-up).

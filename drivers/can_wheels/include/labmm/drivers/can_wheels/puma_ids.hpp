@@ -29,14 +29,14 @@ namespace voltage_api {
 inline constexpr std::uint8_t kEnable = 0, kDisable = 1, kSet = 2, kSetRamp = 3;
 }
 namespace speed_api {
-inline constexpr std::uint8_t kEnable = 0, kDisable = 1, kSet = 2, kProportional = 3,
-                              kIntegral = 4, kDerivative = 5, kReference = 6;
+inline constexpr std::uint8_t kEnable = 0, kDisable = 1, kSet = 2, kProportional = 3, kIntegral = 4,
+                              kDerivative = 5, kReference = 6;
 inline constexpr std::uint8_t kReferenceEncoder = 3;  // quadrature encoder
 }  // namespace speed_api
 namespace status_api {
-inline constexpr std::uint8_t kOutputPercent = 0, kBusVoltage = 1, kCurrent = 2,
-                              kTemperature = 3, kPosition = 4, kSpeed = 5, kLimits = 6,
-                              kFaults = 7, kPower = 8, kControlMode = 9, kOutputVolts = 10;
+inline constexpr std::uint8_t kOutputPercent = 0, kBusVoltage = 1, kCurrent = 2, kTemperature = 3,
+                              kPosition = 4, kSpeed = 5, kLimits = 6, kFaults = 7, kPower = 8,
+                              kControlMode = 9, kOutputVolts = 10;
 }
 namespace config_api {
 inline constexpr std::uint8_t kBrushes = 0, kEncoderLines = 1, kPotTurns = 2, kBrakeCoast = 3,
@@ -50,8 +50,8 @@ inline constexpr std::uint8_t kHalt = 0, kReset = 1, kDeviceAssign = 2, kDeviceQ
 
 inline constexpr std::uint8_t kFaultCurrent = 0x01, kFaultTemperature = 0x02,
                               kFaultBusVoltage = 0x04, kFaultGateDrive = 0x08;
-inline constexpr std::uint8_t kModeVoltage = 0, kModeCurrent = 1, kModeSpeed = 2,
-                              kModePosition = 3, kModeVoltageCompensation = 4;
+inline constexpr std::uint8_t kModeVoltage = 0, kModeCurrent = 1, kModeSpeed = 2, kModePosition = 3,
+                              kModeVoltageCompensation = 4;
 
 constexpr std::uint32_t puma_id(ApiClass api_class, std::uint8_t api_index, std::uint8_t device) {
   return (kDeviceTypeMotorController << 24) | (kManufacturerPuma << 16) |
@@ -72,9 +72,10 @@ struct PumaIdFields {
 };
 
 constexpr PumaIdFields split_id(std::uint32_t id) {
-  return {static_cast<std::uint8_t>((id >> 24) & 0x1Fu), static_cast<std::uint8_t>((id >> 16) & 0xFFu),
-          static_cast<std::uint8_t>((id >> 10) & 0x3Fu), static_cast<std::uint8_t>((id >> 6) & 0x0Fu),
-          static_cast<std::uint8_t>(id & 0x3Fu)};
+  return {static_cast<std::uint8_t>((id >> 24) & 0x1Fu),
+          static_cast<std::uint8_t>((id >> 16) & 0xFFu),
+          static_cast<std::uint8_t>((id >> 10) & 0x3Fu),
+          static_cast<std::uint8_t>((id >> 6) & 0x0Fu), static_cast<std::uint8_t>(id & 0x3Fu)};
 }
 
 // The receive filter that passes every Puma motor-controller frame (id & mask == id of class 0).

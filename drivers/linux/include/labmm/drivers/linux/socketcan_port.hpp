@@ -38,11 +38,11 @@ inline constexpr std::uint32_t kCanErrRestarted = 0x100;
 inline constexpr std::uint32_t kCanErrAll = 0x1FFFFFFF;
 
 struct CanPortOptions {
-  std::array<char, 16> interface{'c', 'a', 'n', '0'};  // IFNAMSIZ
+  std::array<char, 16> interface { 'c', 'a', 'n', '0' };  // IFNAMSIZ
   std::array<CanFilter, kMaxCanFilters> filters{};
   std::size_t filter_count = 0;  // 0: receive every data frame
-  std::uint32_t error_mask = kCanErrTxTimeout | kCanErrController | kCanErrBusOff |
-                             kCanErrBusError | kCanErrRestarted;
+  std::uint32_t error_mask =
+      kCanErrTxTimeout | kCanErrController | kCanErrBusOff | kCanErrBusError | kCanErrRestarted;
 
   // Sets interface from a C string (truncated to 15 characters).
   void set_interface(const char* name);

@@ -26,14 +26,14 @@ struct BaseSafetyMsg {
 };
 
 enum class BaseMode : std::uint8_t {
-  kIdle = 0,         // not started
-  kConfiguring = 1,  // writing and verifying the drives' configuration (start-up, after a reset)
-  kRunning = 2,      // set-points flow
-  kEstop = 3,        // latched until re-enabled
-  kBusOff = 4,       // the CAN controller is bus-off: waiting for the restart
-  kLinkDown = 5,     // the interface is down (ENETDOWN): waiting to reopen
+  kIdle = 0,           // not started
+  kConfiguring = 1,    // writing and verifying the drives' configuration (start-up, after a reset)
+  kRunning = 2,        // set-points flow
+  kEstop = 3,          // latched until re-enabled
+  kBusOff = 4,         // the CAN controller is bus-off: waiting for the restart
+  kLinkDown = 5,       // the interface is down (ENETDOWN): waiting to reopen
   kStaleFeedback = 6,  // a drive stopped answering: stopped until all answer, then reconfigure
-  kFault = 7,        // configuration could not be verified: needs a re-enable
+  kFault = 7,          // configuration could not be verified: needs a re-enable
 };
 
 // Fault bits (BaseStateMsg::faults: the ones active now).

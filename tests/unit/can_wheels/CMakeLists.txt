@@ -1,0 +1,8 @@
+# drivers/can_wheels and the CAN ports of drivers/linux: codec, ports, base controller against
+# simulated drives in virtual time. All fast and deterministic: also run under the sanitizers.
+labmm_add_test(NAME puma_codec_test SOURCES puma_codec_test.cpp
+  LABELS unit LIBS labmm_can_wheels ARGS --cases 20000 SANITIZE)
+labmm_add_test(NAME can_ports_test SOURCES can_ports_test.cpp
+  LABELS unit LIBS labmm_linux SANITIZE)
+labmm_add_test(NAME base_controller_test SOURCES base_controller_test.cpp
+  LABELS unit LIBS labmm_can_wheels labmm_sim_puma labmm_linux SANITIZE)
