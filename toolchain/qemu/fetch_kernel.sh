@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Fetches Debian's stock kernel (the package linux-image-amd64 depends on; the cloud kernel has
+# no CAN) and extracts vmlinuz plus the four CAN modules into a cache directory, once.
+#   usage: fetch_kernel.sh [CACHE_DIR]    prints the directory holding vmlinuz and *.ko
+# The .deb is downloaded with `apt-get download` (not installed: no root needed). Modules that
+# ship compressed (.ko.xz, .ko.zst) are decompressed here, since busybox insmod may not.
+set -euo pipefail
+
+CACHE=${1:-${LABMM_QEMU_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/labmm/qemu}}
+mkdir -p "$CACHE"
+exec 9>"$CACHE/.lock"
+flock 9
+
+log() { printf 'fetch_kernel: %s\n' "$*" >&2; }
+
+# The versioned package behind the metapackage, e.g. linux-image-6.1.0-58-amd64.
+PKG=$(apt-cache depends linux-image-amd64 2>/dev/null |
+      awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
+if [ -z "$PKG" ]; then
+  # No apt metadata for it: fall back to whatever kernel is already cached.
+  DIR=$(ls -d "$CACHE"/linux-image-*/ 2>/dev/null | sort | tail -n 1 || true)
+  [ -n "$DIR" ] && [ -f "$DIR/vmlinuz" ] && { echo "${DIR%/}"; exit 0; }
+  log "cannot resolve linux-image-amd64's kernel package (apt-cache depends) and none cached"
+  exit 1
+fi
+
+OUT="$CACHE/$PKG"
+MODULES=(can can-raw can-dev vcan)
+if [ -f "$OUT/vmlinuz" ] && [ -f "$OUT/vcan.ko" ]; then
+  echo "$OUT"
+  exit 0
+fi
+
+DEB=$(ls "$CACHE/${PKG}"_*.deb 2>/dev/null | head -n 1 || true)
+if [ -z "$DEB" ]; then
+  log "downloading $PKG (once; cached in $CACHE)"
+  (cd "$CACHE" && apt-get download -q "$PKG" >&2)
+  DEB=$(ls "$CACHE/${PKG}"_*.deb | head -n 1)
+fi
+
+TMP=$(mktemp -d "$CACHE/extract.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+dpkg-deb -x "$DEB" "$TMP"
+mkdir -p "$OUT.tmp"
+cp "$TMP"/boot/vmlinuz-* "$OUT.tmp/vmlinuz"
+for m in "${MODULES[@]}"; do
+  f=$( (find "$TMP/lib/modules" "$TMP/usr/lib/modules" -name "$m.ko*" 2>/dev/null || true) | head -n 1)
+  [ -n "$f" ] || { log "module $m not found in $PKG"; exit 1; }
+  case "$f" in
+    *.ko.xz) xz -dc "$f" >"$OUT.tmp/$m.ko" ;;
+    *.ko.zst) zstd -qdc "$f" >"$OUT.tmp/$m.ko" ;;
+    *.ko.gz) gzip -dc "$f" >"$OUT.tmp/$m.ko" ;;
+    *) cp "$f" "$OUT.tmp/$m.ko" ;;
+  esac
+done
+rm -rf "$OUT"
+mv "$OUT.tmp" "$OUT"
+echo "$OUT"
