@@ -55,7 +55,7 @@ timeout 150 qemu-system-x86_64 -accel tcg -m 512 -smp 1 -nographic -no-reboot -n
   -kernel "$KERNEL_DIR/vmlinuz" -initrd "$WORK/initramfs.cpio.gz" \
   -append 'console=ttyS0 panic=-1 quiet' </dev/null | tee "$LOG" || true
 
-CODE=$(tr -d '\r' <"$LOG" | sed -n 's/^LABMM_GUEST_EXIT=\([0-9]*\)$/\1/p' | tail -n 1)
+CODE=$(tr -d '\r' <"$LOG" | sed -n 's/.*LABMM_GUEST_EXIT=\([0-9]*\).*/\1/p' | tail -n 1)
 if [ -z "$CODE" ]; then
   echo "run_can_qemu: no exit line on the guest console (boot failed or timed out)"
   exit 1
