@@ -293,8 +293,11 @@ void BaseController::step(std::int64_t now_ns) {
       if (r == DriveConfigurator::Result::kDone) {
         ++state_.configurations;
         state_.feedback_stamp_ns.fill(now_ns);  // staleness counts from the first set-point
-      } else if (r == DriveConfigurator::Result::kFailed) {
+      } else if (r == DriveConfigurator::Result::kMismatch) {
         config_failed_ = true;
+      } else if (r == DriveConfigurator::Result::kNoAnswer) {
+        stale_ = true;  // wait until every drive answers, then configure again
+        ++state_.stale_faults;
       }
       state_.verify_failures = configurator_.verify_failures();
       break;

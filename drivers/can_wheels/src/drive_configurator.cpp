@@ -133,7 +133,7 @@ DriveConfigurator::Result DriveConfigurator::step(CanPort& port, std::int64_t no
     ++verify_failures_;
     if (attempt_ >= config_.config_attempts) {
       phase_ = Phase::kIdle;
-      return Result::kFailed;
+      return mismatch_ ? Result::kMismatch : Result::kNoAnswer;
     }
     restart(now_ns);
   }

@@ -70,8 +70,7 @@ TEST(BaseSimScenario, RandomFaultsKeepInvariantsAndRecover) {
     Invariants inv;
     int period = 0;
     std::int64_t last_command_ns = -1'000'000'000'000;
-    int silent_until = -1;
-    int silent_wheel = 0;
+    int silent_until[4] = {-1, -1, -1, -1};
     int link_up_at = -1;
     bool estop = false;
     int estop_release_at = -1;
@@ -93,11 +92,12 @@ TEST(BaseSimScenario, RandomFaultsKeepInvariantsAndRecover) {
           case 1:
             rig.bus.inject_bus_off(rig.now_ns, 20'000'000 * (1 + rng.below(20)));
             break;
-          case 2:
-            silent_wheel = rng.below(4);
-            rig.bus.set_silent(static_cast<std::size_t>(silent_wheel), true);
-            silent_until = period + 5 + rng.below(40);
+          case 2: {
+            const int wheel = rng.below(4);
+            rig.bus.set_silent(static_cast<std::size_t>(wheel), true);
+            silent_until[wheel] = period + 5 + rng.below(40);
             break;
+          }
           case 3:
             rig.host_port.set_link_up(false);
             link_up_at = period + 1 + rng.below(30);
@@ -109,7 +109,9 @@ TEST(BaseSimScenario, RandomFaultsKeepInvariantsAndRecover) {
             break;
         }
       }
-      if (period == silent_until) rig.bus.set_silent(static_cast<std::size_t>(silent_wheel), false);
+      for (std::size_t i = 0; i < 4; ++i) {
+        if (period == silent_until[i]) rig.bus.set_silent(i, false);
+      }
       if (period == link_up_at) rig.host_port.set_link_up(true);
       if (estop && period == estop_release_at) {
         rig.press_estop(false);

@@ -75,7 +75,7 @@ class TamperingPort final : public rt::CanPort {
   explicit TamperingPort(rt::CanPort& inner) : inner_(inner) {}
   CanStatus try_send(const CanFrame& f) override {
     CanFrame out = f;
-    if (!tampered_ && f.len == 2 &&
+    if ((!tampered_ || persistent_) && f.len == 2 &&
         f.id == cw::puma_id(cw::ApiClass::kConfiguration, cw::config_api::kEncoderLines, 5)) {
       out.data[0] = 0xFF;
       tampered_ = true;
@@ -84,6 +84,7 @@ class TamperingPort final : public rt::CanPort {
   }
   CanStatus try_receive(CanFrame& f) override { return inner_.try_receive(f); }
   bool tampered_ = false;
+  bool persistent_ = false;
 
  private:
   rt::CanPort& inner_;
@@ -108,18 +109,48 @@ TEST(BaseController, ReadBackMismatchIsRewritten) {
   EXPECT_EQ(base.bus.drive(1).encoder_lines(), 1024);
 }
 
-TEST(BaseController, SilentDriveAtStartUpFailsAfterAttemptsThenReEnables) {
+TEST(BaseController, SilentDriveAtStartUpWaitsForItThenConfigures) {
   BaseRig rig;
   rig.bus.set_silent(2, true);
-  ASSERT_TRUE(rig.run_until(BaseMode::kFault, 200));
-  EXPECT_EQ(rig.controller.state().verify_failures, 3u);  // config_attempts
-  EXPECT_NE(rig.controller.state().faults & rt::kBaseFaultConfigFailed, 0u);
+  ASSERT_TRUE(rig.run_until(BaseMode::kStaleFeedback, 200));
+  EXPECT_EQ(rig.controller.state().verify_failures, 3u);  // config_attempts timed out
+  EXPECT_NE(rig.controller.state().faults & rt::kBaseFaultStaleFeedback, 0u);
   rig.run(20);
-  EXPECT_EQ(rig.controller.state().mode, BaseMode::kFault);  // stays until re-enabled
-  rig.bus.set_silent(2, false);
-  rig.request_enable();
+  EXPECT_EQ(rig.controller.state().mode, BaseMode::kStaleFeedback);  // waits, sends no speed
+  for (double s : rig.controller.state().setpoint_radps) EXPECT_EQ(s, 0.0);
+  rig.bus.set_silent(2, false);  // the drive is back: configured without anyone's help
   ASSERT_TRUE(rig.run_until(BaseMode::kRunning, kStartupPeriods));
   expect_configured(rig);
+}
+
+TEST(BaseController, RefusedConfigurationNeedsReEnable) {
+  BaseRig base;
+  TamperingPort tamper(base.host_port);
+  tamper.persistent_ = true;  // every encoder-lines write to drive 5 arrives corrupted
+  cw::BaseController controller(tamper, base.config);
+  controller.start(base.now_ns);
+  auto cycle = [&] {
+    controller.step(base.now_ns);
+    base.bus.step(base.now_ns + 1'000'000);
+    base.now_ns += base.period();
+    base.bus.step(base.now_ns);
+  };
+  for (int i = 0; i < 200 && controller.state().mode != BaseMode::kFault; ++i) cycle();
+  ASSERT_EQ(controller.state().mode, BaseMode::kFault);
+  EXPECT_NE(controller.state().faults & rt::kBaseFaultConfigFailed, 0u);
+  EXPECT_EQ(controller.state().verify_failures, 3u);
+  for (int i = 0; i < 20; ++i) cycle();
+  EXPECT_EQ(controller.state().mode, BaseMode::kFault);  // stays until re-enabled
+  EXPECT_FALSE(base.bus.drive(1).enabled());
+  tamper.persistent_ = false;
+  rt::BaseSafetyMsg safety{};
+  safety.enable_requests = 1;
+  controller.set_safety(safety);
+  for (int i = 0; i < kStartupPeriods && controller.state().mode != BaseMode::kRunning; ++i) {
+    cycle();
+  }
+  ASSERT_EQ(controller.state().mode, BaseMode::kRunning);
+  EXPECT_EQ(base.bus.drive(1).encoder_lines(), 1024);
 }
 
 TEST(BaseController, DrivesForwardWithSignsAndOdometry) {

@@ -7,8 +7,10 @@
 //
 // Mode is derived every period from latched conditions, highest first:
 //   e-stop (latched until released AND re-enabled) > link down (ENETDOWN) > bus-off (an error
-//   frame; ends with CAN_ERR_RESTARTED or an answer from a drive) > configuration failed
-//   (re-enable to retry) > stale feedback > configuring > running.
+//   frame; ends with CAN_ERR_RESTARTED or an answer from a drive) > configuration refused
+//   (read-backs wrong after every attempt: re-enable to retry) > stale feedback (a drive
+//   silent while running or while being configured: ends when all answer) > configuring >
+//   running.
 // Leaving any of them, and a drive reporting its power-cycled flag, reconfigures all drives
 // (written and read back) before set-points flow again.
 //

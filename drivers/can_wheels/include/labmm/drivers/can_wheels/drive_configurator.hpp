@@ -9,7 +9,10 @@
 //   enable:  per drive: clear the power-cycled flag, enable speed mode on the encoder
 //            reference, set speed 0, read back the control mode and the power flag;
 //   confirm: wait until every drive reports speed mode and a cleared power flag.
-// A mismatch or a timeout starts the attempt again; after config_attempts it fails.
+// A mismatch or a timeout starts the attempt again; after config_attempts it fails: kMismatch
+// when the last attempt read back wrong values (a drive refuses the configuration: needs a
+// person), kNoAnswer when a drive did not answer (it may be off the bus or resetting: the
+// controller waits for it as for stale feedback).
 #include <array>
 #include <cstdint>
 
@@ -33,7 +36,7 @@ std::array<ConfigItem, kConfigItemCount> config_items(const BaseConfig& config);
 
 class DriveConfigurator {
  public:
-  enum class Result : std::uint8_t { kWorking, kDone, kFailed };
+  enum class Result : std::uint8_t { kWorking, kDone, kMismatch, kNoAnswer };
 
   explicit DriveConfigurator(const BaseConfig& config);
 
