@@ -40,7 +40,10 @@ fi
 
 TMP=$(mktemp -d "$CACHE/extract.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
-dpkg-deb -x "$DEB" "$TMP"
+# Only vmlinuz and the four modules (the package holds hundreds of MB of others).
+dpkg-deb --fsys-tarfile "$DEB" | tar -x -C "$TMP" --wildcards './boot/vmlinuz-*' \
+  '*/kernel/net/can/can.ko*' '*/kernel/net/can/can-raw.ko*' \
+  '*/kernel/drivers/net/can/dev/can-dev.ko*' '*/kernel/drivers/net/can/vcan.ko*'
 mkdir -p "$OUT.tmp"
 cp "$TMP"/boot/vmlinuz-* "$OUT.tmp/vmlinuz"
 for m in "${MODULES[@]}"; do
