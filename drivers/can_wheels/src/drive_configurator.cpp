@@ -63,12 +63,14 @@ CanFrame DriveConfigurator::enable_frame(int action) const {
   const std::uint8_t dev = config_.device[static_cast<std::size_t>(d)];
   switch (action % kEnableFramesPerDrive) {
     case 0:
-      return make_clear_power_flag(dev);
+      return make_system(system_api::kResume, dev);
     case 1:
-      return make_speed_enable(dev, speed_api::kReferenceEncoder);
+      return make_clear_power_flag(dev);
     case 2:
-      return make_speed_set(dev, 0.0);
+      return make_speed_enable(dev, speed_api::kReferenceEncoder);
     case 3:
+      return make_speed_set(dev, 0.0);
+    case 4:
       return make_status_poll(status_api::kControlMode, dev);
     default:
       return make_status_poll(status_api::kPower, dev);

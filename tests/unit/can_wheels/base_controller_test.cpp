@@ -54,6 +54,28 @@ void expect_configured(const BaseRig& rig) {
   EXPECT_EQ(items[1].bytes[1], 0x04);
 }
 
+TEST(BaseConfig, DefaultsAreValidAndBadKeysAreNamed) {
+  cw::BaseConfig c;
+  EXPECT_EQ(cw::invalid_key(c), nullptr);
+  c.device[2] = 5;  // duplicate of FR
+  EXPECT_STREQ(cw::invalid_key(c), "device");
+  c = {};
+  c.device[0] = 0;  // broadcast
+  EXPECT_STREQ(cw::invalid_key(c), "device");
+  c = {};
+  c.direction[1] = 0;
+  EXPECT_STREQ(cw::invalid_key(c), "direction");
+  c = {};
+  c.geometry.wheel_radius_m = -1.0;
+  EXPECT_STREQ(cw::invalid_key(c), "wheel_radius_m");
+  c = {};
+  c.max_wheel_radps = 50.0;  // 37 700 motor RPM at 79:1: beyond 16.16 (32 767)
+  EXPECT_STREQ(cw::invalid_key(c), "max_wheel_radps");
+  c = {};
+  c.watchdog_periods = 0;
+  EXPECT_STREQ(cw::invalid_key(c), "watchdog_periods");
+}
+
 TEST(BaseController, StartsByConfiguringAndVerifying) {
   BaseRig rig;
   EXPECT_EQ(rig.controller.state().mode, BaseMode::kIdle);

@@ -43,4 +43,8 @@ struct BaseConfig {
   int config_attempts = 3;
 };
 
+// Checks a configuration before use. Returns nullptr when it is usable, otherwise the name of
+// the first offending key (for the CLI's exit-code-2 message), e.g. "device" for a duplicate.
+const char* invalid_key(const BaseConfig& config);
+
 }  // namespace labmm::drivers::can_wheels

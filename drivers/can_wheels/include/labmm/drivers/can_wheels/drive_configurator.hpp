@@ -6,8 +6,9 @@
 //   write:   per drive: voltage disable, speed disable, then every configuration item written
 //            and immediately read back (a zero-length frame on the same identifier);
 //   verify:  wait until every read-back answered with exactly the bytes written;
-//   enable:  per drive: clear the power-cycled flag, enable speed mode on the encoder
-//            reference, set speed 0, read back the control mode and the power flag;
+//   enable:  per drive: resume (undoes an earlier halt), clear the power-cycled flag, enable
+//            speed mode on the encoder reference, set speed 0, read back the control mode
+//            and the power flag;
 //   confirm: wait until every drive reports speed mode and a cleared power flag.
 // A mismatch or a timeout starts the attempt again; after config_attempts it fails: kMismatch
 // when the last attempt read back wrong values (a drive refuses the configuration: needs a
@@ -54,7 +55,7 @@ class DriveConfigurator {
  private:
   enum class Phase : std::uint8_t { kIdle, kWrite, kVerify, kEnable, kConfirm };
   static constexpr int kWriteFramesPerDrive = 2 + 2 * static_cast<int>(kConfigItemCount);
-  static constexpr int kEnableFramesPerDrive = 5;
+  static constexpr int kEnableFramesPerDrive = 6;
 
   core::runtime::CanFrame write_frame(int action) const;
   core::runtime::CanFrame enable_frame(int action) const;
