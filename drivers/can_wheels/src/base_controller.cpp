@@ -248,6 +248,15 @@ void BaseController::run_running(std::int64_t now_ns) {
   }
 }
 
+void BaseController::hold_safe(std::int64_t now_ns) {
+  limiter_.reset();
+  if (state_.mode == BaseMode::kRunning || state_.mode == BaseMode::kStaleFeedback) {
+    send_setpoints({});
+  }
+  state_.setpoint_radps.fill(0.0);
+  state_.stamp_ns = now_ns;
+}
+
 void BaseController::step(std::int64_t now_ns) {
   drain(now_ns);
   const BaseMode mode = select_mode(now_ns);

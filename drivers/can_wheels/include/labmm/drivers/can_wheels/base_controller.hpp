@@ -51,6 +51,9 @@ class BaseController {
 
   void drain(std::int64_t now_ns);
   void step(std::int64_t now_ns);
+  // After an overrun of the wheels task (its policy is hold-safe): zero set-points to every
+  // drive now, and the acceleration limiter restarts from rest. The mode is left as it is.
+  void hold_safe(std::int64_t now_ns);
 
   const core::runtime::BaseStateMsg& state() const { return state_; }
   const core::runtime::BaseOdometryMsg& odometry() const { return odometry_.msg(); }
