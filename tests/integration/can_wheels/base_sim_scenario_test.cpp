@@ -62,10 +62,31 @@ struct Invariants {
   }
 };
 
-TEST(BaseSimScenario, RandomFaultsKeepInvariantsAndRecover) {
-  const std::uint64_t cases = labmm::test::case_count(6);
-  for (std::uint64_t c = 0; c < cases; ++c) {
-    Rng rng{labmm::test::seed() * 1000003u + c};
+// FNV-1a over the values a period publishes (fields, not struct bytes: no padding).
+struct TraceHash {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  void add(const BaseRig& rig) {
+    const auto& st = rig.controller.state();
+    const auto& od = rig.controller.odometry();
+    add(&st.mode, sizeof(st.mode));
+    add(&st.faults, sizeof(st.faults));
+    add(st.setpoint_radps.data(), sizeof(st.setpoint_radps));
+    add(st.wheel_speed_radps.data(), sizeof(st.wheel_speed_radps));
+    add(st.wheel_position_rad.data(), sizeof(st.wheel_position_rad));
+    add(&od.x_m, sizeof(od.x_m));
+    add(&od.y_m, sizeof(od.y_m));
+    add(&od.yaw_rad, sizeof(od.yaw_rad));
+  }
+};
+
+// One random scenario; trace (if given) accumulates every period's published values.
+void run_random_scenario(std::uint64_t seed, std::uint64_t c, TraceHash* trace) {
+  {
+    Rng rng{seed * 1000003u + c};
     BaseRig rig;
     Invariants inv;
     int period = 0;
@@ -125,6 +146,7 @@ TEST(BaseSimScenario, RandomFaultsKeepInvariantsAndRecover) {
       const bool fresh = rig.now_ns - last_command_ns <=
                          rig.config.watchdog_periods * rig.config.control_period_ns;
       rig.cycle();
+      if (trace != nullptr) trace->add(rig);
       ASSERT_TRUE(inv.check(rig, fresh, period)) << "case " << c;
     }
     // Faults ended 300 periods ago at the latest: running again, and following commands.
@@ -135,6 +157,25 @@ TEST(BaseSimScenario, RandomFaultsKeepInvariantsAndRecover) {
       EXPECT_NEAR(rig.bus.wheel_speeds_radps()[i], expect, 0.05 * expect) << "case " << c;
     }
   }
+}
+
+TEST(BaseSimScenario, RandomFaultsKeepInvariantsAndRecover) {
+  const std::uint64_t cases = labmm::test::case_count(6);
+  for (std::uint64_t c = 0; c < cases; ++c) {
+    run_random_scenario(labmm::test::seed(), c, nullptr);
+    if (HasFatalFailure()) return;
+  }
+}
+
+// Virtual time over a real socketpair is still deterministic: the same seed gives the same
+// trace of published values, a different seed another.
+TEST(BaseSimScenario, SameSeedSameTrace) {
+  TraceHash a, b, other;
+  run_random_scenario(labmm::test::seed(), 0, &a);
+  run_random_scenario(labmm::test::seed(), 0, &b);
+  run_random_scenario(labmm::test::seed() + 1, 0, &other);
+  EXPECT_EQ(a.h, b.h);
+  EXPECT_NE(a.h, other.h);
 }
 
 TEST(BaseSimScenario, SquarePathOdometryMatchesTheWheels) {
