@@ -14,11 +14,13 @@ WORK=${2:?work directory}
 shift 2
 
 command -v qemu-system-x86_64 >/dev/null || { echo "run_can_qemu: qemu-system-x86_64 missing (package qemu-system-x86)"; exit 77; }
+# A static ELF has no program interpreter (readelf: binutils, there with the compiler).
+is_static() { ! readelf -l "$(readlink -f "$1")" 2>/dev/null | grep -q 'program interpreter'; }
 BUSYBOX=$(command -v busybox || true)
-if [ -z "$BUSYBOX" ] || ! file -L "$BUSYBOX" | grep -q 'statically linked'; then
+if [ -z "$BUSYBOX" ] || ! is_static "$BUSYBOX"; then
   echo "run_can_qemu: a static busybox is needed (package busybox-static)"; exit 77
 fi
-if file -L "$GUEST" | grep -q 'dynamically linked'; then
+if ! is_static "$GUEST"; then
   echo "run_can_qemu: $GUEST must be statically linked"; exit 2
 fi
 
