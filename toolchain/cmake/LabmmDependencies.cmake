@@ -29,6 +29,8 @@ find_package(Boost 1.74 QUIET)                                   # Boost.Lockfre
 find_path(LABMM_CONCURRENTQUEUE_DIR concurrentqueue/concurrentqueue.h)  # <concurrentqueue/concurrentqueue.h>
 find_package(ompl QUIET)
 find_package(VISP QUIET COMPONENTS vision)
+# ViSP's config sets CMAKE_CXX_STANDARD to 17 in our scope; labmm is C++20 throughout.
+set(CMAKE_CXX_STANDARD 20)
 find_program(LABMM_CYCLICTEST cyclictest)
 
 set(LABMM_HAVE_BOOST_LOCKFREE OFF)

@@ -1,5 +1,6 @@
 # labmm_build: every project target links it. Warnings are errors on our code only.
 add_library(labmm_build INTERFACE)
+target_compile_features(labmm_build INTERFACE cxx_std_20)
 target_compile_options(labmm_build INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
   -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
