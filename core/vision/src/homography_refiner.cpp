@@ -1,6 +1,7 @@
 #include "labmm/core/vision/homography_refiner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <opencv2/calib3d.hpp>
@@ -222,37 +223,51 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   }
   r.rms_px = std::sqrt(sq / static_cast<double>(inlier_template_.size()));
   if (compute_ncc) {
-    // Zero-mean normalised correlation on every second pixel of every second row: the gate needs
-    // two digits, not the full sum.
-    double sa = 0.0;
-    double sb = 0.0;
-    double saa = 0.0;
-    double sbb = 0.0;
-    double sab = 0.0;
-    double count = 0.0;
+    // Zero-mean normalised correlation in a 4×4 grid of cells over the quadrilateral, on every
+    // second pixel; the result is the median over the cells. A closer patch hiding 30 % of the
+    // cover spoils its own cells only, while a wrong homography spoils all of them.
+    constexpr int kCells = 4;
+    std::array<std::array<double, 6>, kCells * kCells> acc{};
     for (int y = 0; y < mask_.rows; y += 2) {
       const auto* m = mask_.ptr<unsigned char>(y);
       const auto* a = warped_norm_.ptr<unsigned char>(y);
       const auto* b = scene.ptr<unsigned char>(y);
+      const int cy = std::min(kCells - 1, y * kCells / mask_.rows);
       for (int x = 0; x < mask_.cols; x += 2) {
         if (m[x] == 0) {
           continue;
         }
+        const int cx = std::min(kCells - 1, x * kCells / mask_.cols);
+        auto& c = acc[static_cast<std::size_t>(cy * kCells + cx)];
         const double va = a[x];
         const double vb = b[x];
-        sa += va;
-        sb += vb;
-        saa += va * va;
-        sbb += vb * vb;
-        sab += va * vb;
-        count += 1.0;
+        c[0] += va;
+        c[1] += vb;
+        c[2] += va * va;
+        c[3] += vb * vb;
+        c[4] += va * vb;
+        c[5] += 1.0;
       }
     }
-    if (count > 16.0) {
-      const double cov = sab / count - (sa / count) * (sb / count);
-      const double va = saa / count - (sa / count) * (sa / count);
-      const double vb = sbb / count - (sb / count) * (sb / count);
-      r.ncc = cov / std::sqrt(std::max(va * vb, 1e-12));
+    std::array<double, kCells * kCells> cell_ncc{};
+    std::size_t valid = 0;
+    for (const auto& c : acc) {
+      if (c[5] < 24.0) {
+        continue;
+      }
+      const double cn = c[5];
+      const double cov = c[4] / cn - (c[0] / cn) * (c[1] / cn);
+      const double va = c[2] / cn - (c[0] / cn) * (c[0] / cn);
+      const double vb = c[3] / cn - (c[1] / cn) * (c[1] / cn);
+      if (va < 4.0) {
+        continue;  // the template is flat there: the cell says nothing either way
+      }
+      cell_ncc[valid++] = cov / std::sqrt(std::max(va * vb, 1e-12));
+    }
+    if (valid > 0) {
+      std::nth_element(cell_ncc.begin(), cell_ncc.begin() + static_cast<std::ptrdiff_t>(valid / 2),
+                       cell_ncc.begin() + static_cast<std::ptrdiff_t>(valid));
+      r.ncc = cell_ncc[valid / 2];
     }
   }
   return true;

@@ -48,12 +48,26 @@ void PlanarDetector::make_grey(const cv::Mat& image) {
 Detection PlanarDetector::detect(const FrameView& frame, int only) {
   make_grey(frame.image);
   const double s = config_.detect_scale;
-  if (s > 0.0 && s < 1.0) {
-    cv::resize(grey_, small_, cv::Size(), s, s, cv::INTER_AREA);
-  } else {
-    small_ = grey_;
+  const bool scaled = s > 0.0 && s < 1.0;
+  Detection d = detect_at(frame, only, scaled ? s : 1.0);
+  if (!d.detected && scaled && config_.full_resolution_fallback) {
+    Detection full = detect_at(frame, only, 1.0);
+    if (full.detected || static_cast<int>(full.gate) > static_cast<int>(d.gate)) {
+      d = std::move(full);
+    }
   }
-  extractor_.extract(small_, config_.max_scene_features, scene_keypoints_, scene_descriptors_);
+  return d;
+}
+
+Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale) {
+  if (scale < 1.0) {
+    cv::resize(grey_, small_, cv::Size(), scale, scale, cv::INTER_AREA);
+    extractor_.extract(small_, config_.max_scene_features, scene_keypoints_, scene_descriptors_);
+  } else {
+    // Full resolution has four times the features of the ½ image: allow twice the budget.
+    extractor_.extract(grey_, config_.max_scene_features > 0 ? 2 * config_.max_scene_features : 0,
+                       scene_keypoints_, scene_descriptors_);
+  }
   if (matcher_) {
     matcher_->match(scene_descriptors_, all_matches_);
   } else {
@@ -64,7 +78,7 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
     if (only >= 0 && i != only) {
       continue;
     }
-    Detection d = detect_one(frame, i);
+    Detection d = detect_one(frame, i, scale);
     if (d.detected && (!best.detected || d.confidence > best.confidence)) {
       best = std::move(d);
     } else if (!best.detected && static_cast<int>(d.gate) > static_cast<int>(best.gate)) {
@@ -74,7 +88,7 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
   return best;
 }
 
-Detection PlanarDetector::detect_one(const FrameView& frame, int index) {
+Detection PlanarDetector::detect_one(const FrameView& frame, int index, double scale) {
   TemplateEntry& e = *templates_[static_cast<std::size_t>(index)];
   Detection d;
   d.template_index = index;
@@ -91,8 +105,7 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index) {
     return d;
   }
   // Keypoints of the downscaled image back to full-resolution pixel centres.
-  const double s =
-      (config_.detect_scale > 0.0 && config_.detect_scale < 1.0) ? config_.detect_scale : 1.0;
+  const double s = scale;
   src_.clear();
   dst_.clear();
   for (const auto& m : matches_) {

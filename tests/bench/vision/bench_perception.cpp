@@ -267,6 +267,14 @@ int main(int argc, char** argv) {
         add_pose_error(ds.pose, gt, src.pos_mm, src.rot_deg);
       }
     }
+    if ((gt.present && !(tpl != nullptr && detection_correct(d, gt, *tpl))) ||
+        (!gt.present && d.detected)) {
+      std::fprintf(stderr,
+                   "labmm miss: frame %d present %d object %d distance %.2f m occluded %.2f -> "
+                   "detected %d template %d gate %s\n",
+                   f, gt.present ? 1 : 0, gt.object_index, cv::norm(gt.t_m), gt.occluded_fraction,
+                   d.detected ? 1 : 0, d.template_index, to_string(d.gate));
+    }
     if (f % 50 == 0) {
       std::fprintf(stderr, "frame %d/%d\n", f, frames);
     }
@@ -276,7 +284,9 @@ int main(int argc, char** argv) {
   for (int q = 0; q < sequences; ++q) {
     const std::vector<SampledScene> seq = sampler.sample_sequence(rng);
     tracker.reset();
+    int frame_index = -1;
     for (const SampledScene& sc : seq) {
+      ++frame_index;
       renderer.render(sc.scene, rendered);
       FrameView view{rendered.colour, rendered.depth_mm, 0.001, camera};
       const SceneTruth& gt = sc.truth;
@@ -297,11 +307,26 @@ int main(int argc, char** argv) {
         ++lab.track_frames;
         ++src.track_frames;
       }
-      if (tpl != nullptr && detection_correct(u.detection, gt, *tpl)) {
+      const bool lab_ok = tpl != nullptr && detection_correct(u.detection, gt, *tpl);
+      if ((gt.present && !lab_ok) || (!gt.present && u.detection.detected)) {
+        std::fprintf(stderr,
+                     "labmm track miss: sequence %d frame %d present %d distance %.2f occluded "
+                     "%.2f -> detected %d state %d redetected %d gate %s\n",
+                     q, frame_index, gt.present ? 1 : 0, cv::norm(gt.t_m), gt.occluded_fraction,
+                     u.detection.detected ? 1 : 0, static_cast<int>(u.state), u.redetected ? 1 : 0,
+                     to_string(u.detection.gate));
+      }
+      if (lab_ok) {
         ++lab.correct;
         if (u.detection.has_pose) {
           const double e = cv::norm(u.detection.pose.t_m - gt.t_m) * 1000.0;
           lab.track_ok += e <= 6.0 ? 1 : 0;
+          if (e > 6.0) {
+            std::fprintf(
+                stderr,
+                "labmm track error %.1f mm: sequence %d frame %d distance %.2f occluded %.2f\n", e,
+                q, frame_index, cv::norm(gt.t_m), gt.occluded_fraction);
+          }
 #ifdef LABMM_HAVE_VISP
           std::array<cv::Point2d, 4> cm{};
           const auto cp = tpl->corner_pixels();

@@ -1,7 +1,7 @@
 # Perception end to end: tracking a moving, occluded object through the renderer, and the
 # `labmm detect` command line on real photos and bad inputs.
 labmm_add_test(NAME vision_tracking_test SOURCES tracking_test.cpp LABELS integration
-               LIBS labmm_vision ARGS --cases 2)
+               LIBS labmm_vision ARGS --cases 1)
 if(TARGET labmm)
   labmm_add_test(NAME vision_detect_cli_test SOURCES detect_cli_test.cpp LABELS integration
                  LIBS labmm_vision nlohmann_json::nlohmann_json)

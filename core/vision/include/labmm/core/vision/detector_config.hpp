@@ -44,6 +44,9 @@ struct DetectorConfig {
   PoseMethod pose = PoseMethod::kAuto;
   double ratio = 0.75;        // Lowe's ratio test
   double detect_scale = 0.5;  // features found on the image resized by this factor
+  // Nothing found at detect_scale < 1: try once more at full resolution (a small, far or partly
+  // hidden cover). Costs a full-frame detection only on frames that would otherwise be misses.
+  bool full_resolution_fallback = true;
   int sift_octave_layers = 3;
   int max_scene_features = 1500;     // 0: no limit (binary detectors need one)
   int max_template_features = 0;     // 0: all (a capped template keeps only fine-scale features)
@@ -67,6 +70,7 @@ inline DetectorConfig source_method_config() {
   c.homography = HomographyMethod::kRansac;
   c.pose = PoseMethod::kThreePoint;
   c.detect_scale = 1.0;
+  c.full_resolution_fallback = false;
   c.max_scene_features = 0;
   c.max_template_features = 0;
   c.ransac_threshold_px = 5.0;

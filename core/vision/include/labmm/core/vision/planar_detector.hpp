@@ -59,7 +59,8 @@ class PlanarDetector {
     HomographyRefiner refiner;
   };
 
-  Detection detect_one(const FrameView& frame, int index);
+  Detection detect_at(const FrameView& frame, int only, double scale);
+  Detection detect_one(const FrameView& frame, int index, double scale);
   void make_grey(const cv::Mat& image);
 
   DetectorConfig config_;
