@@ -1,0 +1,3 @@
+# Perception is deterministic: the same seed gives the same frames and bit-identical poses.
+labmm_add_test(NAME vision_determinism_test SOURCES perception_determinism_test.cpp LABELS determinism
+               LIBS labmm_vision)
