@@ -3,6 +3,9 @@
 set(_sources bench_perception.cpp)
 if(VISP_FOUND)
   list(APPEND _sources visp_peer.cpp)
+  # ViSP 3.5's headers are C++17 only (template-id constructors are ill-formed in C++20), so
+  # the one file that includes them is compiled as C++17; its header exposes no ViSP type.
+  set_source_files_properties(visp_peer.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 endif()
 labmm_add_benchmark(NAME bench_perception SOURCES ${_sources} LIBS labmm_vision)
 if(TARGET bench_perception AND VISP_FOUND)
