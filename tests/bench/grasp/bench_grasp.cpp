@@ -10,8 +10,12 @@
 //   grasp_within_5pct, grasp_fixed_within_5pct
 //   grasp_ms_per_selection     CPU per selection (median of 5 rounds over the 200 poses)
 //   grasp_evaluations_mean     evaluations per selection
+//   grasp_multistart_peer_*    the plain multistart (8 branches × 3 starts × 40 COBYLA
+//                              evaluations, issue 9's throwaway scheme), same objective and data
+//   grasp_vs_multistart_time_ratio  CPU per selection, ours / the peer's (below 1: faster)
 // Usage: bench_grasp [--poses N] [--seed S] [--starts K] [--local-evals E] [--algorithm
 // cobyla|bobyqa|sbplx]
+#include <nlopt.h>
 #include <time.h>
 
 #include <algorithm>
@@ -107,6 +111,85 @@ GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& fra
   return r;
 }
 
+// The peer: the plain multistart of issue 9's throwaway measurement: for each of the 8 branches,
+// 3 seeded yaw starts (tilt 0, offset 0), LN_COBYLA with 40 evaluations each, same objective and
+// constraints, evaluated through the selector's public evaluate().
+struct PeerData {
+  grasp::GraspSelector* selector;
+  const grasp::GraspRequest* request;
+  const grasp::GraspFamily* family;
+  const grasp::SelectorConfig* cfg;
+  int branch;
+  grasp::GraspChoice best;
+  grasp::GraspChoice last;
+  double last_x[4];
+};
+
+void peer_eval(PeerData& d, const double* x) {
+  if (std::memcmp(d.last_x, x, sizeof(double) * 4) == 0 && d.last.evaluations >= 0) return;
+  std::memcpy(d.last_x, x, sizeof(double) * 4);
+  grasp::GraspParams p{x[0], x[1], x[2], x[3]};
+  d.last = d.selector->evaluate(*d.request, 0, p, d.branch);
+  d.last.evaluations = 0;
+  if (d.last.ok() && grasp::tilt_angle_rad(p) <= d.family->tilt_tolerance_rad &&
+      (!d.best.ok() || d.last.score.objective > d.best.score.objective)) {
+    d.best = d.last;
+  }
+}
+
+double peer_objective(unsigned, const double* x, double*, void* data) {
+  auto& d = *static_cast<PeerData*>(data);
+  peer_eval(d, x);
+  return d.last.ok() ? d.last.score.objective : -1e3;
+}
+
+void peer_constraints(unsigned, double* result, unsigned, const double* x, double*, void* data) {
+  auto& d = *static_cast<PeerData*>(data);
+  peer_eval(d, x);
+  grasp::GraspParams p{x[0], x[1], x[2], x[3]};
+  const double cone =
+      std::cos(d.family->tilt_tolerance_rad) - std::cos(p.tilt_x_rad) * std::cos(p.tilt_y_rad);
+  result[0] = d.last.ok() ? d.cfg->constraints.min_clearance_m - d.last.clearance_m : 1.0;
+  result[1] =
+      d.last.ok() ? d.cfg->constraints.singular_floor - d.last.score.margins.min_normalised : 1.0;
+  result[2] = cone;
+}
+
+grasp::GraspChoice peer_select(grasp::GraspSelector& selector, const grasp::GraspRequest& req,
+                               const grasp::GraspFamily& f, const grasp::SelectorConfig& cfg,
+                               std::uint64_t seed) {
+  robot::SplitMixRng rng(seed);
+  grasp::GraspChoice best;
+  nlopt_opt o = nlopt_create(NLOPT_LN_COBYLA, 4);
+  const double t = f.tilt_tolerance_rad;
+  const double tol[3] = {1e-6, 1e-6, 1e-9};
+  PeerData d{&selector, &req, &f, &cfg, 0, {}, {}, {}};
+  nlopt_set_max_objective(o, peer_objective, &d);
+  nlopt_add_inequality_mconstraint(o, 3, peer_constraints, &d, tol);
+  for (int b = 0; b < 8; ++b) {
+    for (int k = 0; k < 3; ++k) {
+      double x[4] = {rng.uniform(0.0, std::numbers::pi), 0.0, 0.0, 0.0};
+      const double lb[4] = {x[0] - std::numbers::pi / 2, f.offset_min_m, -t, -t};
+      const double ub[4] = {x[0] + std::numbers::pi / 2, f.offset_max_m, t, t};
+      const double dx[4] = {0.3, 0.005, t / 3, t / 3};
+      nlopt_set_lower_bounds(o, lb);
+      nlopt_set_upper_bounds(o, ub);
+      nlopt_set_initial_step(o, dx);
+      nlopt_set_maxeval(o, 40);
+      d.branch = b;
+      d.best = grasp::GraspChoice{};
+      d.last.evaluations = -1;
+      nlopt_srand(seed);
+      double fopt = 0.0;
+      nlopt_optimize(o, x, &fopt);
+      if (d.best.ok() && (!best.ok() || d.best.score.objective > best.score.objective))
+        best = d.best;
+    }
+  }
+  nlopt_destroy(o);
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,7 +219,8 @@ int main(int argc, char** argv) {
   std::vector<robot::Pose> T_objects;
   for (int i = 0; i < poses; ++i) T_objects.push_back(object_pose(rng));
 
-  int within2 = 0, within5 = 0, fixed2 = 0, fixed5 = 0, grid_infeasible = 0, violations = 0;
+  int within2 = 0, within5 = 0, fixed2 = 0, fixed5 = 0, peer2 = 0, grid_infeasible = 0;
+  int violations = 0;
   long evaluations = 0;
   double worst_ratio = 1e9;
   for (int i = 0; i < poses; ++i) {
@@ -148,6 +232,8 @@ int main(int argc, char** argv) {
     const grasp::GraspChoice c = selector.select(req);
     evaluations += c.evaluations;
     const GridResult g = grid_search(model, frames, clearance, family, cfg, T_o);
+    const grasp::GraspChoice pc = peer_select(selector, req, family, cfg, seed);
+    const bool peer_met = constraints_met(model, frames, clearance, family, cfg, T_o, pc);
     const grasp::GraspChoice fixed = selector.evaluate(req, 0, grasp::GraspParams{});
     const bool met = constraints_met(model, frames, clearance, family, cfg, T_o, c);
     if (c.ok() && !met) ++violations;
@@ -163,6 +249,7 @@ int main(int argc, char** argv) {
         ++fixed2;
         ++fixed5;
       }
+      if (!pc.ok() || peer_met) ++peer2;
       continue;
     }
     const double ratio = met ? c.score.manipulability / g.best_manipulability : 0.0;
@@ -173,6 +260,8 @@ int main(int argc, char** argv) {
         fixed.ok() ? fixed.score.manipulability / g.best_manipulability : 0.0;
     fixed2 += fixed_ratio >= 0.98 ? 1 : 0;
     fixed5 += fixed_ratio >= 0.95 ? 1 : 0;
+    const double peer_ratio = peer_met ? pc.score.manipulability / g.best_manipulability : 0.0;
+    peer2 += peer_ratio >= 0.98 ? 1 : 0;
     if (ratio < 0.98) {
       std::fprintf(stderr, "pose %d: ratio %.4f (status %s, branch %d)\n", i, ratio,
                    grasp::to_string(c.status), c.branch);
@@ -193,6 +282,19 @@ int main(int argc, char** argv) {
     rounds.push_back((cpu_seconds() - t0) * 1e3 / poses);
   }
   std::sort(rounds.begin(), rounds.end());
+  std::vector<double> peer_rounds;
+  for (int r = 0; r < 3; ++r) {
+    const double t0 = cpu_seconds();
+    for (const robot::Pose& T_o : T_objects) {
+      grasp::GraspRequest req;
+      req.T_base_object = T_o;
+      req.families = &family;
+      req.family_count = 1;
+      peer_select(selector, req, family, cfg, seed);
+    }
+    peer_rounds.push_back((cpu_seconds() - t0) * 1e3 / poses);
+  }
+  std::sort(peer_rounds.begin(), peer_rounds.end());
 
   std::fprintf(stderr, "grid infeasible poses %d, constraint violations %d, worst ratio %.4f\n",
                grid_infeasible, violations, worst_ratio);
@@ -204,6 +306,10 @@ int main(int argc, char** argv) {
               static_cast<double>(fixed5) / poses);
   std::printf("RESULT grasp_evaluations_mean %.1f evaluations\n",
               static_cast<double>(evaluations) / poses);
+  std::printf("RESULT grasp_multistart_peer_within_2pct %.4f fraction\n",
+              static_cast<double>(peer2) / poses);
+  std::printf("RESULT grasp_multistart_peer_ms_per_selection %.4f ms\n", peer_rounds[1]);
+  std::printf("RESULT grasp_vs_multistart_time_ratio %.3f x\n", rounds[2] / peer_rounds[1]);
   std::printf("RESULT grasp_ms_per_selection %.4f ms\n", rounds[2]);
   return 0;
 }

@@ -4,3 +4,7 @@ labmm_add_test(NAME grasp_family_test SOURCES grasp_family_test.cpp LABELS unit 
   LIBS labmm_grasp labmm_robot ARGS --cases 2000)
 labmm_add_test(NAME grasp_selector_test SOURCES grasp_selector_test.cpp LABELS unit SANITIZE
   LIBS labmm_grasp labmm_robot ARGS --cases 12)
+# Replaces the global operator new: its own binary, not run under the sanitizers (which intercept
+# allocation themselves).
+labmm_add_test(NAME grasp_no_allocation_test SOURCES grasp_no_allocation_test.cpp LABELS unit
+  LIBS labmm_grasp labmm_robot ARGS --cases 20)
