@@ -174,6 +174,46 @@ TEST(GraspSelector, FollowingASlowlyMovingObjectKeepsTheBranch) {
   }
 }
 
+TEST(GraspSelector, HysteresisHoldsTheBranchWhereBranchesTie) {
+  // With no distance term, elbow-up and elbow-down tie exactly (same |det J|) and other branches
+  // come close: a fresh selection each frame may hop between them as the object creeps. While
+  // following, the hysteresis keeps the branch it had. The control (fresh selections) must hop
+  // at least once over the cases, or this test would prove nothing.
+  Fixture fx;
+  grasp::SelectorConfig cfg = manipulability_only();
+  grasp::GraspSelector follow(fx.model, fx.frames, &fx.clearance, cfg);
+  grasp::GraspSelector fresh(fx.model, fx.frames, &fx.clearance, cfg);
+  robot::SplitMixRng rng(labmm::test::seed() + 35);
+  const auto cases = labmm::test::case_count(12) / 2 + 1;
+  int fresh_hops = 0;
+  for (std::uint64_t i = 0; i < cases; ++i) {
+    Pose T_o = table_pose(rng);
+    follow.reset_follow();
+    grasp::GraspChoice c = follow.select(fx.request(T_o));
+    ASSERT_TRUE(c.ok());
+    const int branch = c.branch;
+    int fresh_branch = c.branch;
+    const double dx = rng.uniform(-0.003, 0.003);
+    const double dyaw = rng.uniform(-2.0, 2.0) * kPi / 180.0;
+    for (int frame = 0; frame < 20; ++frame) {
+      T_o.pretranslate(Eigen::Vector3d(dx, 0.0, 0.0));
+      T_o.rotate(Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()));
+      grasp::GraspRequest req = fx.request(T_o);
+      req.follow = true;
+      c = follow.select(req);
+      ASSERT_TRUE(c.ok());
+      ASSERT_EQ(c.branch, branch) << "case " << i << " frame " << frame;
+      const grasp::GraspChoice f = fresh.select(fx.request(T_o));
+      ASSERT_TRUE(f.ok());
+      if (f.branch != fresh_branch) ++fresh_hops;
+      fresh_branch = f.branch;
+      // Holding the branch costs at most the hysteresis (10 % in manipulability).
+      EXPECT_GT(c.score.objective, f.score.objective - cfg.hysteresis - 1e-9);
+    }
+  }
+  EXPECT_GT(fresh_hops, 0);
+}
+
 TEST(GraspSelector, InfeasibleRequestsSayWhy) {
   Fixture fx;
   grasp::GraspSelector sel(fx.model, fx.frames, &fx.clearance);
