@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   fw::add_fk_command(app, exit_code);
   fw::add_ik_command(app, exit_code);
   fw::add_workspace_command(app, exit_code);
+  fw::add_exec_demo_command(app, exit_code);
+  fw::add_gripper_command(app, exit_code);
+  fw::add_detect_command(app, exit_code);
   fw::add_grasp_command(app, exit_code);
 
   try {
