@@ -3,9 +3,15 @@
 //     Hand-E: the round trip from try_start to a completed reply, as the cyclic task sees it;
 //   - the cost of HandeDriver::step() on the cyclic path with that real port (the exchange runs
 //     on the I/O thread; step only moves a request and a reply through the atomic slot);
-//   - one in-process simulated exchange (encode, slave, decode): the simulation's cost per poll.
-// No peer runs the same work here, so there are no ratios; medians and tails are printed.
+//   - one in-process simulated exchange (encode, slave, decode): the simulation's cost per poll;
+//   - the peer: the same status read done the common way, libmodbus called synchronously from the
+//     loop (modbus_read_registers on the same pty and simulated gripper). The ratio is what the
+//     cyclic task pays per step with the I/O thread against what it would pay blocking.
+#include <modbus/modbus.h>
+
 #include <algorithm>
+#include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -96,6 +102,25 @@ int main(int argc, char** argv) {
     if (!driver.status().activated) ++failures;
   }
   port.reset();
+
+  // 4. The peer: blocking libmodbus on the task's own thread, same device, same gripper.
+  std::vector<double> blocking_ns;
+  {
+    modbus_t* ctx = modbus_new_rtu(cfg.device.c_str(), cfg.baud, 'N', 8, 1);
+    if (ctx == nullptr || modbus_set_slave(ctx, 9) != 0 || modbus_connect(ctx) != 0) {
+      std::fprintf(stderr, "bench_gripper: libmodbus peer: %s\n", modbus_strerror(errno));
+      return 1;
+    }
+    modbus_set_response_timeout(ctx, 0, 200'000);
+    std::array<std::uint16_t, 3> regs{};
+    for (int i = 0; i < reads; ++i) {
+      const auto t = Clock::now();
+      if (modbus_read_registers(ctx, g::kStatusAddress, 3, regs.data()) != 3) ++failures;
+      blocking_ns.push_back(ns_since(t));
+    }
+    modbus_close(ctx);
+    modbus_free(ctx);
+  }
   server.reset();
 
   // 3. In-process simulated exchanges.
@@ -121,5 +146,9 @@ int main(int argc, char** argv) {
   std::printf("RESULT gripper_step_ns_p99 %.0f ns\n", quantile(step_ns, 0.99));
   std::printf("RESULT gripper_step_ns_max %.0f ns\n", quantile(step_ns, 1.0));
   std::printf("RESULT gripper_sim_exchange_ns_p50 %.0f ns\n", quantile(sim_ns, 0.5));
+  std::printf("RESULT gripper_blocking_libmodbus_read_ns_p50 %.0f ns\n",
+              quantile(blocking_ns, 0.5));
+  std::printf("RESULT gripper_step_vs_blocking_libmodbus_ratio %.4f x\n",
+              quantile(step_ns, 0.5) / quantile(blocking_ns, 0.5));
   return failures == 0 ? 0 : 1;
 }
