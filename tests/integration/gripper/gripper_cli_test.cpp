@@ -36,8 +36,9 @@ CliRun labmm(const std::string& args) {
 
 TEST(GripperCli, ClosesOnASimulatedObject) {
   ASSERT_NE(std::getenv("LABMM_BIN"), nullptr);
-  const CliRun r =
-      labmm("gripper --simulated --object-width-m 0.03 close --activate --force 100 --json");
+  const CliRun r = labmm(
+      "gripper --simulated --timeout-ms 250 --object-width-m 0.03 close --activate --force 100 "
+      "--json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["ok"].get<bool>());
@@ -51,13 +52,13 @@ TEST(GripperCli, ClosesOnASimulatedObject) {
 TEST(GripperCli, ExitCodesSayWhatFailed) {
   ASSERT_NE(std::getenv("LABMM_BIN"), nullptr);
   // Not activated: the operation failed (1), and the JSON says why.
-  CliRun r = labmm("gripper --simulated close --json");
+  CliRun r = labmm("gripper --simulated --timeout-ms 250 close --json");
   EXPECT_EQ(r.exit_code, 1);
   auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j["ok"].get<bool>());
   EXPECT_EQ(j["error"]["kind"], "not_activated");
   // Status of a fresh gripper is an answer, not a failure.
-  r = labmm("gripper --simulated status --json");
+  r = labmm("gripper --simulated --timeout-ms 250 status --json");
   EXPECT_EQ(r.exit_code, 0);
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"]["state"], "inactive");

@@ -37,7 +37,7 @@ class HandePty : public ::testing::Test {
     sc.activation_duration_ns = 100 * kMs;
     server_ = std::make_unique<Server>(*pty_, sc, 9);
     cfg_.device = pty_->slave_path();
-    cfg_.response_timeout_ns = 100 * kMs;  // generous: CI machines are loaded
+    cfg_.response_timeout_ns = 250 * kMs;  // generous: CI machines are loaded
     cfg_.poll_period_ns = 5 * kMs;
     cfg_.activation_timeout_ns = 2000 * kMs;
     cfg_.motion_timeout_margin_ns = 1000 * kMs;
@@ -159,9 +159,9 @@ TEST_F(HandePty, AGripperThatStopsAnsweringTimesOutClearly) {
   EXPECT_EQ(s.state, GripperState::kNoAnswer);
   EXPECT_EQ(s.timeouts, 3U);  // the first try and max_retries = 2 re-sends
   EXPECT_EQ(s.retries, 2U);
-  // Three response timeouts of 100 ms, not seconds.
-  EXPECT_GE(took_ns, 300 * kMs);
-  EXPECT_LT(took_ns, 1500 * kMs);
+  // Three response timeouts of 250 ms, not seconds.
+  EXPECT_GE(took_ns, 750 * kMs);
+  EXPECT_LT(took_ns, 3000 * kMs);
   EXPECT_NE(std::string(g::error_message(s.error)).find("does not answer"), std::string::npos);
   // It answers again: the driver's polling brings the state back.
   server_->with([](auto&, auto&, sim::HandeStreamServer& srv) { srv.set_silent(false); });
