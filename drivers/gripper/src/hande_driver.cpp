@@ -143,17 +143,37 @@ void HandeDriver::start_next(std::int64_t now_ns) {
   }
 }
 
+void HandeDriver::count(rt::RegisterStatus status) {
+  switch (status) {
+    case rt::RegisterStatus::kOk:
+      ++status_.exchanges_ok;
+      break;
+    case rt::RegisterStatus::kException:
+      ++status_.exceptions;
+      break;
+    case rt::RegisterStatus::kCrcError:
+    case rt::RegisterStatus::kBadResponse:
+      ++status_.crc_errors;
+      break;
+    case rt::RegisterStatus::kTimeout:
+      ++status_.timeouts;
+      break;
+    case rt::RegisterStatus::kIoError:
+      ++status_.io_errors;
+      break;
+  }
+}
+
 void HandeDriver::on_reply(const rt::RegisterReply& reply, std::int64_t now_ns) {
+  count(reply.status);
   const bool is_read = in_flight_.op == rt::RegisterOp::kReadHolding;
   if (!is_read && in_flight_seq_ != status_.command_seq) {
     // The write of a command that a newer one replaced: neither advance the new command's phase
     // nor retry it. The new command's own write goes out next.
-    if (reply.status == rt::RegisterStatus::kOk) ++status_.exchanges_ok;
     return;
   }
   switch (reply.status) {
     case rt::RegisterStatus::kOk:
-      ++status_.exchanges_ok;
       link_down_ = false;
       if (!is_read) {
         on_write_done(now_ns);
@@ -165,7 +185,6 @@ void HandeDriver::on_reply(const rt::RegisterReply& reply, std::int64_t now_ns) 
       return;
     case rt::RegisterStatus::kException:
       // The gripper answered, so the link is up; the request itself is wrong. No retry.
-      ++status_.exceptions;
       link_down_ = false;
       if (!is_read && status_.command_result == GripperCommandResult::kPending) {
         finish(GripperCommandResult::kFailed, GripperError::kException);
@@ -174,16 +193,8 @@ void HandeDriver::on_reply(const rt::RegisterReply& reply, std::int64_t now_ns) 
       }
       derive_state();
       return;
-    case rt::RegisterStatus::kCrcError:
-    case rt::RegisterStatus::kBadResponse:
-      ++status_.crc_errors;
-      break;
-    case rt::RegisterStatus::kTimeout:
-      ++status_.timeouts;
-      break;
-    case rt::RegisterStatus::kIoError:
-      ++status_.io_errors;
-      break;
+    default:
+      break;  // timeouts, corrupted answers, device errors: re-send
   }
   if (attempts_ < config_.max_retries) {
     // Writes are idempotent here (the whole command block), so a re-send is safe.

@@ -1,5 +1,6 @@
 # Seeded mutation fuzzing of the RTU frame parsers and the simulated slave (which parses what a
-# master sends). --cases scales it; CI runs 10^5 (about a second), a soak runs more by hand:
+# master sends), and of the driver's state machine under random answers (cases / 1000 scenarios of
+# 3 s). --cases scales both; CI runs 10^5 (well under a second), a soak runs more by hand:
 #   build/bin/rtu_parser_fuzz_test --cases 100000000 --seed 7
 labmm_add_test(NAME rtu_parser_fuzz_test SOURCES rtu_parser_fuzz_test.cpp
   LABELS fuzz LIBS labmm_sim_hande ARGS --cases 100000 SANITIZE)

@@ -6,10 +6,13 @@
 // the slave is itself a valid response, and an unmutated frame always parses back to its fields.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "labmm/drivers/gripper/hande_driver.hpp"
+#include "labmm/drivers/gripper/hande_registers.hpp"
 #include "labmm/drivers/gripper/rtu_codec.hpp"
 #include "labmm/drivers/sim/hande/hande_rtu_slave.hpp"
 #include "labmm/drivers/sim/hande/rtu_frame_assembler.hpp"
@@ -239,4 +242,120 @@ TEST(RtuParserFuzz, MutatedFramesNeverBreakTheParsers) {
               static_cast<unsigned long long>(cases),
               static_cast<unsigned long long>(accepted_mutants),
               static_cast<unsigned long long>(answers));
+}
+
+namespace {
+
+namespace rt = labmm::core::runtime;
+
+// A port that answers at random: random status registers, random failures, random latency.
+class RandomPort final : public rt::RegisterPort {
+ public:
+  explicit RandomPort(Rng& rng) : rng_(rng) {}
+  bool try_start(const rt::RegisterRequest& r, std::int64_t) override {
+    if (pending_) return false;
+    pending_ = true;
+    last_ = r;
+    ++started;
+    return true;
+  }
+  bool try_complete(rt::RegisterReply& reply, std::int64_t) override {
+    if (!pending_ || rng_.below(3) == 0) return false;  // sometimes a step or two late
+    pending_ = false;
+    reply = rt::RegisterReply{};
+    const std::uint32_t roll = rng_.below(20);
+    if (roll < 2) {
+      reply.status = rt::RegisterStatus::kTimeout;
+    } else if (roll < 3) {
+      reply.status = rt::RegisterStatus::kCrcError;
+    } else if (roll < 4) {
+      reply.status = rt::RegisterStatus::kException;
+      reply.exception_code = static_cast<std::uint8_t>(1 + rng_.below(4));
+    } else if (roll < 5) {
+      reply.status = rt::RegisterStatus::kIoError;
+    } else if (last_.op == rt::RegisterOp::kReadHolding) {
+      reply.count = last_.count;
+      // Mostly a coherent gripper (activated, echoing the last write), sometimes noise.
+      for (std::size_t i = 0; i < 3; ++i) reply.values[i] = static_cast<std::uint16_t>(rng_.next());
+      if (rng_.below(2) == 0) {
+        g::HandeStatus s =
+            g::decode_status(std::span<const std::uint16_t, 3>(reply.values.data(), 3));
+        s.sta = g::kStaActivated;
+        s.gflt = rng_.below(4) == 0 ? s.gflt : 0;
+        s.go_to_echo = true;
+        s.position_echo = written_position_;
+        reply.values = {};
+        const auto regs = g::encode_status(s);
+        for (std::size_t i = 0; i < 3; ++i) reply.values[i] = regs[i];
+      }
+    } else {
+      written_position_ = static_cast<std::uint8_t>(last_.values[1] & 0xFF);
+    }
+    return true;
+  }
+  bool busy() const override { return pending_; }
+  std::uint64_t started = 0;
+
+ private:
+  Rng& rng_;
+  bool pending_ = false;
+  rt::RegisterRequest last_{};
+  std::uint8_t written_position_ = 0;
+};
+
+}  // namespace
+
+TEST(HandeDriverFuzz, RandomAnswersNeverWedgeTheStateMachine) {
+  const std::uint64_t scenarios = std::max<std::uint64_t>(1, labmm::test::case_count(20000) / 1000);
+  Rng rng{labmm::test::seed() ^ 0xD1CEULL};
+  std::uint64_t finished = 0;
+  for (std::uint64_t sc = 0; sc < scenarios; ++sc) {
+    RandomPort port(rng);
+    g::HandeConfig cfg;
+    cfg.poll_period_ns = 5'000'000;
+    cfg.activation_timeout_ns = 300'000'000;
+    cfg.motion_timeout_margin_ns = 100'000'000;
+    cfg.exchange_timeout_ns = 50'000'000;
+    g::HandeDriver driver(port, cfg);
+    std::int64_t t = 0;
+    std::int64_t command_at = 0;
+    std::uint32_t seq = 0;
+    for (int i = 0; i < 3000; ++i) {
+      if (rng.below(200) == 0) {
+        if (rng.below(3) == 0) {
+          driver.activate();
+        } else {
+          // Sometimes out of range: must be refused without side effects.
+          const double opening = static_cast<double>(rng.below(60)) * 0.001;
+          const std::uint32_t before = driver.status().command_seq;
+          const bool accepted = driver.move(opening, 0.1, 60.0);
+          EXPECT_EQ(accepted, opening <= cfg.stroke_m + 1e-12);
+          if (!accepted) {
+            EXPECT_EQ(driver.status().command_seq, before);
+          }
+        }
+        command_at = t;
+      }
+      t += 1'000'000;
+      driver.step(t);
+      const auto& s = driver.status();
+      ASSERT_GE(s.command_seq, seq);
+      seq = s.command_seq;
+      ASSERT_GE(s.opening_m, 0.0);
+      ASSERT_LE(s.opening_m, cfg.stroke_m + 1e-12);
+      ASSERT_LE(static_cast<int>(s.state), static_cast<int>(rt::GripperState::kNoAnswer));
+      // Every command ends: activation and motion timeouts bound it (plus the exchanges).
+      if (s.command_result == rt::GripperCommandResult::kPending) {
+        ASSERT_LT(t - command_at, 2'000'000'000) << "scenario " << sc << " step " << i;
+      }
+    }
+    if (driver.status().command_result != rt::GripperCommandResult::kPending) ++finished;
+    // Every started exchange was accounted for once (one may still be in flight at the end).
+    const auto& s = driver.status();
+    const std::uint64_t accounted =
+        std::uint64_t{s.exchanges_ok} + s.timeouts + s.crc_errors + s.io_errors + s.exceptions;
+    EXPECT_LE(accounted, port.started);
+    EXPECT_GE(accounted + 1, port.started);
+  }
+  EXPECT_GT(finished, 0U);
 }

@@ -56,6 +56,7 @@ class HandeDriver {
   void begin_command(Phase first);
   void start(const core::runtime::RegisterRequest& request, std::int64_t now_ns);
   void start_next(std::int64_t now_ns);
+  void count(core::runtime::RegisterStatus status);
   void on_reply(const core::runtime::RegisterReply& reply, std::int64_t now_ns);
   void on_write_done(std::int64_t now_ns);
   void on_status(const HandeStatus& s, std::int64_t now_ns);
