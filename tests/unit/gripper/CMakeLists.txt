@@ -14,3 +14,10 @@ labmm_add_test(NAME hande_driver_no_alloc_test SOURCES hande_driver_no_alloc_tes
   LABELS unit LIBS labmm_sim_hande)
 labmm_add_test(NAME hande_stream_server_test SOURCES hande_stream_server_test.cpp
   LABELS unit LIBS labmm_sim_hande SANITIZE)
+# The executive's gripper task (firmware_like/tasks) on the simulated Hand-E at 10 Hz, LET topics.
+# It links the application library, so it stays out of the sanitizer trees (which build only the
+# module libraries their tests need).
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME gripper_task_test SOURCES gripper_task_test.cpp
+    LABELS unit LIBS labmm_firmware labmm_sim_hande)
+endif()
