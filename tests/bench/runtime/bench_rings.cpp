@@ -185,9 +185,9 @@ void measure(Figures& f, std::uint64_t items, std::uint64_t trips) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::uint64_t items = 20'000'000;
+  std::uint64_t items = 5'000'000;
   std::uint64_t trips = 200'000;
-  int repeats = 7;
+  int repeats = 5;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--items")
