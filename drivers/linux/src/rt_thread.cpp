@@ -40,13 +40,16 @@ RtResult configure_current_thread(const RtRequest& request) {
     }
   }
   if (request.lock_memory) {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-      r.memory_locked = true;
-    } else {
-      r.warnings += "mlockall refused: " + why(errno) + "; page faults may add latency\n";
-    }
+    const std::string w = lock_process_memory();
+    r.memory_locked = w.empty();
+    r.warnings += w;
   }
   return r;
+}
+
+std::string lock_process_memory() {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return "";
+  return "mlockall refused: " + why(errno) + "; page faults may add latency\n";
 }
 
 int available_cpus() {

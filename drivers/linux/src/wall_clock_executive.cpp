@@ -23,6 +23,8 @@ WallClockExecutive::~WallClockExecutive() {
 
 void WallClockExecutive::start(std::uint64_t frames) {
   stop_.store(false, std::memory_order_relaxed);
+  // Process-wide, so once and before the threads (it faults every mapped page in).
+  memory_warning_ = options_.lock_memory ? lock_process_memory() : "";
   origin_ns_ = clock_.now_ns() + options_.start_delay_ns;
   for (int c = 0; c < table_->cores(); ++c) {
     threads_.emplace_back([this, c, frames] { run_core(c, frames); });
@@ -45,8 +47,9 @@ void WallClockExecutive::run_core(int c, std::uint64_t frames) {
   RtRequest request;
   request.cpu = options_.cpu[ci];
   request.fifo_priority = options_.fifo_priority;
-  request.lock_memory = options_.lock_memory;
   rt_[ci] = configure_current_thread(request);
+  rt_[ci].memory_locked = options_.lock_memory && memory_warning_.empty();
+  rt_[ci].warnings += memory_warning_;
   if (options_.warn_to_stderr && !rt_[ci].warnings.empty()) {
     std::fprintf(stderr, "labmm: warning: executive core %d: %s", c, rt_[ci].warnings.c_str());
   }

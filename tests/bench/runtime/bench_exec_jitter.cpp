@@ -2,7 +2,10 @@
 // same run, same load.
 //   ours:       WallClockExecutive on one core (CPU --cpu), 1 ms base frame, a 1 kHz task and a
 //               500 Hz task (stand-in work of 20 and 50 us). Jitter = the 1 kHz task's start time
-//               minus its nominal release: the wake-up latency after clock_nanosleep(ABSTIME).
+//               minus its nominal release, for frames the executive slept into: the wake-up
+//               latency after clock_nanosleep(ABSTIME), cyclictest's own quantity. Frames run late
+//               to catch up after a stall (the executive never skips) are reported apart, as
+//               exec_release_lateness_us_p99.
 //   cyclictest: `cyclictest -m -p 80 -i 1000 -a CPU -t 1 -h ...`, the same priority and interval:
 //               its latency is the same quantity for a thread that does nothing else.
 // A SCHED_OTHER load thread spins on the other CPU throughout. The run alternates --rounds
@@ -17,7 +20,8 @@
 #include <thread>
 #include <vector>
 
-#include "labmm/core/runtime/stand_in_task.hpp"
+#include "labmm/core/runtime/cyclic_task.hpp"
+#include "labmm/core/runtime/workload.hpp"
 #include "labmm/drivers/linux/wall_clock_executive.hpp"
 
 namespace rt = labmm::core::runtime;
@@ -25,21 +29,52 @@ namespace lx = labmm::drivers::linux;
 
 namespace {
 
+// When the core's last task of the previous frame ended: tells a frame that followed a sleep
+// from one that started at once because the previous frame (or a host stall) ran past it.
+struct FrameEnd {
+  std::int64_t ns = 0;
+};
+
 // The 1 kHz task: records its own start latency into preallocated storage, then works.
+// `wakeups` gets only frames that the executive slept into (cyclictest's quantity: cyclictest
+// skips missed periods, so a stall gives it one sample); `releases` gets every release (a stall
+// gives one late sample per frame caught up, as the executive runs every frame).
 class JitterProbeTask final : public rt::CyclicTask {
  public:
-  JitterProbeTask(const rt::Clock& clock, rt::Workload& work, std::vector<std::int64_t>& out)
-      : clock_(&clock), work_(&work), out_(&out) {}
+  JitterProbeTask(const rt::Clock& clock, rt::Workload& work, FrameEnd& end,
+                  std::vector<std::int64_t>& wakeups, std::vector<std::int64_t>& releases)
+      : clock_(&clock), work_(&work), end_(&end), wakeups_(&wakeups), releases_(&releases) {}
   void step(const rt::Tick& tick) override {
     const std::int64_t late = clock_->now_ns() - tick.release_ns;
-    if (out_->size() < out_->capacity()) out_->push_back(late);  // never reallocates
+    const bool slept = end_->ns < tick.release_ns;
+    if (releases_->size() < releases_->capacity()) releases_->push_back(late);  // never reallocates
+    if (slept && wakeups_->size() < wakeups_->capacity()) wakeups_->push_back(late);
     work_->consume_ns(20'000);
+    end_->ns = clock_->now_ns();
   }
 
  private:
   const rt::Clock* clock_;
   rt::Workload* work_;
-  std::vector<std::int64_t>* out_;
+  FrameEnd* end_;
+  std::vector<std::int64_t>* wakeups_;
+  std::vector<std::int64_t>* releases_;
+};
+
+// The 500 Hz task: 50 us of work, after the probe in its frames.
+class WorkTask final : public rt::CyclicTask {
+ public:
+  WorkTask(const rt::Clock& clock, rt::Workload& work, FrameEnd& end)
+      : clock_(&clock), work_(&work), end_(&end) {}
+  void step(const rt::Tick&) override {
+    work_->consume_ns(50'000);
+    end_->ns = clock_->now_ns();
+  }
+
+ private:
+  const rt::Clock* clock_;
+  rt::Workload* work_;
+  FrameEnd* end_;
 };
 
 struct Percentiles {
@@ -143,8 +178,10 @@ int main(int argc, char** argv) {
   const std::vector<rt::TaskSpec> specs = {{0, "probe_1k", 1000, 200, 20, 0, P::kCount},
                                            {1, "work_500", 2000, 300, 10, 0, P::kCount}};
   rt::TaskTable table(specs, 1000, 1);
-  std::vector<std::int64_t> ours;
+  std::vector<std::int64_t> ours;      // wake-up latencies
+  std::vector<std::int64_t> releases;  // every release's lateness
   ours.reserve(static_cast<std::size_t>(seconds) * 1000 + 1000);
+  releases.reserve(static_cast<std::size_t>(seconds) * 1000 + 1000);
   std::vector<std::uint64_t> theirs(20001, 0);  // 0..20 ms per microsecond, then overflow
   std::uint64_t overflows = 0;
   std::uint64_t misses = 0;
@@ -155,9 +192,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "round %d/%d: executive %d s, then cyclictest %d s (load on cpu %d)\n",
                  r + 1, rounds, segment, segment, load_cpu);
     {
-      rt::HeartbeatTopic beat;
-      JitterProbeTask probe(clock, work, ours);
-      rt::StandInTask other("work_500", work, 50'000, beat);
+      FrameEnd end;
+      JitterProbeTask probe(clock, work, end, ours, releases);
+      WorkTask other(clock, work, end);
       const std::vector<rt::CyclicTask*> ptrs = {&probe, &other};
       lx::WallClockOptions opt;
       opt.cpu[0] = cpu;
@@ -176,13 +213,18 @@ int main(int argc, char** argv) {
   load.join();
 
   const Percentiles a = of_samples_us(ours);
+  const Percentiles all = of_samples_us(releases);
   const Percentiles b = of_histogram_us(theirs, overflows);
-  std::fprintf(stderr, "executive: %zu releases, %llu deadline misses; cyclictest overflows %llu\n",
-               ours.size(), static_cast<unsigned long long>(misses),
-               static_cast<unsigned long long>(overflows));
+  std::fprintf(stderr,
+               "executive: %zu releases (%zu after a sleep), %llu deadline misses; every release's "
+               "lateness p50 %.1f p99 %.1f p99.9 %.1f us; cyclictest overflows %llu\n",
+               releases.size(), ours.size(), static_cast<unsigned long long>(misses), all.p50,
+               all.p99, all.p999, static_cast<unsigned long long>(overflows));
   std::printf("RESULT exec_jitter_us_p50 %.1f us\n", a.p50);
   std::printf("RESULT exec_jitter_us_p99 %.1f us\n", a.p99);
   std::printf("RESULT exec_jitter_us_p999 %.1f us\n", a.p999);
+  std::printf("RESULT exec_release_lateness_us_p99 %.1f us\n", all.p99);
+  std::printf("RESULT exec_deadline_misses %llu count\n", static_cast<unsigned long long>(misses));
   std::printf("RESULT cyclictest_jitter_us_p50 %.1f us\n", b.p50);
   std::printf("RESULT cyclictest_jitter_us_p99 %.1f us\n", b.p99);
   std::printf("RESULT cyclictest_jitter_us_p999 %.1f us\n", b.p999);

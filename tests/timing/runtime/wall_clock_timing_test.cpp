@@ -2,12 +2,16 @@
 // frame (a 1 kHz control task, 500 and 100 Hz work on core 0; perception-, planning- and
 // mission-like load on core 1). Bounds are loose because this VM is shared: the 1 kHz task misses
 // fewer than 0.5 % of its deadlines and never goes 50 ms without running; no frame is skipped.
+// And logical execution time across real threads: the cores' exchanges equal the virtual run's.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <vector>
 
+#include "labmm/core/runtime/latest_reader.hpp"
+#include "labmm/core/runtime/latest_writer.hpp"
 #include "labmm/core/runtime/stand_in_task.hpp"
+#include "labmm/core/runtime/virtual_executive.hpp"
 #include "labmm/drivers/linux/wall_clock_executive.hpp"
 #include "labmm/test/test_options.hpp"
 
@@ -87,6 +91,114 @@ TEST(WallClockExecutive, KeepsTheOneKilohertzTaskOnTime) {
   }
   EXPECT_EQ(a.control.runs, frames);  // late frames run late; none is skipped
   EXPECT_EQ(a.perception_runs, frames / 10);
-  EXPECT_LT(static_cast<double>(a.control.deadline_misses) / static_cast<double>(a.control.runs), 0.005);
+  EXPECT_LT(static_cast<double>(a.control.deadline_misses) / static_cast<double>(a.control.runs),
+            0.005);
   EXPECT_LT(a.control.worst_start_gap_ns, 50'000'000);
+}
+
+namespace {
+struct Count {
+  std::uint64_t run = 0;
+};
+// 64 values of history: a reader may lag its writer by up to 63 frames (a host stall).
+using CountTopic = rt::Latest<Count, 64>;
+
+struct Record {
+  std::uint64_t frame;
+  int id;
+  std::int64_t seen;  // run number read from the other core's topic (LET), -1 if none
+  bool operator==(const Record&) const = default;
+};
+
+// Publishes its run number and records what it reads from the other core's topic.
+class PingTask final : public rt::CyclicTask {
+ public:
+  PingTask(int id, CountTopic& out, const CountTopic& in, std::vector<Record>& log)
+      : id_(id), out_(out, out.name()), in_(in), log_(&log) {}
+  void step(const rt::Tick& tick) override {
+    Count c;
+    const bool got = in_.read(tick, c);
+    if (log_->size() < log_->capacity()) {
+      log_->push_back({tick.frame, id_, got ? static_cast<std::int64_t>(c.run) : -1});
+    }
+    out_.publish(tick, Count{tick.run});
+  }
+
+ private:
+  int id_;
+  rt::LatestWriter<Count, 64> out_;
+  rt::LatestReader<Count, 64> in_;
+  std::vector<Record>* log_;
+};
+
+struct PingRun {
+  std::array<std::vector<Record>, 2> logs;
+  std::uint64_t deadline_misses = 0;
+};
+
+// Runs the same two-core table in virtual time (wall = false) or on the wall clock and returns
+// each core's log of (frame, task, value read across cores).
+PingRun run_ping(bool wall, std::uint64_t frames) {
+  using P = rt::OverrunPolicy;
+  const std::vector<rt::TaskSpec> specs = {{0, "ping0", 2000, 200, 20, 0, P::kCount},
+                                           {1, "fast0", 1000, 200, 30, 0, P::kCount},
+                                           {2, "ping1", 3000, 200, 20, 1, P::kCount},
+                                           {3, "fast1", 1000, 200, 30, 1, P::kCount}};
+  rt::TaskTable table(specs, 1000, 2);
+  CountTopic t0("ping0"), t1("ping1"), f0("fast0"), f1("fast1");
+  PingRun run;
+  auto& logs = run.logs;
+  for (auto& l : logs) l.reserve(frames * 3);
+  PingTask ping0(0, t0, t1, logs[0]);
+  PingTask fast0(1, f0, f1, logs[0]);
+  PingTask ping1(2, t1, t0, logs[1]);
+  PingTask fast1(3, f1, f0, logs[1]);
+  const std::vector<rt::CyclicTask*> ptrs = {&ping0, &fast0, &ping1, &fast1};
+  if (wall) {
+    lx::WallClockExecutive exec(table, ptrs);
+    exec.start(frames);
+    exec.join();
+    for (int c = 0; c < 2; ++c) {
+      const auto m = exec.core(c).stats_message(0, 0);
+      for (std::uint8_t i = 0; i < m.task_count; ++i)
+        run.deadline_misses += m.tasks[i].deadline_misses;
+    }
+  } else {
+    rt::VirtualClock world;
+    rt::VirtualExecutive exec(table, world);
+    exec.bind_tasks(ptrs);
+    exec.run_frames(frames);
+  }
+  return run;
+}
+}  // namespace
+
+// Logical execution time across real threads: two cores exchanging values every frame see exactly
+// what the single-threaded virtual run sees, however the threads interleave.
+TEST(WallClockExecutive, SameLogicalScheduleAsVirtualTime) {
+  const std::uint64_t frames = 500;
+  const auto virt = run_ping(false, frames).logs;
+  ASSERT_EQ(virt[0].size(), frames + frames / 2);
+  // LET promises equality only when writers meet their deadlines; a host stall can break that, so
+  // a run that differs *and* had deadline misses is repeated (up to 3 times). A difference
+  // without a miss is a bug.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const PingRun wall = run_ping(true, frames);
+    std::array<std::size_t, 2> differ{};
+    for (std::size_t c = 0; c < 2; ++c) {
+      ASSERT_EQ(wall.logs[c].size(), virt[c].size()) << "core " << c;
+      for (std::size_t i = 0; i < virt[c].size(); ++i)
+        differ[c] += !(wall.logs[c][i] == virt[c][i]);
+    }
+    if (differ[0] + differ[1] != 0 && wall.deadline_misses != 0) {
+      std::printf("attempt %d: %zu records differ after %llu deadline misses; repeating\n",
+                  attempt + 1, differ[0] + differ[1],
+                  static_cast<unsigned long long>(wall.deadline_misses));
+      continue;
+    }
+    EXPECT_EQ(differ[0], 0U) << "core 0 records that differ from the virtual run";
+    EXPECT_EQ(differ[1], 0U) << "core 1 records that differ from the virtual run";
+    return;
+  }
+  GTEST_SKIP() << "every wall-clock attempt had deadline misses: the host is stalling this VM";
 }

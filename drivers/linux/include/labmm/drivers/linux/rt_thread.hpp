@@ -24,6 +24,11 @@ struct RtResult {
 // Applies `request` to the calling thread.
 RtResult configure_current_thread(const RtRequest& request);
 
+// mlockall(MCL_CURRENT | MCL_FUTURE) for the whole process. Returns an empty string, or the
+// warning when it is refused. Call it before the real-time threads start: it faults in every
+// mapped page, which can take tens of milliseconds on a loaded machine.
+std::string lock_process_memory();
+
 // The number of CPUs this process may run on.
 int available_cpus();
 

@@ -64,6 +64,7 @@ class WallClockExecutive {
   std::vector<std::thread> threads_;
   std::atomic<bool> stop_{false};
   std::int64_t origin_ns_ = 0;
+  std::string memory_warning_;
 };
 
 }  // namespace labmm::drivers::linux
