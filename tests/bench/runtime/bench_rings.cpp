@@ -1,7 +1,7 @@
 // bench_rings: labmm's Ring<T, N> against boost::lockfree::spsc_queue and
 // moodycamel::ConcurrentQueue, in the same run, producer and consumer pinned to CPUs 0 and 1.
-//   throughput: the producer pushes --items 64-bit values as fast as it can, the consumer pops
-//               them; million items per second from first push to last pop.
+//   throughput: for --seconds the producer pushes 64-bit values as fast as it can and the
+//               consumer pops them (checking their order); million items per second.
 //   round trip: a ping queue and a pong queue; one thread sends a value and waits for its echo.
 // Each measurement is repeated --repeats times, the queues interleaved within a repeat, and the
 // medians reported (the hypervisor moves vCPUs, so single runs flip order). The last lines are
@@ -84,36 +84,41 @@ std::int64_t now_ns() {
       .count();
 }
 
+// Items moved in `seconds`: the consumer pops (checking order) until the time is up, then stops
+// the producer. Bounded in time, so a slow peer on a loaded machine does not stretch the run.
 template <typename Q>
-double throughput_mitems(std::uint64_t items) {
+double throughput_mitems(double seconds) {
   auto q = std::make_unique<Q>();
   std::atomic<int> ready{0};
+  std::atomic<bool> stop{false};
   std::uint64_t bad = 0;
+  std::uint64_t popped = 0;
   std::int64_t t0 = 0;
   std::int64_t t1 = 0;
+  const auto span_ns = static_cast<std::int64_t>(seconds * 1e9);
   std::thread consumer([&] {
     pin(1);
     ready.fetch_add(1);
     while (ready.load() < 2) {
     }
-    std::uint64_t expect = 0;
+    t0 = now_ns();
     std::uint64_t v = 0;
-    while (expect < items) {
+    for (std::uint64_t k = 0;; ++k) {
       if (q->pop(v)) {
-        bad += v != expect;
-        ++expect;
+        bad += v != popped;
+        ++popped;
       } else {
         relax();
       }
+      if ((k & 4095) == 0 && (t1 = now_ns()) - t0 >= span_ns) break;
     }
-    t1 = now_ns();
+    stop.store(true);
   });
   pin(0);
   ready.fetch_add(1);
   while (ready.load() < 2) {
   }
-  t0 = now_ns();
-  for (std::uint64_t i = 0; i < items;) {
+  for (std::uint64_t i = 0; !stop.load(std::memory_order_relaxed);) {
     if (q->push(i)) {
       ++i;
     } else {
@@ -126,7 +131,7 @@ double throughput_mitems(std::uint64_t items) {
                  static_cast<unsigned long long>(bad));
     std::exit(1);
   }
-  return static_cast<double>(items) / (static_cast<double>(t1 - t0) / 1e3);
+  return static_cast<double>(popped) / (static_cast<double>(t1 - t0) / 1e3);
 }
 
 struct Rtt {
@@ -174,8 +179,8 @@ struct Figures {
 };
 
 template <typename Q>
-void measure(Figures& f, std::uint64_t items, std::uint64_t trips) {
-  f.mitems.push_back(throughput_mitems<Q>(items));
+void measure(Figures& f, double seconds, std::uint64_t trips) {
+  f.mitems.push_back(throughput_mitems<Q>(seconds));
   const Rtt r = round_trip<Q>(trips);
   f.p50.push_back(r.p50_ns);
   f.p99.push_back(r.p99_ns);
@@ -185,19 +190,19 @@ void measure(Figures& f, std::uint64_t items, std::uint64_t trips) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::uint64_t items = 5'000'000;
+  double seconds = 1.0;
   std::uint64_t trips = 200'000;
   int repeats = 5;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--items")
-      items = std::strtoull(argv[i + 1], nullptr, 10);
+    if (a == "--seconds")
+      seconds = std::atof(argv[i + 1]);
     else if (a == "--trips")
       trips = std::strtoull(argv[i + 1], nullptr, 10);
     else if (a == "--repeats")
       repeats = std::atoi(argv[i + 1]);
     else {
-      std::fprintf(stderr, "usage: bench_rings [--items N] [--trips N] [--repeats N]\n");
+      std::fprintf(stderr, "usage: bench_rings [--seconds S] [--trips N] [--repeats N]\n");
       return 2;
     }
   }
@@ -207,19 +212,19 @@ int main(int argc, char** argv) {
   }
   Figures ours, boost, moody;
   for (int r = 0; r < repeats; ++r) {
-    std::fprintf(stderr, "repeat %d/%d (%llu items, %llu round trips)\n", r + 1, repeats,
-                 static_cast<unsigned long long>(items), static_cast<unsigned long long>(trips));
+    std::fprintf(stderr, "repeat %d/%d (%.1f s of throughput, %llu round trips)\n", r + 1, repeats,
+                 seconds, static_cast<unsigned long long>(trips));
     // Rotate the order so that no queue always runs first after a vCPU migration.
     for (int k = 0; k < 3; ++k) {
       switch ((r + k) % 3) {
         case 0:
-          measure<LabmmRing>(ours, items, trips);
+          measure<LabmmRing>(ours, seconds, trips);
           break;
         case 1:
-          measure<BoostSpsc>(boost, items, trips);
+          measure<BoostSpsc>(boost, seconds, trips);
           break;
         default:
-          measure<Moodycamel>(moody, items, trips);
+          measure<Moodycamel>(moody, seconds, trips);
           break;
       }
     }
