@@ -40,6 +40,8 @@ class CoreExecutive {
   // things happen (now_ns() is read around each task).
   void run_frame(std::uint64_t frame, std::int64_t origin_ns, Clock& clock);
 
+  // stats(), stats_message() and frames_run() read the executive's own counters: call them from
+  // its thread or after it stopped. Other threads read stats_topic() (a Latest, lock-free).
   // Frames run so far.
   std::uint64_t frames_run() const { return frames_run_; }
   const TaskStats& stats(std::size_t id) const { return stats_[id]; }
