@@ -28,9 +28,13 @@ find_package(benchmark QUIET)
 find_package(Boost 1.74 QUIET)                                   # Boost.Lockfree (headers)
 find_path(LABMM_CONCURRENTQUEUE_DIR concurrentqueue/concurrentqueue.h)  # <concurrentqueue/concurrentqueue.h>
 find_package(ompl QUIET)
+# ViSP's config sets CMAKE_CXX_STANDARD to 17 and appends -fopenmp to CMAKE_CXX_FLAGS in our
+# scope; neither may leak into labmm's targets, so both are restored after it.
+set(_labmm_cxx_flags "${CMAKE_CXX_FLAGS}")
+set(_labmm_cxx_standard "${CMAKE_CXX_STANDARD}")
 find_package(VISP QUIET COMPONENTS vision)
-# ViSP's config sets CMAKE_CXX_STANDARD to 17 in our scope; labmm is C++20 throughout.
-set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_FLAGS "${_labmm_cxx_flags}")
+set(CMAKE_CXX_STANDARD "${_labmm_cxx_standard}")
 find_program(LABMM_CYCLICTEST cyclictest)
 
 set(LABMM_HAVE_BOOST_LOCKFREE OFF)
