@@ -11,19 +11,30 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTinyDerivative = 1e-9;
 
-// Admissible s̈ range at a path point with tangent dq and curvature term ddq at x = ṡ².
-void accel_range(const JointVector& dq, const JointVector& ddq, double x, const JointVector& a,
-                 double& lo, double& hi) {
+// The admissible constant s̈ over a grid cell: the acceleration bounds at both of its nodes, the
+// far one at x + 2Δ·s̈ (x = ṡ² grows linearly along a cell of constant s̈).
+void cell_range(const JointVector& dq0, const JointVector& ddq0, const JointVector& dq1,
+                const JointVector& ddq1, double x, double delta, const JointVector& a,
+                double& lo, double& hi) {
   lo = -kInf;
   hi = kInf;
-  for (int j = 0; j < dq.size(); ++j) {
-    if (std::abs(dq[j]) < kTinyDerivative) {
-      continue;
+  auto add = [&](double c, double offset, double limit) {
+    // -limit <= c·u + offset <= limit
+    if (std::abs(c) < kTinyDerivative) {
+      if (std::abs(offset) > limit) {
+        lo = kInf;  // infeasible at this x
+        hi = -kInf;
+      }
+      return;
     }
-    const double l = (-a[j] - ddq[j] * x) / dq[j];
-    const double h = (a[j] - ddq[j] * x) / dq[j];
+    const double l = (-limit - offset) / c;
+    const double h = (limit - offset) / c;
     lo = std::max(lo, std::min(l, h));
     hi = std::min(hi, std::max(l, h));
+  };
+  for (int j = 0; j < dq0.size(); ++j) {
+    add(dq0[j], ddq0[j] * x, a[j]);
+    add(dq1[j] + 2.0 * delta * ddq1[j], ddq1[j] * x, a[j]);
   }
 }
 
@@ -187,7 +198,10 @@ bool TimeOptimalTrajectory::build(const Path& input, const TrajectoryLimits& lim
   // 2. The grid: uniform within each segment, so every segment boundary is a node.
   for (std::size_t k = 0; k < segments_.size(); ++k) {
     const Segment& seg = segments_[k];
-    const int cells = std::max(1, static_cast<int>(std::ceil(seg.length / limits.grid_step_rad)));
+    // On an arc the tangent turns by (cell / radius): keep that below 0.01 rad per cell.
+    const double cell = seg.circular ? std::min(limits.grid_step_rad, 0.01 * seg.radius)
+                                     : limits.grid_step_rad;
+    const int cells = std::max(1, static_cast<int>(std::ceil(seg.length / cell)));
     for (int c = 0; c < cells; ++c) {
       s_.push_back(seg.s0 + seg.length * c / cells);
       cell_segment_.push_back(static_cast<int>(k));
@@ -227,23 +241,56 @@ bool TimeOptimalTrajectory::build(const Path& input, const TrajectoryLimits& lim
 
   // 3. Backward pass at maximum deceleration from the end, forward at maximum acceleration.
   std::vector<double> back(n, 0.0);
+  JointVector dq1;
+  JointVector ddq1;
   for (std::size_t k = n - 1; k-- > 0;) {
+    // The largest x at s_k from which some admissible s̈ keeps x_{k+1} within back[k+1]:
+    // lo(x) is convex and hi(x) concave in x, so the admissible x form an interval [0, x*]
+    // found by bisection. Capping by the limit curve alone would let the profile follow a part
+    // of the curve that cannot be tracked (where K&S place their switching points).
     const Segment& seg = segments_[static_cast<std::size_t>(cell_segment_[k])];
-    eval(seg, s_[k + 1], q, dq, ddq);
-    double lo = 0.0;
-    double hi = 0.0;
-    accel_range(dq, ddq, back[k + 1], amax, lo, hi);
+    eval(seg, s_[k], q, dq, ddq);
+    eval(seg, s_[k + 1], q, dq1, ddq1);
     const double delta = s_[k + 1] - s_[k];
-    back[k] = std::max(0.0, std::min(xmax[k], back[k + 1] - 2.0 * delta * lo));
+    auto admissible = [&](double xk) {
+      double lo = 0.0;
+      double hi = 0.0;
+      cell_range(dq, ddq, dq1, ddq1, xk, delta, amax, lo, hi);
+      return lo <= hi && xk + 2.0 * delta * lo <= back[k + 1];
+    };
+    double top = std::min(xmax[k], 1e12);
+    if (!seg.circular) {
+      // On a line q'' = 0: the s̈ range does not depend on x, the bound is closed-form.
+      double lo = 0.0;
+      double hi = 0.0;
+      cell_range(dq, ddq, dq1, ddq1, 0.0, delta, amax, lo, hi);
+      back[k] = std::max(0.0, std::min(top, back[k + 1] - 2.0 * delta * lo));
+      continue;
+    }
+    if (admissible(top)) {
+      back[k] = top;
+      continue;
+    }
+    double ok = 0.0;
+    for (int it = 0; it < 48; ++it) {
+      const double mid = 0.5 * (ok + top);
+      if (admissible(mid)) {
+        ok = mid;
+      } else {
+        top = mid;
+      }
+    }
+    back[k] = ok;
   }
   std::vector<double> x(n, 0.0);
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const Segment& seg = segments_[static_cast<std::size_t>(cell_segment_[k])];
     eval(seg, s_[k], q, dq, ddq);
+    eval(seg, s_[k + 1], q, dq1, ddq1);
     double lo = 0.0;
     double hi = 0.0;
-    accel_range(dq, ddq, x[k], amax, lo, hi);
     const double delta = s_[k + 1] - s_[k];
+    cell_range(dq, ddq, dq1, ddq1, x[k], delta, amax, lo, hi);
     x[k + 1] = std::max(0.0, std::min(back[k + 1], x[k] + 2.0 * delta * hi));
   }
 

@@ -25,4 +25,16 @@ struct JointLimits {
   }
 };
 
+// The limits the planners use for a UR arm: ±2π on every joint as the controller allows, except
+// the elbow at ±π. Past ±π the forearm folds through the upper arm, so the elbow's ±2π aliases
+// lie in a region the arm can never reach from the usual one; a goal moved there by the ±2π
+// alias rule would be unreachable.
+inline JointLimits ur_planning_limits() {
+  constexpr double kPi = 3.14159265358979323846;
+  JointLimits limits;
+  limits.lower[2] = -kPi;
+  limits.upper[2] = kPi;
+  return limits;
+}
+
 }  // namespace labmm::planners::motion
