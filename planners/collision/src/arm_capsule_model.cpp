@@ -3,26 +3,43 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "labmm/core/robot/link_geometry.hpp"
+
 namespace labmm::planners::collision {
 
 ArmCapsuleModel ArmCapsuleModel::ur5e(const ToolGeometry& tool) {
-  // Frame i is the DH frame after joint i (standard DH, UR's table). In frame 1 the z axis is
-  // joint 2's axis; the upper arm runs along x of frame 2 from the elbow (origin) back to the
-  // shoulder (x = 0.425), offset 0.138 m along z by the shoulder housing; the forearm runs along
-  // x of frame 3, offset 0.007 m (0.138 - 0.131 elbow offset); the wrists sit on the z axes of
-  // frames 3, 4, 5. Radii: base and shoulder 0.075, upper arm 0.060, forearm 0.050, wrists 0.045.
+  return for_arm(core::robot::ur5e_model(), tool);
+}
+
+ArmCapsuleModel ArmCapsuleModel::for_arm(const core::robot::ArmModel& arm,
+                                         const ToolGeometry& tool) {
+  // Frame i is the DH frame after joint i (standard DH). In frame 1 the z axis is joint 2's
+  // axis; the upper arm runs along x of frame 2 from the elbow (origin) back to the shoulder
+  // (x = -a2), offset along z by the shoulder housing; the forearm runs along x of frame 3 at
+  // the forearm offset; the wrists sit on the z axes of frames 3, 4, 5. Each capsule stops a few
+  // centimetres short of the next joint so that links two apart (which are tested) do not touch
+  // by construction; adjacent links overlap and are never tested.
+  const core::robot::LinkGeometry g = core::robot::link_geometry_for(arm);
+  const double upper = -arm.dh.a_m[1];
+  const double fore = -arm.dh.a_m[2];
+  const double d4 = arm.dh.d_m[3];
+  const double d5 = arm.dh.d_m[4];
+  const double d6 = arm.dh.d_m[5];
+  const double so = g.shoulder_offset_m;
+  const double fo = g.forearm_offset_m;
+  const double rw = g.wrist_radius_m;
   using V = Eigen::Vector3d;
   std::vector<LinkCapsule> c;
-  c.push_back({"base", 0, 0, V(0, 0, 0.0), V(0, 0, 0.10), 0.075, false});
-  c.push_back({"shoulder", 1, 1, V(0, 0, -0.05), V(0, 0, 0.14), 0.075, true});
-  c.push_back({"upper_arm", 2, 2, V(0.40, 0, 0.138), V(0.03, 0, 0.138), 0.060, true});
-  c.push_back({"elbow", 2, 2, V(0, 0, 0.02), V(0, 0, 0.13), 0.060, true});
-  c.push_back({"forearm", 3, 3, V(0.36, 0, 0.007), V(0.03, 0, 0.007), 0.050, true});
-  c.push_back({"wrist_1", 3, 4, V(0, 0, 0.05), V(0, 0, 0.16), 0.045, true});
-  c.push_back({"wrist_2", 4, 5, V(0, 0, 0.04), V(0, 0, 0.13), 0.045, true});
-  c.push_back({"wrist_3", 5, 6, V(0, 0, 0.03), V(0, 0, 0.08), 0.045, true});
+  c.push_back({"base", 0, 0, V(0, 0, 0.0), V(0, 0, arm.dh.d_m[0] - 0.06), g.base_radius_m, false});
+  c.push_back({"shoulder", 1, 1, V(0, 0, -0.05), V(0, 0, so), g.base_radius_m, true});
+  c.push_back({"upper_arm", 2, 2, V(upper - 0.025, 0, so), V(0.03, 0, so), g.upper_arm_radius_m, true});
+  c.push_back({"elbow", 2, 2, V(0, 0, fo + 0.013), V(0, 0, so - 0.008), g.upper_arm_radius_m, true});
+  c.push_back({"forearm", 3, 3, V(fore - 0.032, 0, fo), V(0.03, 0, fo), g.forearm_radius_m, true});
+  c.push_back({"wrist_1", 3, 4, V(0, 0, fo + 0.043), V(0, 0, d4 + 0.027), rw, true});
+  c.push_back({"wrist_2", 4, 5, V(0, 0, 0.04), V(0, 0, d5 + 0.03), rw, true});
+  c.push_back({"wrist_3", 5, 6, V(0, 0, 0.03), V(0, 0, d6 - 0.02), rw, true});
   // Hand-E on the flange (frame 6): body about 0.11 m long, fingers to about 0.16 m.
-  c.push_back({"gripper", 6, 7, V(0, 0, 0.015), V(0, 0, 0.105), 0.045, true});
+  c.push_back({"gripper", 6, 7, V(0, 0, 0.015), V(0, 0, 0.105), g.tool_radius_m, true});
   const double finger_x = 0.5 * tool.gripper_opening_m + 0.009;
   c.push_back({"finger_left", 6, 7, V(finger_x, 0, 0.115), V(finger_x, 0, 0.155), 0.009, true});
   c.push_back({"finger_right", 6, 7, V(-finger_x, 0, 0.115), V(-finger_x, 0, 0.155), 0.009, true});

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "labmm/core/robot/inverse_kinematics.hpp"
+
 namespace labmm::planners::motion {
 
 JointVector nearest_alias(const JointVector& q, const JointVector& reference,
@@ -48,6 +50,17 @@ std::vector<JointVector> nearest_alias_goals(const std::vector<JointVector>& goa
     }
   }
   return out;
+}
+
+std::vector<JointVector> goals_from_pose(const core::robot::ArmModel& model,
+                                         const core::robot::Pose& T_dhbase_flange,
+                                         const JointVector& start, const JointLimits& limits) {
+  const core::robot::IkSolutions ik = core::robot::solve_ik(model, T_dhbase_flange, start[5]);
+  std::vector<JointVector> branches;
+  for (int i = 0; i < ik.count; ++i) {
+    branches.push_back(ik.q[static_cast<std::size_t>(i)]);
+  }
+  return nearest_alias_goals(branches, start, limits);
 }
 
 }  // namespace labmm::planners::motion

@@ -4,15 +4,9 @@ labmm_add_test(NAME collision_primitives_test SOURCES collision_primitives_test.
   LABELS unit LIBS labmm_motion ARGS --cases 2000 SANITIZE)
 labmm_add_test(NAME arm_collision_test SOURCES arm_collision_test.cpp
   LABELS unit LIBS labmm_motion ARGS --cases 500 SANITIZE)
-if(TARGET arm_collision_test)
-  target_include_directories(arm_collision_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-endif()
 labmm_add_test(NAME motion_validator_test SOURCES motion_validator_test.cpp
   LABELS unit LIBS labmm_motion ARGS --cases 300 SANITIZE)
 labmm_add_test(NAME time_optimal_trajectory_test SOURCES time_optimal_trajectory_test.cpp
   LABELS unit LIBS labmm_motion ARGS --cases 40 SANITIZE)
 labmm_add_test(NAME planners_test SOURCES planners_test.cpp
   LABELS unit LIBS labmm_motion ARGS --cases 6)
-if(TARGET planners_test)
-  target_include_directories(planners_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-endif()

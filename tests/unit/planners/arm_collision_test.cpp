@@ -5,7 +5,7 @@
 #include "labmm/planners/collision/arm_collision_checker.hpp"
 #include "labmm/planners/motion/rng.hpp"
 #include "labmm/test/test_options.hpp"
-#include "support/ur5e_test_frames.hpp"
+#include "labmm/planners/collision/robot_link_frames.hpp"
 
 namespace col = labmm::planners::collision;
 using col::JointVector;
@@ -15,7 +15,7 @@ namespace {
 struct Fixture {
   col::CollisionWorld world{col::default_lab_scene()};
   col::ArmCapsuleModel model = col::ArmCapsuleModel::ur5e();
-  labmm::planners::test::Ur5eTestFrames frames;
+  col::RobotLinkFrames frames{labmm::core::robot::ur5e_model()};
   col::ArmCollisionChecker checker{world, model, frames};
 };
 
@@ -93,7 +93,7 @@ TEST(ArmCollision, HeldObjectAndOpeningChangeTheModel) {
   const col::ArmCapsuleModel with = col::ArmCapsuleModel::ur5e(tool);
   const col::ArmCapsuleModel without = col::ArmCapsuleModel::ur5e();
   EXPECT_EQ(with.capsule_count(), without.capsule_count() + 1);
-  labmm::planners::test::Ur5eTestFrames frames;
+  col::RobotLinkFrames frames{labmm::core::robot::ur5e_model()};
   col::LinkFrames f;
   frames.link_frames(JointVector::Zero(), f);
   std::array<col::Capsule, col::ArmCapsuleModel::kMaxCapsules> a{};

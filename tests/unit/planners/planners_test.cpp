@@ -9,7 +9,7 @@
 #include "labmm/planners/motion/goal_set.hpp"
 #include "labmm/planners/motion/motion_planner.hpp"
 #include "labmm/test/test_options.hpp"
-#include "support/ur5e_test_frames.hpp"
+#include "labmm/planners/collision/robot_link_frames.hpp"
 
 namespace col = labmm::planners::collision;
 namespace mo = labmm::planners::motion;
@@ -20,7 +20,7 @@ namespace {
 struct Lab {
   col::CollisionWorld world{col::default_lab_scene()};
   col::ArmCapsuleModel model = col::ArmCapsuleModel::ur5e();
-  labmm::planners::test::Ur5eTestFrames frames;
+  col::RobotLinkFrames frames{labmm::core::robot::ur5e_model()};
   col::ArmCollisionChecker checker{world, model, frames};
   mo::JointLimits limits = mo::ur_planning_limits();
   mo::CheckerStateValidator states{checker, limits};

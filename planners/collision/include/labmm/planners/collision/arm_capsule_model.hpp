@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "labmm/core/robot/dh_model.hpp"
 #include "labmm/planners/collision/types.hpp"
 
 namespace labmm::planners::collision {
@@ -38,7 +39,10 @@ class ArmCapsuleModel {
  public:
   static constexpr int kMaxCapsules = 16;
 
-  // The UR5e's capsules (radii from shared/specs/robot_facts.md) and a Robotiq Hand-E.
+  // A UR arm's capsules: lengths from its DH table, offsets and radii from core/robot's
+  // LinkGeometry (shared/specs/robot_facts.md), plus a Robotiq Hand-E, its camera and load.
+  static ArmCapsuleModel for_arm(const core::robot::ArmModel& arm, const ToolGeometry& tool = {});
+  // for_arm(ur5e_model()).
   static ArmCapsuleModel ur5e(const ToolGeometry& tool = {});
 
   explicit ArmCapsuleModel(std::vector<LinkCapsule> capsules);
