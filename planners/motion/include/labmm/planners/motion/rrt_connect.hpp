@@ -16,7 +16,7 @@
 namespace labmm::planners::motion {
 
 struct RrtConnectConfig {
-  double step_rad = 1.0;              // longest tree edge (Euclidean, rad)
+  double step_rad = 1.5;  // longest tree edge (Euclidean, rad); 1.0-2.5 measure alike here
   std::uint64_t max_expansions = 20000;  // the budget
   std::uint64_t max_nodes = 20000;       // per tree
   int direct_goal_attempts = 4;          // straight motions tried before sampling
