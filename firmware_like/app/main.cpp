@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   fw::add_fk_command(app, exit_code);
   fw::add_ik_command(app, exit_code);
   fw::add_workspace_command(app, exit_code);
+  fw::add_plan_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

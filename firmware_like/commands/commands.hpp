@@ -10,5 +10,6 @@ void add_version_command(CLI::App& app, int& exit_code);
 void add_fk_command(CLI::App& app, int& exit_code);
 void add_ik_command(CLI::App& app, int& exit_code);
 void add_workspace_command(CLI::App& app, int& exit_code);
+void add_plan_command(CLI::App& app, int& exit_code);
 
 }  // namespace labmm::firmware

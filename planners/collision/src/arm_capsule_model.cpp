@@ -32,8 +32,10 @@ ArmCapsuleModel ArmCapsuleModel::for_arm(const core::robot::ArmModel& arm,
   std::vector<LinkCapsule> c;
   c.push_back({"base", 0, 0, V(0, 0, 0.0), V(0, 0, arm.dh.d_m[0] - 0.06), g.base_radius_m, false});
   c.push_back({"shoulder", 1, 1, V(0, 0, -0.05), V(0, 0, so), g.base_radius_m, true});
-  c.push_back({"upper_arm", 2, 2, V(upper - 0.025, 0, so), V(0.03, 0, so), g.upper_arm_radius_m, true});
-  c.push_back({"elbow", 2, 2, V(0, 0, fo + 0.013), V(0, 0, so - 0.008), g.upper_arm_radius_m, true});
+  c.push_back(
+      {"upper_arm", 2, 2, V(upper - 0.025, 0, so), V(0.03, 0, so), g.upper_arm_radius_m, true});
+  c.push_back(
+      {"elbow", 2, 2, V(0, 0, fo + 0.013), V(0, 0, so - 0.008), g.upper_arm_radius_m, true});
   c.push_back({"forearm", 3, 3, V(fore - 0.032, 0, fo), V(0.03, 0, fo), g.forearm_radius_m, true});
   c.push_back({"wrist_1", 3, 4, V(0, 0, fo + 0.043), V(0, 0, d4 + 0.027), rw, true});
   c.push_back({"wrist_2", 4, 5, V(0, 0, 0.04), V(0, 0, d5 + 0.03), rw, true});

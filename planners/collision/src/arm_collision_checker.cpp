@@ -7,8 +7,7 @@
 
 namespace labmm::planners::collision {
 
-ArmCollisionChecker::ArmCollisionChecker(const CollisionWorld& world,
-                                         const ArmCapsuleModel& model,
+ArmCollisionChecker::ArmCollisionChecker(const CollisionWorld& world, const ArmCapsuleModel& model,
                                          const LinkFrameSource& kinematics,
                                          CollisionCheckerConfig config)
     : world_(&world), model_(&model), kinematics_(&kinematics), config_(config) {
@@ -83,13 +82,14 @@ double ArmCollisionChecker::clearance(const JointVector& q_rad) {
   place(q_rad);
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k < world_count_; ++k) {
-    best = std::min(best, world_->capsule_distance(caps_[static_cast<std::size_t>(world_order_[k])]));
+    best =
+        std::min(best, world_->capsule_distance(caps_[static_cast<std::size_t>(world_order_[k])]));
   }
   for (const auto& [i, j] : model_->self_pairs()) {
     const Capsule& a = caps_[static_cast<std::size_t>(i)];
     const Capsule& b = caps_[static_cast<std::size_t>(j)];
-    best = std::min(best, std::max(0.0, segment_segment_distance(a.a, a.b, b.a, b.b) -
-                                            a.radius_m - b.radius_m));
+    best = std::min(best, std::max(0.0, segment_segment_distance(a.a, a.b, b.a, b.b) - a.radius_m -
+                                            b.radius_m));
   }
   return best;
 }

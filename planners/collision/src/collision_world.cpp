@@ -86,9 +86,9 @@ bool CollisionWorld::capsule_collides(const Capsule& capsule, double margin_m) c
     }
     if (e.kind == SceneObject::Kind::kBox) {
       ++stats_.narrow_box;
-      const double d = segment_box_distance_local(e.R_box_world * (capsule.a - e.p_world_box),
-                                                  e.R_box_world * (capsule.b - e.p_world_box),
-                                                  e.half_extents);
+      const double d =
+          segment_box_distance_local(e.R_box_world * (capsule.a - e.p_world_box),
+                                     e.R_box_world * (capsule.b - e.p_world_box), e.half_extents);
       if (d <= reach) {
         return true;
       }
@@ -114,8 +114,7 @@ double CollisionWorld::capsule_distance(const Capsule& capsule, int* nearest) co
     double d = 0.0;
     if (e.kind == SceneObject::Kind::kBox) {
       d = segment_box_distance_local(e.R_box_world * (capsule.a - e.p_world_box),
-                                     e.R_box_world * (capsule.b - e.p_world_box),
-                                     e.half_extents) -
+                                     e.R_box_world * (capsule.b - e.p_world_box), e.half_extents) -
           capsule.radius_m;
     } else {
       const fcl::Capsuled cap = detail::capsule_shape(capsule, 0.0);
@@ -136,7 +135,9 @@ double CollisionWorld::capsule_distance(const Capsule& capsule, int* nearest) co
   return best;
 }
 
-int CollisionWorld::object_count() const { return static_cast<int>(impl_->entries.size()); }
+int CollisionWorld::object_count() const {
+  return static_cast<int>(impl_->entries.size());
+}
 
 const std::string& CollisionWorld::object_name(int index) const {
   return impl_->entries.at(static_cast<std::size_t>(index)).name;

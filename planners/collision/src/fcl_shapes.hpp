@@ -14,9 +14,8 @@ inline fcl::Transform3d capsule_transform(const Capsule& c) {
   tf.translation() = 0.5 * (c.a + c.b);
   const Eigen::Vector3d axis = c.b - c.a;
   if (axis.norm() > 1e-12) {
-    tf.linear() =
-        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
-            .toRotationMatrix();
+    tf.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
+                      .toRotationMatrix();
   }
   return tf;
 }

@@ -27,8 +27,7 @@ int RrtConnect::Tree::add(const JointVector& x, int parent_index) {
   return static_cast<int>(q.size()) - 1;
 }
 
-RrtConnect::RrtConnect(MotionValidator& motions, const JointLimits& limits,
-                       RrtConnectConfig config)
+RrtConnect::RrtConnect(MotionValidator& motions, const JointLimits& limits, RrtConnectConfig config)
     : motions_(&motions), limits_(limits), config_(config) {}
 
 JointVector RrtConnect::sample() {
@@ -77,8 +76,8 @@ PlannerStatus RrtConnect::start(const PlanRequest& request, std::uint64_t seed) 
   if (goal_tree_.q.empty()) {
     return status_ = PlannerStatus::kGoalInvalid;
   }
-  const int attempts = std::min<int>(config_.direct_goal_attempts,
-                                     static_cast<int>(goal_tree_.q.size()));
+  const int attempts =
+      std::min<int>(config_.direct_goal_attempts, static_cast<int>(goal_tree_.q.size()));
   for (int r = 0; r < attempts; ++r) {
     if (motions_->check_motion(request.start, goal_tree_.q[static_cast<std::size_t>(r)])) {
       build_path(0, r);
@@ -88,8 +87,7 @@ PlannerStatus RrtConnect::start(const PlanRequest& request, std::uint64_t seed) 
   return status_ = PlannerStatus::kRunning;
 }
 
-RrtConnect::Extend RrtConnect::extend(Tree& tree, int from, const JointVector& target,
-                                      int& added) {
+RrtConnect::Extend RrtConnect::extend(Tree& tree, int from, const JointVector& target, int& added) {
   const JointVector& q_from = tree.q[static_cast<std::size_t>(from)];
   const JointVector d = target - q_from;
   const double dist = d.norm();

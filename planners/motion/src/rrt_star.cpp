@@ -31,7 +31,8 @@ int RrtStar::Tree::add(const JointVector& x, int parent_index, double edge_cost,
   next_sibling.push_back(-1);
   root_goal.push_back(parent_index < 0 ? goal : root_goal[static_cast<std::size_t>(parent_index)]);
   if (parent_index >= 0) {
-    next_sibling[static_cast<std::size_t>(id)] = first_child[static_cast<std::size_t>(parent_index)];
+    next_sibling[static_cast<std::size_t>(id)] =
+        first_child[static_cast<std::size_t>(parent_index)];
     first_child[static_cast<std::size_t>(parent_index)] = id;
   }
   return id;
@@ -110,19 +111,22 @@ void RrtStar::k_nearest(const Tree& tree, const JointVector& x, int k) {
 int RrtStar::insert(Tree& tree, const JointVector& q, int from) {
   const double n = static_cast<double>(tree.q.size() + 1);
   // k_RRT = e (1 + 1/d) log n, the bound of Karaman & Frazzoli for k-nearest RRT*.
-  const int k = std::min(config_.max_neighbours,
-                         static_cast<int>(std::ceil(2.718281828 * (1.0 + 1.0 / 6.0) * std::log(n))));
+  const int k =
+      std::min(config_.max_neighbours,
+               static_cast<int>(std::ceil(2.718281828 * (1.0 + 1.0 / 6.0) * std::log(n))));
   k_nearest(tree, q, std::max(k, 1));
   // Choose the parent: candidates by the cost through them, the first collision-free one wins.
   order_.resize(near_.size());
   std::iota(order_.begin(), order_.end(), 0);
   auto through = [&](int idx) {
     const int node = near_[static_cast<std::size_t>(idx)];
-    return tree.cost[static_cast<std::size_t>(node)] + std::sqrt(near_d2_[static_cast<std::size_t>(idx)]);
+    return tree.cost[static_cast<std::size_t>(node)] +
+           std::sqrt(near_d2_[static_cast<std::size_t>(idx)]);
   };
   std::sort(order_.begin(), order_.end(), [&](int a, int b) { return through(a) < through(b); });
   int parent = from;
-  double parent_cost = tree.cost[static_cast<std::size_t>(from)] + (q - tree.q[static_cast<std::size_t>(from)]).norm();
+  double parent_cost = tree.cost[static_cast<std::size_t>(from)] +
+                       (q - tree.q[static_cast<std::size_t>(from)]).norm();
   for (int idx : order_) {
     const int cand = near_[static_cast<std::size_t>(idx)];
     if (through(idx) >= parent_cost) {
@@ -142,7 +146,8 @@ int RrtStar::insert(Tree& tree, const JointVector& q, int from) {
       continue;
     }
     const double d = std::sqrt(near_d2_[i]);
-    if (tree.cost[static_cast<std::size_t>(id)] + d + 1e-12 < tree.cost[static_cast<std::size_t>(x)] &&
+    if (tree.cost[static_cast<std::size_t>(id)] + d + 1e-12 <
+            tree.cost[static_cast<std::size_t>(x)] &&
         motions_->check_motion(q, tree.q[static_cast<std::size_t>(x)])) {
       tree.reparent(x, id, d, stack_);
     }
@@ -228,7 +233,8 @@ PlannerStatus RrtStar::start(const PlanRequest& request, std::uint64_t seed) {
   if (trees_[1].q.empty()) {
     return status_ = PlannerStatus::kGoalInvalid;
   }
-  const int attempts = std::min<int>(config_.direct_goal_attempts, static_cast<int>(trees_[1].q.size()));
+  const int attempts =
+      std::min<int>(config_.direct_goal_attempts, static_cast<int>(trees_[1].q.size()));
   for (int r = 0; r < attempts; ++r) {
     // Goals are sorted by distance: the first straight motion that is free is optimal.
     if (motions_->check_motion(request.start, trees_[1].q[static_cast<std::size_t>(r)])) {
@@ -277,7 +283,9 @@ PlannerStatus RrtStar::step(std::uint64_t iterations) {
     const JointVector d = target - a.q[static_cast<std::size_t>(from)];
     const double dist = d.norm();
     const JointVector q_new =
-        dist <= config_.step_rad ? target : JointVector(a.q[static_cast<std::size_t>(from)] + d * (config_.step_rad / dist));
+        dist <= config_.step_rad
+            ? target
+            : JointVector(a.q[static_cast<std::size_t>(from)] + d * (config_.step_rad / dist));
     if (motions_->check_motion(a.q[static_cast<std::size_t>(from)], q_new)) {
       const int a_new = insert(a, q_new, from);
       // Greedy connection of the other tree to the new node, every step an RRT* insertion.
@@ -287,7 +295,10 @@ PlannerStatus RrtStar::step(std::uint64_t iterations) {
         const JointVector db = goal_q - b.q[static_cast<std::size_t>(b_from)];
         const double lb = db.norm();
         const bool reaches = lb <= config_.step_rad;
-        const JointVector q_b = reaches ? goal_q : JointVector(b.q[static_cast<std::size_t>(b_from)] + db * (config_.step_rad / lb));
+        const JointVector q_b =
+            reaches
+                ? goal_q
+                : JointVector(b.q[static_cast<std::size_t>(b_from)] + db * (config_.step_rad / lb));
         if (!motions_->check_motion(b.q[static_cast<std::size_t>(b_from)], q_b)) {
           break;
         }

@@ -14,8 +14,8 @@ constexpr double kTinyDerivative = 1e-9;
 // The admissible constant s̈ over a grid cell: the acceleration bounds at both of its nodes, the
 // far one at x + 2Δ·s̈ (x = ṡ² grows linearly along a cell of constant s̈).
 void cell_range(const JointVector& dq0, const JointVector& ddq0, const JointVector& dq1,
-                const JointVector& ddq1, double x, double delta, const JointVector& a,
-                double& lo, double& hi) {
+                const JointVector& ddq1, double x, double delta, const JointVector& a, double& lo,
+                double& hi) {
   lo = -kInf;
   hi = kInf;
   auto add = [&](double c, double offset, double limit) {
@@ -161,8 +161,7 @@ bool TimeOptimalTrajectory::build(const Path& input, const TrajectoryLimits& lim
     double ell = std::min({0.5 * d1.norm(), 0.5 * d2.norm(),
                            limits.max_deviation_rad * std::sin(half) / (1.0 - std::cos(half))});
     const double radius = ell / std::tan(half);
-    if (limits.max_deviation_rad <= 0.0 || alpha > 3.14159265358979323846 - 1e-6 ||
-        radius < 1e-9) {
+    if (limits.max_deviation_rad <= 0.0 || alpha > 3.14159265358979323846 - 1e-6 || radius < 1e-9) {
       add_line(prev_end, w[i]);
       stops.push_back(s);
       prev_end = w[i];
@@ -199,8 +198,8 @@ bool TimeOptimalTrajectory::build(const Path& input, const TrajectoryLimits& lim
   for (std::size_t k = 0; k < segments_.size(); ++k) {
     const Segment& seg = segments_[k];
     // On an arc the tangent turns by (cell / radius): keep that below 0.01 rad per cell.
-    const double cell = seg.circular ? std::min(limits.grid_step_rad, 0.01 * seg.radius)
-                                     : limits.grid_step_rad;
+    const double cell =
+        seg.circular ? std::min(limits.grid_step_rad, 0.01 * seg.radius) : limits.grid_step_rad;
     const int cells = std::max(1, static_cast<int>(std::ceil(seg.length / cell)));
     for (int c = 0; c < cells; ++c) {
       s_.push_back(seg.s0 + seg.length * c / cells);

@@ -234,7 +234,8 @@ int main(int argc, char** argv) {
   mo::CheckerStateValidator states(checker, limits);
   mo::MotionValidator mv(states, mo::kDefaultResolutionRad);
 
-  const auto queries = labmm::bench::make_planning_queries(arm, checker, limits, args.queries, args.seed);
+  const auto queries =
+      labmm::bench::make_planning_queries(arm, checker, limits, args.queries, args.seed);
   const int n = static_cast<int>(queries.size());
   std::fprintf(stderr, "bench_planning: %d queries (seed %llu), resolution %.3f rad\n", n,
                static_cast<unsigned long long>(args.seed), mv.resolution_rad());
@@ -341,7 +342,8 @@ int main(int argc, char** argv) {
       planner->setup();
       const std::uint64_t c0 = mv.state_checks();
       const double t0 = cpu_ms();
-      const ob::PlannerStatus st = planner->solve(ob::timedPlannerTerminationCondition(args.ompl_rrtconnect_s));
+      const ob::PlannerStatus st =
+          planner->solve(ob::timedPlannerTerminationCondition(args.ompl_rrtconnect_s));
       const double t1 = cpu_ms();
       orc.ms.push_back(t1 - t0);
       orc.checks.push_back(static_cast<double>(mv.state_checks() - c0));
@@ -366,7 +368,8 @@ int main(int argc, char** argv) {
       planner->setup();
       const std::uint64_t c0 = mv.state_checks();
       const double t0 = cpu_ms();
-      const ob::PlannerStatus st = planner->solve(ob::timedPlannerTerminationCondition(args.ompl_rrtstar_s));
+      const ob::PlannerStatus st =
+          planner->solve(ob::timedPlannerTerminationCondition(args.ompl_rrtstar_s));
       const double t1 = cpu_ms();
       ors.ms.push_back(t1 - t0);
       ors.checks.push_back(static_cast<double>(mv.state_checks() - c0));
@@ -431,7 +434,8 @@ int main(int argc, char** argv) {
   std::printf("RESULT rrtstar_length_smoothed_p50 %.3f rad\n", quantile(rs.smooth_len, 0.5));
   std::printf("RESULT replan_ms_p50 %.3f ms\n", quantile(replan_ms, 0.5));
   std::printf("RESULT replan_ms_p90 %.3f ms\n", quantile(replan_ms, 0.9));
-  std::printf("RESULT replan_success %.3f fraction\n", rc.solved > 0 ? replans_solved / static_cast<double>(rc.solved) : 0.0);
+  std::printf("RESULT replan_success %.3f fraction\n",
+              rc.solved > 0 ? replans_solved / static_cast<double>(rc.solved) : 0.0);
   std::printf("RESULT topp_ms_p50 %.3f ms\n", quantile(topp_ms, 0.5));
   std::printf("RESULT trajectory_duration_s_p50 %.3f s\n", quantile(durations, 0.5));
 #if LABMM_HAVE_OMPL
@@ -440,14 +444,18 @@ int main(int argc, char** argv) {
   std::printf("RESULT ompl_rrtconnect_ms_p90 %.3f ms\n", quantile(orc.ms, 0.9));
   std::printf("RESULT ompl_rrtconnect_checks_p50 %.0f checks\n", quantile(orc.checks, 0.5));
   std::printf("RESULT ompl_rrtconnect_length_raw_p50 %.3f rad\n", quantile(orc.raw_len, 0.5));
-  std::printf("RESULT ompl_rrtconnect_length_smoothed_p50 %.3f rad\n", quantile(orc.smooth_len, 0.5));
+  std::printf("RESULT ompl_rrtconnect_length_smoothed_p50 %.3f rad\n",
+              quantile(orc.smooth_len, 0.5));
   std::printf("RESULT ompl_rrtstar_success %.3f fraction\n", ors.solved / fn);
   std::printf("RESULT ompl_rrtstar_length_raw_p50 %.3f rad\n", quantile(ors.raw_len, 0.5));
-  std::printf("RESULT rrtconnect_median_vs_ompl %.3f x\n", quantile(rc.ms, 0.5) / quantile(orc.ms, 0.5));
-  std::printf("RESULT rrtconnect_p90_vs_ompl %.3f x\n", quantile(rc.ms, 0.9) / quantile(orc.ms, 0.9));
+  std::printf("RESULT rrtconnect_median_vs_ompl %.3f x\n",
+              quantile(rc.ms, 0.5) / quantile(orc.ms, 0.5));
+  std::printf("RESULT rrtconnect_p90_vs_ompl %.3f x\n",
+              quantile(rc.ms, 0.9) / quantile(orc.ms, 0.9));
 #endif
   std::printf("RESULT rrtstar_cost_vs_best %.3f x\n", quantile(ratio, 0.5));
   std::printf("RESULT rrtstar_cost_vs_best_p90 %.3f x\n", quantile(ratio, 0.9));
-  std::printf("RESULT rrtstar_cost_vs_best_max %.3f x\n", ratio.empty() ? 0.0 : *std::max_element(ratio.begin(), ratio.end()));
+  std::printf("RESULT rrtstar_cost_vs_best_max %.3f x\n",
+              ratio.empty() ? 0.0 : *std::max_element(ratio.begin(), ratio.end()));
   return 0;
 }

@@ -20,8 +20,8 @@ Pose table_pose(mo::Rng& rng) {
   T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                 Eigen::AngleAxisd(3.14159265358979, Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
-  T.translation() = Eigen::Vector3d(rng.uniform(0.55, 0.78), rng.uniform(-0.20, 0.15),
-                                    rng.uniform(0.50, 0.62));
+  T.translation() =
+      Eigen::Vector3d(rng.uniform(0.55, 0.78), rng.uniform(-0.20, 0.15), rng.uniform(0.50, 0.62));
   return T;
 }
 
@@ -45,8 +45,8 @@ std::vector<mo::JointVector> valid_branches(const core::robot::ArmModel& model, 
   const core::robot::IkSolutions ik = core::robot::solve_ik(model, T);
   std::vector<mo::JointVector> out;
   for (int i = 0; i < ik.count; ++i) {
-    const mo::JointVector q = mo::nearest_alias(ik.q[static_cast<std::size_t>(i)],
-                                                mo::JointVector::Zero(), limits);
+    const mo::JointVector q =
+        mo::nearest_alias(ik.q[static_cast<std::size_t>(i)], mo::JointVector::Zero(), limits);
     if (limits.contains(q) && checker.is_valid(q)) {
       out.push_back(q);
     }

@@ -10,3 +10,12 @@ labmm_add_test(NAME time_optimal_trajectory_test SOURCES time_optimal_trajectory
   LABELS unit LIBS labmm_motion ARGS --cases 40 SANITIZE)
 labmm_add_test(NAME planners_test SOURCES planners_test.cpp
   LABELS unit LIBS labmm_motion ARGS --cases 6)
+# The `labmm plan` command end to end (the binary, good and bad input) and the scene file parser.
+labmm_add_test(NAME plan_command_test SOURCES plan_command_test.cpp
+  LABELS unit LIBS labmm_firmware)
+if(TARGET plan_command_test)
+  add_dependencies(plan_command_test labmm)
+  target_compile_definitions(plan_command_test PRIVATE
+    LABMM_BINARY="$<TARGET_FILE:labmm>"
+    LABMM_SCENE_FILE="${PROJECT_SOURCE_DIR}/tests/data/planners/lab_scene.yaml")
+endif()

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "labmm/planners/collision/arm_collision_checker.hpp"
+#include "labmm/planners/collision/robot_link_frames.hpp"
 #include "labmm/planners/motion/rng.hpp"
 #include "labmm/test/test_options.hpp"
-#include "labmm/planners/collision/robot_link_frames.hpp"
 
 namespace col = labmm::planners::collision;
 using col::JointVector;

@@ -12,8 +12,8 @@
 #include "labmm/test/test_options.hpp"
 
 namespace col = labmm::planners::collision;
-using labmm::planners::motion::Rng;
 using Eigen::Vector3d;
+using labmm::planners::motion::Rng;
 
 namespace {
 
@@ -74,7 +74,8 @@ TEST(SegmentSegmentDistance, MatchesBruteForce) {
     const double brute = brute_min([&](double s) {
       const Vector3d p = p0 + s * (p1 - p0);
       const Vector3d d = q1 - q0;
-      const double t = d.squaredNorm() > 0 ? std::clamp((p - q0).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double t =
+          d.squaredNorm() > 0 ? std::clamp((p - q0).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
       return (p - q0 - t * d).norm();
     });
     ASSERT_NEAR(exact, brute, 1e-7) << "case " << c;
@@ -114,8 +115,8 @@ TEST(CapsuleBox, AgreesWithFclCollideAwayFromContact) {
     if (gap > 1e-3) {
       ++compared;
       ASSERT_FALSE(fcl_hit) << "case " << c << " gap " << gap;
-      worst_fcl_distance_error =
-          std::max(worst_fcl_distance_error, std::abs(col::fcl_capsule_box_distance(cap, T, h) - gap));
+      worst_fcl_distance_error = std::max(worst_fcl_distance_error,
+                                          std::abs(col::fcl_capsule_box_distance(cap, T, h) - gap));
     } else if (gap == 0.0 && col::segment_box_distance(cap.a, cap.b, T, h) == 0.0) {
       ++compared;
       ASSERT_TRUE(fcl_hit) << "case " << c;
@@ -134,7 +135,8 @@ TEST(CollisionWorld, BroadPhaseSkipsFarObjectsAndNarrowPhaseDecides) {
   // Capsule whose AABB overlaps box a's but which misses the box (diagonal past the corner).
   const col::Capsule near_miss{{0.8, 0.25, 0.0}, {0.95, 0.4, 0.0}, 0.01};
   EXPECT_FALSE(world.capsule_collides(near_miss, 0.0));
-  EXPECT_EQ(world.stats().narrow_box, 0U);  // AABB 0.79..0.96 x 0.24..0.41 misses 0.9..1.1 x -0.1..0.1
+  EXPECT_EQ(world.stats().narrow_box,
+            0U);  // AABB 0.79..0.96 x 0.24..0.41 misses 0.9..1.1 x -0.1..0.1
   const col::Capsule corner{{0.8, 0.12, 0.0}, {0.92, 0.2, 0.0}, 0.03};
   const double d = col::segment_box_distance(corner.a, corner.b, scene.objects[0].pose,
                                              scene.objects[0].half_extents_m);
@@ -143,14 +145,15 @@ TEST(CollisionWorld, BroadPhaseSkipsFarObjectsAndNarrowPhaseDecides) {
   const col::Capsule through{{0.5, 0.0, 0.0}, {1.5, 0.0, 0.0}, 0.01};
   EXPECT_TRUE(world.capsule_collides(through, 0.0));
   int nearest = -1;
-  EXPECT_NEAR(world.capsule_distance({{0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, 0.1}, &nearest), 0.3, 1e-12);
+  EXPECT_NEAR(world.capsule_distance({{0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, 0.1}, &nearest), 0.3,
+              1e-12);
   EXPECT_EQ(nearest, 0);
 }
 
 TEST(CollisionWorld, MeshesGoThroughFcl) {
   col::Scene scene;
-  scene.objects.push_back(col::make_frustum_mesh("flask", Eigen::Isometry3d::Identity(), 0.07,
-                                                 0.02, 0.22, 12));
+  scene.objects.push_back(
+      col::make_frustum_mesh("flask", Eigen::Isometry3d::Identity(), 0.07, 0.02, 0.22, 12));
   ASSERT_EQ(col::validate_scene(scene), "");
   col::CollisionWorld world(scene);
   EXPECT_TRUE(world.capsule_collides({{-0.2, 0.0, 0.05}, {0.2, 0.0, 0.05}, 0.01}, 0.0));

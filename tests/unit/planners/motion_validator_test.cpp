@@ -40,8 +40,9 @@ TEST(MotionValidator, ChecksExactlyTheResolutionGridInBisectionOrder) {
   b[0] = 1.0;  // 20 segments: 19 interior states and the end
   ASSERT_TRUE(mv.check_motion(a, b));
   ASSERT_EQ(v.asked.size(), 20U);
-  EXPECT_NEAR(v.asked[0][0], 1.0, 1e-15);   // the end first
-  EXPECT_NEAR(v.asked[1][0], 16.0 / 20.0, 1e-12);  // then the coarsest dyadic point (stride 32: i = 16)
+  EXPECT_NEAR(v.asked[0][0], 1.0, 1e-15);  // the end first
+  EXPECT_NEAR(v.asked[1][0], 16.0 / 20.0,
+              1e-12);  // then the coarsest dyadic point (stride 32: i = 16)
   std::vector<int> seen(21, 0);
   for (const JointVector& q : v.asked) {
     seen[static_cast<std::size_t>(std::lround(q[0] * 20.0))] += 1;

@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "labmm/planners/collision/arm_collision_checker.hpp"
+#include "labmm/planners/collision/robot_link_frames.hpp"
 #include "labmm/planners/motion/checker_state_validator.hpp"
 #include "labmm/planners/motion/goal_set.hpp"
 #include "labmm/planners/motion/motion_planner.hpp"
 #include "labmm/test/test_options.hpp"
-#include "labmm/planners/collision/robot_link_frames.hpp"
 
 namespace col = labmm::planners::collision;
 namespace mo = labmm::planners::motion;
@@ -79,8 +79,9 @@ TEST_P(PlannerKinds, SolvesSeededQueriesWithFreePathsAndTrajectories) {
         << mo::to_string(r.status) << " expansions " << r.planner_stats.expansions << " nodes "
         << r.planner_stats.nodes;
     EXPECT_LT((r.path.front() - request.start).norm(), 1e-12);
-    EXPECT_LT((r.path.back() - mo::nearest_alias(request.goals[0], request.start, lab.limits)).norm(),
-              1e-12);
+    EXPECT_LT(
+        (r.path.back() - mo::nearest_alias(request.goals[0], request.start, lab.limits)).norm(),
+        1e-12);
     EXPECT_LE(r.length_rad, r.raw_length_rad + 1e-9);
     lab.expect_free(r.raw_path, 0.005);
     lab.expect_free(r.path, 0.005);
@@ -117,7 +118,8 @@ TEST_P(PlannerKinds, SameSeedSamePathInAnySlicing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planners, PlannerKinds,
-                         ::testing::Values(mo::PlannerKind::kRrtConnect, mo::PlannerKind::kRrtStar));
+                         ::testing::Values(mo::PlannerKind::kRrtConnect,
+                                           mo::PlannerKind::kRrtStar));
 
 TEST(Planners, InvalidStartAndGoalAreReported) {
   Lab lab;
@@ -196,8 +198,9 @@ TEST(Planners, ReplansFromTheCurrentState) {
   const mo::PlanResult first = planner.plan({lab.random_valid(rng), {lab.random_valid(rng)}});
   ASSERT_EQ(first.status, mo::PlannerStatus::kSolved);
   const JointVector current = first.trajectory.sample(0.4 * first.trajectory.duration_s()).q_rad;
-  ASSERT_EQ(planner.replan(current, {lab.random_valid(rng)}), mo::PlannerStatus::kRunning == planner.status()
-                ? mo::PlannerStatus::kRunning : planner.status());
+  ASSERT_EQ(planner.replan(current, {lab.random_valid(rng)}),
+            mo::PlannerStatus::kRunning == planner.status() ? mo::PlannerStatus::kRunning
+                                                            : planner.status());
   while (planner.step() == mo::PlannerStatus::kRunning) {
   }
   ASSERT_EQ(planner.status(), mo::PlannerStatus::kSolved);

@@ -50,7 +50,8 @@ class ArmCapsuleModel {
   int capsule_count() const { return static_cast<int>(capsules_.size()); }
   const LinkCapsule& capsule(int i) const { return capsules_[static_cast<std::size_t>(i)]; }
 
-  // World capsules for the given link frames; out must hold capsule_count() entries (pointer, not std::span: the build is C++17 while VISPConfig.cmake overrides CMAKE_CXX_STANDARD).
+  // World capsules for the given link frames; out must hold capsule_count() entries (pointer, not
+  // std::span: the build is C++17 while VISPConfig.cmake overrides CMAKE_CXX_STANDARD).
   void place(const LinkFrames& frames, Capsule* out) const;
 
   // The non-adjacent pairs tested for self-collision.

@@ -18,9 +18,9 @@ struct CollisionCheckerConfig {
 
 struct CollisionReport {
   bool collision = false;
-  int capsule = -1;       // the first capsule found in collision
+  int capsule = -1;        // the first capsule found in collision
   int other_capsule = -1;  // self-collision partner, or -1
-  int object = -1;        // scene object index for a world collision, or -1
+  int object = -1;         // scene object index for a world collision, or -1
 };
 
 class ArmCollisionChecker {

@@ -15,7 +15,7 @@ struct SceneObject {
   enum class Kind { kBox, kMesh };
   std::string name;
   Kind kind = Kind::kBox;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // T_world_object
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();    // T_world_object
   Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();  // kBox
   std::vector<Eigen::Vector3d> vertices_m;                   // kMesh, object frame
   std::vector<std::array<int, 3>> triangles;                 // kMesh, indices into vertices_m

@@ -33,13 +33,13 @@ struct MotionPlannerConfig {
 
 struct PlanResult {
   PlannerStatus status = PlannerStatus::kIdle;
-  Path raw_path;   // as the planner found it
-  Path path;       // after shortcutting
+  Path raw_path;  // as the planner found it
+  Path path;      // after shortcutting
   double raw_length_rad = 0.0;
   double length_rad = 0.0;
   int goal_index = -1;  // into the request's goals
   PlannerStats planner_stats;
-  std::uint64_t state_checks = 0;  // everything: planning, shortcutting, blend checks
+  std::uint64_t state_checks = 0;    // everything: planning, shortcutting, blend checks
   double blend_deviation_rad = 0.0;  // the corner blend used
   TimeOptimalTrajectory trajectory;
 };

@@ -11,7 +11,7 @@
 namespace labmm::planners::motion {
 
 struct ShortcutConfig {
-  int random_attempts = 60;  // shortcut tries between random points of the path
+  int random_attempts = 60;      // shortcut tries between random points of the path
   int max_failures_in_row = 20;  // stop early when the path stops improving
 };
 

@@ -8,11 +8,11 @@
 namespace labmm::planners::motion {
 
 enum class PlannerStatus : std::uint8_t {
-  kIdle,           // no request yet
-  kRunning,        // call step() again
-  kSolved,         // path() holds a solution
-  kStartInvalid,   // the start is outside the limits or in collision
-  kGoalInvalid,    // every goal is outside the limits or in collision
+  kIdle,             // no request yet
+  kRunning,          // call step() again
+  kSolved,           // path() holds a solution
+  kStartInvalid,     // the start is outside the limits or in collision
+  kGoalInvalid,      // every goal is outside the limits or in collision
   kBudgetExhausted,  // no path within the expansion budget (or the node capacity)
 };
 

@@ -39,7 +39,7 @@ class RrtConnect {
  private:
   struct Tree {
     std::vector<JointVector> q;
-    std::vector<int> parent;  // -1 for a root
+    std::vector<int> parent;     // -1 for a root
     std::vector<int> root_goal;  // goal tree: which goal each root is
     int nearest(const JointVector& x) const;
     int add(const JointVector& x, int parent_index);

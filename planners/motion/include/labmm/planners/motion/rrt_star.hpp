@@ -19,7 +19,7 @@ namespace labmm::planners::motion {
 struct RrtStarConfig {
   double step_rad = 1.0;
   std::uint64_t max_iterations = 1500;  // the budget
-  std::uint64_t max_nodes = 30000;       // per tree
+  std::uint64_t max_nodes = 30000;      // per tree
   int direct_goal_attempts = 4;
   bool informed = true;
   int max_neighbours = 48;

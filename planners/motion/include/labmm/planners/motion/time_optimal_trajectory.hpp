@@ -68,10 +68,10 @@ class TimeOptimalTrajectory {
   int segment_index(double s) const;
 
   std::vector<Segment> segments_;
-  std::vector<double> s_;    // grid
+  std::vector<double> s_;          // grid
   std::vector<int> cell_segment_;  // segment of each cell [s_k, s_k+1]
-  std::vector<double> sd_;   // ṡ at each grid node
-  std::vector<double> t_;    // time at each grid node
+  std::vector<double> sd_;         // ṡ at each grid node
+  std::vector<double> t_;          // time at each grid node
 };
 
 }  // namespace labmm::planners::motion
