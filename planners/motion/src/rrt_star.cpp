@@ -249,7 +249,7 @@ PlannerStatus RrtStar::start(const PlanRequest& request, std::uint64_t seed) {
 }
 
 void RrtStar::update_best() {
-  const double before = best_cost_;
+  // Rewiring lowers costs anywhere in the trees, so every connection is re-evaluated.
   for (int i = 0; i < static_cast<int>(connections_.size()); ++i) {
     const Connection& c = connections_[static_cast<std::size_t>(i)];
     const double cost = trees_[0].cost[static_cast<std::size_t>(c.start_node)] +
@@ -260,7 +260,6 @@ void RrtStar::update_best() {
       goal_index_ = trees_[1].root_goal[static_cast<std::size_t>(c.goal_node)];
     }
   }
-  (void)before;
 }
 
 PlannerStatus RrtStar::step(std::uint64_t iterations) {

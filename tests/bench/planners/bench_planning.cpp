@@ -90,6 +90,14 @@ void print(const MethodStats& m, int queries) {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+// Stops a planner after budget_s of this thread's CPU time (OMPL's timed condition counts wall
+// time, which on a loaded machine gives the peer less CPU than labmm gets).
+ob::PlannerTerminationCondition cpu_time_condition(double budget_s) {
+  const double start = cpu_ms();
+  return ob::PlannerTerminationCondition(
+      [start, budget_s] { return cpu_ms() - start >= budget_s * 1e3; });
+}
+
 JointVector to_eigen(const ob::State* s) {
   const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
   JointVector q;
@@ -192,7 +200,7 @@ struct Args {
   std::uint64_t seed = 2026;
   double ompl_rrtconnect_s = 5.0;
   double ompl_rrtstar_s = 1.0;
-  std::uint64_t rrtstar_iterations = 1500;
+  std::uint64_t rrtstar_iterations = 4000;
   double step = 1.5;
 };
 
@@ -256,15 +264,24 @@ int main(int argc, char** argv) {
   const OmplSetup ompl_setup = make_ompl(limits, &mv);
 #endif
 
+  // One planner per method for the whole run, as the planning task owns one: start() reuses the
+  // reserved tree storage, so no query pays for allocating it.
+  mo::RrtConnectConfig rc_cfg;
+  rc_cfg.step_rad = args.step;
+  mo::RrtConnect rc_planner(mv, limits, rc_cfg);
+  mo::RrtConnect rc_replanner(mv, limits, rc_cfg);
+  mo::RrtStarConfig rs_cfg;
+  rs_cfg.step_rad = args.step;
+  rs_cfg.max_iterations = args.rrtstar_iterations;
+  mo::RrtStar rs_planner(mv, limits, rs_cfg);
+
   for (int qi = 0; qi < n; ++qi) {
     const mo::PlanRequest& request = queries[static_cast<std::size_t>(qi)].request;
     const std::uint64_t seed = args.seed * 1000 + static_cast<std::uint64_t>(qi);
 
     // labmm RRT-Connect.
     {
-      mo::RrtConnectConfig cfg;
-      cfg.step_rad = args.step;
-      mo::RrtConnect planner(mv, limits, cfg);
+      mo::RrtConnect& planner = rc_planner;
       const std::uint64_t c0 = mv.state_checks();
       const double t0 = cpu_ms();
       mo::PlannerStatus st = planner.start(request, seed);
@@ -292,7 +309,7 @@ int main(int argc, char** argv) {
         // RRT-Connect + shortcutting + time parameterisation (what the planning task does).
         const double r0 = cpu_ms();
         mo::PlanRequest again{traj.sample(0.5 * traj.duration_s()).q_rad, request.goals};
-        mo::RrtConnect replanner(mv, limits, cfg);
+        mo::RrtConnect& replanner = rc_replanner;
         mo::PlannerStatus rst = replanner.start(again, seed + 1);
         while (rst == mo::PlannerStatus::kRunning) {
           rst = replanner.step(64);
@@ -311,10 +328,7 @@ int main(int argc, char** argv) {
     }
     // labmm RRT*.
     {
-      mo::RrtStarConfig cfg;
-      cfg.step_rad = args.step;
-      cfg.max_iterations = args.rrtstar_iterations;
-      mo::RrtStar planner(mv, limits, cfg);
+      mo::RrtStar& planner = rs_planner;
       const std::uint64_t c0 = mv.state_checks();
       const double t0 = cpu_ms();
       planner.start(request, seed);
@@ -342,8 +356,7 @@ int main(int argc, char** argv) {
       planner->setup();
       const std::uint64_t c0 = mv.state_checks();
       const double t0 = cpu_ms();
-      const ob::PlannerStatus st =
-          planner->solve(ob::timedPlannerTerminationCondition(args.ompl_rrtconnect_s));
+      const ob::PlannerStatus st = planner->solve(cpu_time_condition(args.ompl_rrtconnect_s));
       const double t1 = cpu_ms();
       orc.ms.push_back(t1 - t0);
       orc.checks.push_back(static_cast<double>(mv.state_checks() - c0));
@@ -360,7 +373,7 @@ int main(int argc, char** argv) {
         orc.final_cost.push_back(std::numeric_limits<double>::infinity());
       }
     }
-    // OMPL RRTstar, defaults, for a fixed CPU budget.
+    // OMPL RRTstar, defaults, for a fixed CPU budget (1 s: the time labmm RRT* must stay within).
     {
       auto pdef = make_problem(ompl_setup, request);
       auto planner = std::make_shared<og::RRTstar>(ompl_setup.si);
@@ -368,8 +381,7 @@ int main(int argc, char** argv) {
       planner->setup();
       const std::uint64_t c0 = mv.state_checks();
       const double t0 = cpu_ms();
-      const ob::PlannerStatus st =
-          planner->solve(ob::timedPlannerTerminationCondition(args.ompl_rrtstar_s));
+      const ob::PlannerStatus st = planner->solve(cpu_time_condition(args.ompl_rrtstar_s));
       const double t1 = cpu_ms();
       ors.ms.push_back(t1 - t0);
       ors.checks.push_back(static_cast<double>(mv.state_checks() - c0));
@@ -430,6 +442,8 @@ int main(int argc, char** argv) {
   std::printf("RESULT rrtconnect_length_smoothed_p50 %.3f rad\n", quantile(rc.smooth_len, 0.5));
   std::printf("RESULT rrtstar_ms_p50 %.3f ms\n", quantile(rs.ms, 0.5));
   std::printf("RESULT rrtstar_ms_p90 %.3f ms\n", quantile(rs.ms, 0.9));
+  std::printf("RESULT rrtstar_ms_max %.3f ms\n",
+              rs.ms.empty() ? 0.0 : *std::max_element(rs.ms.begin(), rs.ms.end()));
   std::printf("RESULT rrtstar_length_raw_p50 %.3f rad\n", quantile(rs.raw_len, 0.5));
   std::printf("RESULT rrtstar_length_smoothed_p50 %.3f rad\n", quantile(rs.smooth_len, 0.5));
   std::printf("RESULT replan_ms_p50 %.3f ms\n", quantile(replan_ms, 0.5));
@@ -447,6 +461,7 @@ int main(int argc, char** argv) {
   std::printf("RESULT ompl_rrtconnect_length_smoothed_p50 %.3f rad\n",
               quantile(orc.smooth_len, 0.5));
   std::printf("RESULT ompl_rrtstar_success %.3f fraction\n", ors.solved / fn);
+  std::printf("RESULT ompl_rrtstar_ms_p50 %.3f ms\n", quantile(ors.ms, 0.5));
   std::printf("RESULT ompl_rrtstar_length_raw_p50 %.3f rad\n", quantile(ors.raw_len, 0.5));
   std::printf("RESULT rrtconnect_median_vs_ompl %.3f x\n",
               quantile(rc.ms, 0.5) / quantile(orc.ms, 0.5));

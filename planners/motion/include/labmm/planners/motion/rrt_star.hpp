@@ -18,7 +18,7 @@ namespace labmm::planners::motion {
 
 struct RrtStarConfig {
   double step_rad = 1.0;
-  std::uint64_t max_iterations = 1500;  // the budget
+  std::uint64_t max_iterations = 4000;  // the budget (about 0.2 s median in the lab scene)
   std::uint64_t max_nodes = 30000;      // per tree
   int direct_goal_attempts = 4;
   bool informed = true;
