@@ -9,7 +9,7 @@ labmm_add_test(NAME motion_validator_test SOURCES motion_validator_test.cpp
 labmm_add_test(NAME time_optimal_trajectory_test SOURCES time_optimal_trajectory_test.cpp
   LABELS unit LIBS labmm_motion ARGS --cases 40 SANITIZE)
 labmm_add_test(NAME planners_test SOURCES planners_test.cpp
-  LABELS unit LIBS labmm_motion ARGS --cases 6)
+  LABELS unit LIBS labmm_motion ARGS --cases 6 SANITIZE)
 # The `labmm plan` command end to end (the binary, good and bad input) and the scene file parser.
 labmm_add_test(NAME plan_command_test SOURCES plan_command_test.cpp
   LABELS unit LIBS labmm_firmware)
