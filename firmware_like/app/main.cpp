@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   fw::add_gripper_command(app, exit_code);
   fw::add_detect_command(app, exit_code);
   fw::add_grasp_command(app, exit_code);
+  fw::add_plan_command(app, exit_code);
 
   try {
     app.parse(argc, argv);
