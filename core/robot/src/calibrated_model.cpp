@@ -8,6 +8,15 @@
 #include "labmm/core/robot/jacobian.hpp"
 
 namespace labmm::core::robot {
+namespace {
+// The variant of q (±2π per joint) nearest to ref, without limits: the refinement works on
+// unwrapped angles and wraps at the end.
+Joints nearest_alias_2pi(const Joints& q, const Joints& ref) {
+  Joints out;
+  for (int i = 0; i < kDof; ++i) out[i] = ref[i] + wrap_to_pi(q[i] - ref[i]);
+  return out;
+}
+}  // namespace
 
 ArmModel calibrated_model(const ArmModel& nominal, const DhCalibration& c) {
   ArmModel m = nominal;
@@ -44,29 +53,54 @@ Eigen::Matrix<double, 6, 1> pose_error(const Pose& target, const Pose& current) 
   return e;
 }
 
+bool refine_ik_calibrated(const ArmModel& cal, const Pose& T, Joints& q, int newton_steps) {
+  double err = 0.0;
+  Joints x = q;
+  for (int it = 0; it <= newton_steps; ++it) {
+    const auto e = pose_error(T, fk_flange(cal, x));
+    err = e.cwiseAbs().maxCoeff();
+    if (!(err >= kCalibratedTolerance) || it == newton_steps) break;
+    // Quadratic convergence from a good seed reaches 1e-6 within three steps; a branch still
+    // far off then is one the calibrated arm cannot reach: stop spending steps on it.
+    if (it >= 3 && err > 1e-6) break;
+    // Near a singularity the undamped step would be huge: a tiny damping keeps it bounded
+    // without slowing convergence elsewhere.
+    const Jacobian J = jacobian_base(cal, x);
+    const Eigen::Matrix<double, 6, 6> A =
+        J * J.transpose() + 1e-12 * Eigen::Matrix<double, 6, 6>::Identity();
+    x += J.transpose() * Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>>(A).solve(e);
+  }
+  if (!(err < kCalibratedAccept)) return false;
+  q = x;
+  return true;
+}
+
 IkSolutions solve_ik_calibrated(const ArmModel& cal, const ArmModel& nominal, const Pose& T,
                                 double q6_hint_rad, int newton_steps) {
-  // The calibrated arm reaches a few millimetres where the nominal one cannot: seeds keep
-  // branches up to 5 % beyond the nominal reach (pulled back inside).
+  // The calibrated arm reaches where the nominal one cannot (near a wrist singularity a few
+  // millimetres turn θ6, and with it the elbow's reach, by tenths of a radian): seeds keep every
+  // branch within kCalibratedSeedSlack of the nominal reach, pulled just inside.
   const IkSolutions seeds = detail::solve_ik_seeds(nominal, T, q6_hint_rad, kCalibratedSeedSlack);
   IkSolutions out;
   out.status = seeds.status;
   for (int k = 0; k < seeds.count; ++k) {
     Joints q = seeds.q[static_cast<std::size_t>(k)];
-    double err = 0.0;
-    for (int it = 0; it <= newton_steps; ++it) {
-      const auto e = pose_error(T, fk_flange(cal, q));
-      err = e.cwiseAbs().maxCoeff();
-      if (err < kCalibratedTolerance || it == newton_steps) break;
-      // Near a singularity the undamped step would be huge: a tiny damping keeps it bounded
-      // without slowing convergence elsewhere.
-      const Jacobian J = jacobian_base(cal, q);
-      const Eigen::Matrix<double, 6, 6> A =
-          J * J.transpose() + 1e-12 * Eigen::Matrix<double, 6, 6>::Identity();
-      Joints dq = J.transpose() * Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>>(A).solve(e);
-      q += dq;
+    const std::uint8_t branch = seeds.branch[static_cast<std::size_t>(k)];
+    // Fixed-point steps on the same analytic branch: solve the nominal arm for the target moved by
+    // the calibration's local correction C(q) = T_nominal(q)·T_calibrated(q)⁻¹. This keeps the
+    // branch identity near singularities, where plain Newton from the nominal seed can fall into
+    // the neighbouring branch's basin; Newton then polishes to machine precision.
+    for (int it = 0; it < kCalibratedFixedPointSteps; ++it) {
+      const Pose target = fk_flange(nominal, q) * fk_flange(cal, q).inverse() * T;
+      const IkSolutions again = detail::solve_ik_seeds(nominal, target, q[5], kCalibratedSeedSlack);
+      int match = -1;
+      for (int j = 0; j < again.count; ++j) {
+        if (again.branch[static_cast<std::size_t>(j)] == branch) match = j;
+      }
+      if (match < 0) break;
+      q = nearest_alias_2pi(again.q[static_cast<std::size_t>(match)], q);
     }
-    if (!(err < 1e-10)) continue;
+    if (!refine_ik_calibrated(cal, T, q, newton_steps)) continue;
     Joints wrapped;
     for (int i = 0; i < kDof; ++i) wrapped[i] = wrap_to_pi(q[i]);
     // Two seeds near a singularity may converge to the same branch: keep it once.

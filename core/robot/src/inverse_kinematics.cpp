@@ -42,8 +42,9 @@ double plane_angle(const Axes& ax, double c1, double s1, double c5, double s5, d
 // origin o4 = p05 + d5·y5 with y5 = s6·x6 + c6·y6, and x4 = c5·(c6·x6 - s6·y6) - s5·z6 gives
 // θ234 in the plane of joints 2-4.
 void add_planar_branches(const ArmModel& m, const Axes& ax, double q1, double c1, double s1,
-                         double q5, double q6, double c6, double s6, double q234, const Config& cfg,
-                         IkSolutions& out, bool& elbow_singular) {
+                         double q5, double q6, double c6, double s6, double q234,
+                         std::uint8_t branch, const Config& cfg, IkSolutions& out,
+                         bool& elbow_singular) {
   const double d1 = m.dh.d_m[0];
   const double a2 = m.dh.a_m[1];
   const double a3 = m.dh.a_m[2];
@@ -68,6 +69,7 @@ void add_planar_branches(const ArmModel& m, const Axes& ax, double q1, double c1
     const double sign = e == 0 ? 1.0 : -1.0;
     const double q3 = sign * q3_abs;
     const double q2 = phi - sign * beta;
+    out.branch[static_cast<std::size_t>(out.count)] = static_cast<std::uint8_t>(branch | e);
     Joints& q = out.q[static_cast<std::size_t>(out.count++)];
     q << wrap_to_pi(q1), wrap_to_pi(q2), wrap_to_pi(q3), wrap_to_pi(q234 - q2 - q3), wrap_to_pi(q5),
         wrap_to_pi(q6);
@@ -129,6 +131,7 @@ IkSolutions solve(const ArmModel& m, const Pose& T, double q6_hint_rad, const Co
   const double gamma = std::atan2(d4, h);  // atan2(d4, -h) = π - gamma
   for (int b1 = 0; b1 < n_shoulder; ++b1) {
     const double q1 = psi + (b1 == 0 ? gamma : kPi - gamma);
+    const auto shoulder_bit = static_cast<std::uint8_t>(b1 << 2);
     double s1 = 0.0;
     double c1 = 0.0;
     sin_cos(q1, s1, c1);
@@ -144,7 +147,8 @@ IkSolutions solve(const ArmModel& m, const Pose& T, double q6_hint_rad, const Co
       const double c6 = std::cos(q6_hint_rad);
       const double s6 = std::sin(q6_hint_rad);
       add_planar_branches(m, ax, q1, c1, s1, q5_abs, q6_hint_rad, c6, s6,
-                          plane_angle(ax, c1, s1, c5, s5_abs, c6, s6), cfg, out, elbow_singular);
+                          plane_angle(ax, c1, s1, c5, s5_abs, c6, s6), shoulder_bit, cfg, out,
+                          elbow_singular);
       continue;
     }
     // θ6: x6·z1 = c6·s5 and y6·z1 = -s6·s5. Flipping the sign of s5 turns θ6 by π.
@@ -155,9 +159,10 @@ IkSolutions solve(const ArmModel& m, const Pose& T, double q6_hint_rad, const Co
     const double s6 = -yz / n;
     const double q6 = std::atan2(s6, c6);
     const double q234 = plane_angle(ax, c1, s1, c5, s5_abs, c6, s6);
-    add_planar_branches(m, ax, q1, c1, s1, q5_abs, q6, c6, s6, q234, cfg, out, elbow_singular);
-    add_planar_branches(m, ax, q1, c1, s1, -q5_abs, q6 + kPi, -c6, -s6, q234 + kPi, cfg, out,
+    add_planar_branches(m, ax, q1, c1, s1, q5_abs, q6, c6, s6, q234, shoulder_bit, cfg, out,
                         elbow_singular);
+    add_planar_branches(m, ax, q1, c1, s1, -q5_abs, q6 + kPi, -c6, -s6, q234 + kPi,
+                        static_cast<std::uint8_t>(shoulder_bit | 2U), cfg, out, elbow_singular);
   }
 
   if (out.count == 0) {
@@ -183,8 +188,9 @@ IkSolutions solve_ik(const ArmModel& m, const Pose& T, double q6_hint_rad) {
 namespace detail {
 IkSolutions solve_ik_seeds(const ArmModel& m, const Pose& T, double q6_hint_rad,
                            double reach_slack) {
-  return solve(m, T, q6_hint_rad,
-               Config{reach_slack, 1.0 - reach_slack, reach_slack * m.dh.d_m[3]});
+  // Pulled just inside the boundary: branches that reach are left exactly as they are, so the
+  // fixed-point refinement can converge onto poses near (not on) a singularity.
+  return solve(m, T, q6_hint_rad, Config{reach_slack, 1.0 - 1e-6, 1e-6 * m.dh.d_m[3]});
 }
 }  // namespace detail
 

@@ -4,6 +4,7 @@
 //
 //   build/bin/bench_kinematics [poses] [seed]
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -109,6 +110,27 @@ int main(int argc, char** argv) {
     ikc_ns.push_back(ns_since(t0) / kBatch);
   }
 
+  // Tracking on the calibrated arm: one branch refined from the previous cycle's output (here
+  // the answer moved by 2 mrad per joint, a 500 Hz step at about 1 rad/s).
+  std::vector<double> track_ns;
+  robot::SplitMixRng track_rng(seed + 7);
+  for (std::size_t b = 0; b + kBatch <= std::min<std::size_t>(n_poses, 8192); b += kBatch) {
+    std::array<robot::Joints, kBatch> start;
+    std::array<robot::Pose, kBatch> target;
+    for (std::size_t k = 0; k < kBatch; ++k) {
+      target[k] = robot::fk_flange(cal, qs[b + k]);
+      for (int i = 0; i < robot::kDof; ++i) {
+        start[k][i] = qs[b + k][i] + track_rng.uniform(-0.002, 0.002);
+      }
+    }
+    const auto t0 = Clock::now();
+    for (std::size_t k = 0; k < kBatch; ++k) {
+      g_sink =
+          g_sink + static_cast<double>(robot::refine_ik_calibrated(cal, target[k], start[k], 4));
+    }
+    track_ns.push_back(ns_since(t0) / kBatch);
+  }
+
   // Round trip off singularities (the thresholds of tests/unit/robot/ik_round_trip_test.cpp).
   std::size_t off_singular = 0;
   std::size_t recovered = 0;
@@ -186,6 +208,7 @@ int main(int argc, char** argv) {
   std::printf("RESULT fk_ns_p50 %.1f ns\n", fk);
   std::printf("RESULT ik_all_branches_ns_p50 %.1f ns\n", ik);
   std::printf("RESULT ik_calibrated_all_branches_ns_p50 %.1f ns\n", median(ikc_ns));
+  std::printf("RESULT ik_calibrated_track_ns_p50 %.1f ns\n", median(track_ns));
   std::printf(
       "RESULT ik_round_trip_success %.6f fraction\n",
       off_singular > 0 ? static_cast<double>(recovered) / static_cast<double>(off_singular) : 0.0);

@@ -27,7 +27,7 @@ robot::DhCalibration random_calibration(robot::SplitMixRng& rng) {
 }
 
 constexpr double kMinSin = 0.1;
-constexpr double kMinShoulderM = 0.08;
+constexpr double kMinShoulderM = 0.02;
 
 }  // namespace
 
@@ -76,7 +76,7 @@ TEST(CalibratedModel, NewtonRefinedIkRoundTrip) {
     // A folded elbow (|θ3| > 2.9 rad: the forearm on the upper arm, a self-collision) puts the
     // wrist within centimetres of the shoulder, where millimetre corrections move the solution by
     // tenths of a radian and a seed can converge to a neighbouring branch (docs/robot.md).
-    if (std::abs(q[2]) > 2.9) continue;
+    if (std::abs(q[2]) > 3.0) continue;
     const double shoulder = nominal.dh.a_m[1] * std::cos(q[1]) +
                             nominal.dh.a_m[2] * std::cos(q[1] + q[2]) +
                             nominal.dh.d_m[4] * std::sin(q[1] + q[2] + q[3]);
@@ -100,4 +100,25 @@ TEST(CalibratedModel, NewtonRefinedIkRoundTrip) {
               static_cast<unsigned long long>(cases), static_cast<unsigned long long>(off_singular),
               static_cast<unsigned long long>(found));
   EXPECT_EQ(found, off_singular);
+}
+
+TEST(CalibratedModel, TrackingRefinementFromThePreviousConfiguration) {
+  const auto nominal = robot::ur5e_model();
+  robot::SplitMixRng rng(labmm::test::seed() + 11);
+  const auto cal = robot::calibrated_model(nominal, random_calibration(rng));
+  robot::Joints q;
+  q << 0.3, -1.2, 1.3, -1.0, 1.2, 0.4;
+  robot::Joints tracked = q;
+  for (int k = 0; k < 200; ++k) {
+    q[0] += 0.004;
+    q[4] -= 0.003;
+    const robot::Pose T = robot::fk_flange(cal, q);
+    ASSERT_TRUE(robot::refine_ik_calibrated(cal, T, tracked, 4)) << k;
+    EXPECT_LT((tracked - q).cwiseAbs().maxCoeff(), 1e-9) << k;
+  }
+  robot::Pose far = robot::Pose::Identity();
+  far.translation() << 3.0, 0.0, 0.0;
+  const robot::Joints before = tracked;
+  EXPECT_FALSE(robot::refine_ik_calibrated(cal, far, tracked, 4));
+  EXPECT_EQ(tracked, before);
 }

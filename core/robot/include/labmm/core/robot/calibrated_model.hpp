@@ -34,15 +34,26 @@ DhCalibration calibration_from_reported(const ArmModel& nominal,
 
 // Newton refinement budget and its stopping tolerance on the pose error (m and rad).
 inline constexpr int kCalibratedNewtonSteps = 10;
-inline constexpr double kCalibratedSeedSlack = 0.05;
+inline constexpr int kCalibratedFixedPointSteps = 2;
+inline constexpr double kCalibratedSeedSlack = 1.0;
 inline constexpr double kCalibratedTolerance = 1e-12;
+// A refined branch is returned only when its pose error is below this.
+inline constexpr double kCalibratedAccept = 1e-10;
 
 // All branches for a calibrated arm. `nominal` must be the nominal_ur model the calibration was
-// applied to. A branch whose Newton refinement does not reach 1e-10 is dropped; when none
-// remains the status is kUnreachable. Allocation-free (fixed-size LU).
+// applied to. Each nominal branch is first moved onto the calibrated arm by fixed-point steps
+// that keep its branch identity, then polished by refine_ik_calibrated(). A branch whose error
+// stays above kCalibratedAccept is dropped; when none remains the status is kUnreachable.
+// Allocation-free (fixed-size LU).
 IkSolutions solve_ik_calibrated(const ArmModel& calibrated, const ArmModel& nominal,
                                 const Pose& T_dhbase_flange, double q6_hint_rad = 0.0,
                                 int newton_steps = kCalibratedNewtonSteps);
+
+// Newton steps on the calibrated FK from q (for tracking: the previous output is a seed close
+// enough that two or three steps suffice). On success q holds the refined configuration
+// (unwrapped) and the result is true; otherwise q is left unchanged.
+bool refine_ik_calibrated(const ArmModel& calibrated, const Pose& T_dhbase_flange, Joints& q_rad,
+                          int newton_steps = kCalibratedNewtonSteps);
 
 // One pose error as a 6-vector [Δp; Δω] (target minus current, rotation as axis·angle in the
 // base frame): the residual the refinement drives to zero.

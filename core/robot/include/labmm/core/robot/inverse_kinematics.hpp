@@ -47,6 +47,10 @@ struct IkSolutions {
   std::array<Joints, 8> q{};
   int count = 0;
   IkStatus status = IkStatus::kUnreachable;
+  // Which analytic branch each solution is: bit 2 shoulder (0: θ1 = ψ + atan2(d4, h), 1: the
+  // other), bit 1 wrist (0: sin θ5 ≥ 0), bit 0 elbow (0: θ3 ≥ 0 before wrapping). Stable under
+  // small pose changes away from singularities.
+  std::array<std::uint8_t, 8> branch{};
 };
 
 // All branches for the flange pose T_dhbase_flange. q6_hint_rad is used only at a wrist
@@ -56,8 +60,8 @@ IkSolutions solve_ik(const ArmModel& model, const Pose& T_dhbase_flange, double 
 namespace detail {
 // Seeds for Newton refinement on a calibrated model (calibrated_model.hpp): like solve_ik, but
 // branches out of reach by up to reach_slack (|cos θ3| ≤ 1 + slack, wrist point up to slack·d4
-// inside the joint-1 cylinder) are kept and pulled back inside, so both neighbouring branches
-// exist as seeds instead of one seed exactly on the singularity.
+// inside the joint-1 cylinder) are kept and pulled just inside (|cos θ3| ≤ 1 - 1e-6, h ≥ 1e-6·d4),
+// so both neighbouring branches exist as seeds instead of one seed exactly on the singularity.
 IkSolutions solve_ik_seeds(const ArmModel& model, const Pose& T_dhbase_flange, double q6_hint_rad,
                            double reach_slack);
 }  // namespace detail
