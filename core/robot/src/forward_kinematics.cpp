@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "labmm/core/robot/detail/sin_cos.hpp"
+
 namespace labmm::core::robot {
 namespace {
 
@@ -9,8 +11,9 @@ namespace {
 // columns of R: about 30 flops instead of a 4×4 product.
 inline void apply_link(const ArmModel& m, int i, double q, Eigen::Matrix3d& R, Eigen::Vector3d& p) {
   const double th = q + m.dh.theta_offset_rad[i];
-  const double ct = std::cos(th);
-  const double st = std::sin(th);
+  double st = 0.0;
+  double ct = 0.0;
+  detail::sin_cos(th, st, ct);
   const double ca = m.cos_alpha[i];
   const double sa = m.sin_alpha[i];
   const Eigen::Vector3d x = ct * R.col(0) + st * R.col(1);

@@ -4,15 +4,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "labmm/core/robot/detail/sin_cos.hpp"
+
 namespace labmm::core::robot {
 namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-inline void sin_cos(double a, double& s, double& c) {
-  s = std::sin(a);  // GCC fuses the pair into one sincos call
-  c = std::cos(a);
-}
+using detail::sin_cos;
 
 // The flange axes and the wrist point of the target.
 struct Axes {
@@ -144,8 +143,9 @@ IkSolutions solve(const ArmModel& m, const Pose& T, double q6_hint_rad, const Co
     if (s5_abs < kWristSingularSin) {
       // θ6 and θ234 turn about the same axis: θ6 from the hint, θ234 absorbs the rest.
       wrist_singular = true;
-      const double c6 = std::cos(q6_hint_rad);
-      const double s6 = std::sin(q6_hint_rad);
+      double s6 = 0.0;
+      double c6 = 0.0;
+      sin_cos(q6_hint_rad, s6, c6);
       add_planar_branches(m, ax, q1, c1, s1, q5_abs, q6_hint_rad, c6, s6,
                           plane_angle(ax, c1, s1, c5, s5_abs, c6, s6), shoulder_bit, cfg, out,
                           elbow_singular);

@@ -25,3 +25,5 @@ labmm_add_test(NAME allocation_free_test SOURCES allocation_free_test.cpp LABELS
   LIBS labmm_robot)
 labmm_add_test(NAME dh_model_test SOURCES dh_model_test.cpp LABELS unit SANITIZE
   LIBS labmm_robot ARGS --cases 10000)
+labmm_add_test(NAME sin_cos_test SOURCES sin_cos_test.cpp LABELS unit SANITIZE
+  LIBS labmm_robot ARGS --cases 200000)
