@@ -24,6 +24,11 @@ void ArmModel::finalize() {
   for (int i = 0; i < kDof; ++i) {
     cos_alpha[i] = std::cos(dh.alpha_rad[i]);
     sin_alpha[i] = std::sin(dh.alpha_rad[i]);
+    const double a = dh.alpha_rad[i];
+    alpha_kind[i] = a == 0.0          ? AlphaKind::kZero
+                    : a == kPi / 2.0  ? AlphaKind::kPlusHalfPi
+                    : a == -kPi / 2.0 ? AlphaKind::kMinusHalfPi
+                                      : AlphaKind::kGeneral;
   }
   // The analytic IK relies on exact zeros in the table; a calibrated table (non-zero deltas)
   // is solved by Newton refinement instead.

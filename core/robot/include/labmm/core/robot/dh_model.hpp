@@ -11,6 +11,7 @@
 // The source paper's table is labelled UR5e but holds the UR5 values (with d5 typed 0.09456);
 // using it for a UR5e puts the flange about 80 mm off (docs/robot.md).
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string_view>
 
@@ -31,6 +32,9 @@ struct ArmModel {
   DhParams dh;
   std::array<double, kDof> cos_alpha{};  // filled by finalize()
   std::array<double, kDof> sin_alpha{};
+  // α exactly 0 or ±π/2 (the nominal UR twists) lets FK swap columns instead of multiplying.
+  enum class AlphaKind : std::uint8_t { kGeneral, kZero, kPlusHalfPi, kMinusHalfPi };
+  std::array<AlphaKind, kDof> alpha_kind{};
   Joints q_min_rad = Joints::Constant(-2.0 * 3.14159265358979323846);
   Joints q_max_rad = Joints::Constant(2.0 * 3.14159265358979323846);
   Joints qd_max_rad_s = Joints::Constant(3.14159265358979323846);
