@@ -36,7 +36,9 @@ enum class IkStatus : std::uint8_t {
 const char* to_string(IkStatus status);
 
 inline constexpr double kWristSingularSin = 1e-10;
-inline constexpr double kShoulderSingularM = 1e-9;
+// h = sqrt(r² - d4²) carries rounding noise of about sqrt(eps)·d4 ≈ 2e-9 m, so the shoulder
+// threshold sits above it.
+inline constexpr double kShoulderSingularM = 1e-7;
 inline constexpr double kElbowSingularCos = 1e-12;
 // Rounding slack when a pose lies exactly on the reach boundary (|cos θ3| or d4/r slightly > 1).
 inline constexpr double kReachSlack = 1e-9;
