@@ -1,0 +1,87 @@
+#pragma once
+// The emulator acting as labmm's external-control URScript: connects back to the PC's
+// trajectory, script-command and reverse ports (5 attempts each, 0.2 s apart), then every
+// controller cycle reads 32-byte commands with the per-message timeout, applies SERVOJ / SPEEDJ
+// targets to the joint model, executes forwarded trajectories, and on a read timeout logs
+// "Socket timed out waiting for command on reverse_socket", calls stopj(4.0) and halts.
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <string>
+
+#include "labmm/drivers/sim/ur_emulator/external_control_params.hpp"
+#include "labmm/drivers/sim/ur_emulator/joint_model.hpp"
+#include "labmm/drivers/sim/ur_emulator/stream_factory.hpp"
+#include "labmm/drivers/ur/control_codec.hpp"
+
+namespace labmm::drivers::sim {
+
+class ExternalControlRunner {
+ public:
+  enum class State : std::uint8_t { kIdle, kConnecting, kRunning, kHalted };
+
+  ExternalControlRunner(StreamFactory& factory, JointModel& model) : factory_(factory), model_(model) {}
+  void start(const ExternalControlParams& p, std::int64_t now_ns);
+  // `stop program`, a protective stop, power off: the program ends and its sockets close.
+  void stop(std::string reason);
+  void step(std::int64_t now_ns, double dt_s);
+
+  State state() const { return state_; }
+  bool running() const { return state_ == State::kConnecting || state_ == State::kRunning; }
+  std::uint64_t commands_received() const { return commands_; }
+  std::uint64_t timeouts() const { return timeouts_; }
+  std::uint64_t ignored_setpoints() const { return ignored_; }
+  std::uint64_t script_commands() const { return script_commands_; }
+  std::uint64_t trajectories_done() const { return trajectories_done_; }
+  // Why the program ended ("Socket timed out waiting for command on reverse_socket", ...).
+  const std::string& halt_reason() const { return halt_reason_; }
+  ur::control::ControlMode mode() const { return mode_; }
+
+ private:
+  void connect_step(std::int64_t now_ns);
+  bool read_reverse(std::int64_t now_ns);
+  void read_trajectory();
+  void read_script_commands();
+  void run_trajectory(double dt_s);
+  void apply(const ur::control::ReverseMessage& m);
+  void close_all();
+  void halt(std::string reason);
+
+  StreamFactory& factory_;
+  JointModel& model_;
+  ExternalControlParams params_;
+  State state_ = State::kIdle;
+  std::array<core::runtime::ConnectableStream*, 3> socks_{};  // trajectory, script command, reverse
+  std::size_t connecting_ = 0;
+  int attempts_ = 0;
+  std::int64_t next_attempt_ns_ = 0;
+
+  std::array<std::byte, ur::control::kScriptCommandBytes> rbuf_{};
+  std::size_t rlen_ = 0;
+  std::array<std::byte, ur::control::kTrajectoryPointBytes> tbuf_{};
+  std::size_t tlen_ = 0;
+  std::array<std::byte, ur::control::kScriptCommandBytes> cbuf_{};
+  std::size_t clen_ = 0;
+
+  bool got_first_ = false;
+  std::int64_t deadline_ns_ = 0;  // 0: no deadline (blocking read)
+  ur::control::ControlMode mode_ = ur::control::ControlMode::kIdle;
+  Joints servo_q_{};
+  Joints servo_qd_{};
+  bool fresh_ = false;
+
+  std::deque<ur::control::TrajectoryPoint> points_;
+  std::int32_t points_expected_ = 0;
+  bool traj_active_ = false;
+  double traj_t_ = 0.0;
+  Joints traj_from_{};
+
+  std::uint64_t commands_ = 0;
+  std::uint64_t timeouts_ = 0;
+  std::uint64_t ignored_ = 0;
+  std::uint64_t script_commands_ = 0;
+  std::uint64_t trajectories_done_ = 0;
+  std::string halt_reason_;
+};
+
+}  // namespace labmm::drivers::sim
