@@ -47,6 +47,7 @@ struct ArmStateMsg {
   bool rtde_connected = false;
   bool control_connected = false;          // the URScript program is connected on 50001
   bool program_running = false;
+  std::uint32_t resume_count = 0;          // +1 each time control (re)starts from actual joints
   std::uint32_t skipped_packages = 0;      // RTDE packages overwritten before being read
 };
 
@@ -61,6 +62,7 @@ enum class ArmControlMode : std::int8_t {
 struct ArmSetpointMsg {
   std::int64_t stamp_ns = 0;
   ArmControlMode mode = ArmControlMode::kIdle;
+  std::uint32_t resume_count = 0;    // ArmStateMsg::resume_count the target was computed for
   std::array<double, 6> q_rad{};     // SERVOJ target
   std::array<double, 6> qd_rad_s{};  // SPEEDJ target
 };
@@ -73,7 +75,7 @@ enum class ArmEventKind : std::uint8_t {
   kProtectiveStop,       // safety mode entered PROTECTIVE_STOP
   kEmergencyStop,        // safety mode entered a SYSTEM/ROBOT_EMERGENCY_STOP
   kResumed,              // control resumed; setpoint re-initialised from actual joints
-  kSetpointRejected,     // the commanded speed/acceleration exceeded the limits (value = joint)
+  kSetpointLimited,      // the commanded speed/acceleration exceeded the limits and was clamped (value = joint)
   kUnreachable,          // a connect attempt failed (value = port)
   kRtdeInputInUse,       // RTDE SETUP_INPUTS answered IN_USE
   kRtdeFieldNotFound,    // RTDE SETUP_OUTPUTS/INPUTS answered NOT_FOUND
