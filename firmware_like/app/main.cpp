@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   namespace fw = labmm::firmware;
   fw::add_version_command(app, exit_code);
+  fw::add_ur_emulator_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

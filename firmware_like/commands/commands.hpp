@@ -7,5 +7,6 @@
 namespace labmm::firmware {
 
 void add_version_command(CLI::App& app, int& exit_code);
+void add_ur_emulator_command(CLI::App& app, int& exit_code);
 
 }  // namespace labmm::firmware
