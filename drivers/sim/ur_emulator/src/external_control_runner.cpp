@@ -257,7 +257,7 @@ void ExternalControlRunner::run_trajectory(double dt) {
   }
 }
 
-void ExternalControlRunner::step(std::int64_t now_ns, double dt) {
+void ExternalControlRunner::step(std::int64_t now_ns, double dt, bool on_time) {
   if (state_ == State::kConnecting) {
     connect_step(now_ns);
     return;
@@ -276,6 +276,12 @@ void ExternalControlRunner::step(std::int64_t now_ns, double dt) {
     model_.stopj(4.0);
     halt("Socket timed out waiting for command on reverse_socket");
     return;
+  }
+  if (mode_ == ControlMode::kServoj || mode_ == ControlMode::kSpeedj) {
+    ++streaming_cycles_;
+    if (!fresh_msg) {
+      ++(on_time ? stale_cycles_ : catch_up_stale_);
+    }
   }
   if (mode_ == ControlMode::kServoj) {
     if (!fresh_) {

@@ -163,7 +163,8 @@ void UrEmulator::step(std::int64_t now_ns) {
     next_ns_ = now_ns;
   }
   while (next_ns_ <= now_ns) {
-    cycle(next_ns_);
+    // A cycle followed by another one in this call is a catch-up of a late wake-up.
+    cycle(next_ns_, next_ns_ + cycle_ns_ > now_ns);
     next_ns_ += cycle_ns_;
   }
 }
@@ -182,7 +183,7 @@ void UrEmulator::program_ended(const std::string& why) {
   secondary_.send_key(ts, "PROGRAM_XXX_STOPPED", program_name_);
 }
 
-void UrEmulator::cycle(std::int64_t t_ns) {
+void UrEmulator::cycle(std::int64_t t_ns, bool on_time) {
   now_ns_ = t_ns;
   const double dt = static_cast<double>(cycle_ns_) * 1e-9;
   ++io_.cycle;
@@ -195,7 +196,7 @@ void UrEmulator::cycle(std::int64_t t_ns) {
   urcap_step();
 
   const auto safety_before = model_.safety_mode();
-  runner_.step(t_ns, dt);
+  runner_.step(t_ns, dt, on_time);
   model_.step(dt);
   if (model_.safety_mode() != ArmSafetyMode::kNormal && safety_before == ArmSafetyMode::kNormal) {
     log_.push_back(std::string("safety: ") + safety_name(model_.safety_mode()));

@@ -26,6 +26,8 @@ class TcpClientStream final : public core::runtime::ConnectableStream {
   std::uint16_t port() const { return port_; }
   // errno of the last failed connect (ECONNREFUSED, EHOSTUNREACH, ...), 0 if none.
   int last_errno() const { return last_errno_; }
+  // The socket, for a caller that waits for data with poll() (-1 when closed).
+  int fd() const { return fd_; }
 
  private:
   std::string host_;

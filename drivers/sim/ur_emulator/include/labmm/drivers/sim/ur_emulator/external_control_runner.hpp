@@ -24,11 +24,18 @@ class ExternalControlRunner {
   void start(const ExternalControlParams& p, std::int64_t now_ns);
   // `stop program`, a protective stop, power off: the program ends and its sockets close.
   void stop(std::string reason);
-  void step(std::int64_t now_ns, double dt_s);
+  // on_time false: a catch-up cycle of an emulator that woke late (standalone, wall clock); a
+  // real controller never runs one, so it is not counted as a missed command.
+  void step(std::int64_t now_ns, double dt_s, bool on_time = true);
 
   State state() const { return state_; }
   bool running() const { return state_ == State::kConnecting || state_ == State::kRunning; }
   std::uint64_t commands_received() const { return commands_; }
+  // Streaming cycles (SERVOJ/SPEEDJ) that started on time and found no new command: the missed
+  // cycles. catch_up_stale_cycles() counts those of late catch-up cycles separately.
+  std::uint64_t stale_cycles() const { return stale_cycles_; }
+  std::uint64_t streaming_cycles() const { return streaming_cycles_; }
+  std::uint64_t catch_up_stale_cycles() const { return catch_up_stale_; }
   std::uint64_t timeouts() const { return timeouts_; }
   std::uint64_t ignored_setpoints() const { return ignored_; }
   std::uint64_t script_commands() const { return script_commands_; }
@@ -77,6 +84,9 @@ class ExternalControlRunner {
   Joints traj_from_{};
 
   std::uint64_t commands_ = 0;
+  std::uint64_t stale_cycles_ = 0;
+  std::uint64_t catch_up_stale_ = 0;
+  std::uint64_t streaming_cycles_ = 0;
   std::uint64_t timeouts_ = 0;
   std::uint64_t ignored_ = 0;
   std::uint64_t script_commands_ = 0;

@@ -61,7 +61,7 @@ class UrEmulator final : public ScriptSink, public DashboardHandler {
   std::string on_dashboard(std::string_view command) override;
 
  private:
-  void cycle(std::int64_t t_ns);
+  void cycle(std::int64_t t_ns, bool on_time);
   void refresh_io();
   void program_ended(const std::string& why);
   void urcap_step();

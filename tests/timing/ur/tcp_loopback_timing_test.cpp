@@ -1,0 +1,59 @@
+// Driver against emulator over loopback TCP, wall-clock 500 Hz: the share of controller cycles
+// that found no new command must stay below 0.5 % on a noisy shared VM.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "labmm/test/test_options.hpp"
+#include "tcp_rig.hpp"
+
+namespace {
+
+TEST(UrTcpTiming, ServojStreamOverLoopbackMissesUnderHalfAPercent) {
+  labmm::test::TcpRig rig(2100);
+  const bool rt = labmm::test::TcpRig::make_realtime(70);
+  rig.start();
+  bool armed = false;
+  for (int k = 0; k < 2500 && !armed; ++k) {
+    rig.driver->step(rig.wait_driver_slot());
+    armed = rig.driver->state().control_connected;
+  }
+  ASSERT_TRUE(armed) << "driver did not arm over TCP within 5 s";
+  const auto q0 = rig.driver->state().q_rad;
+  // Read the counters only after stopping the emulator thread; here take the baseline after a
+  // settling second, by counting cycles from that point on in the driver's terms.
+  const int frames = static_cast<int>(labmm::test::case_count(5000));  // 10 s
+  std::uint64_t late = 0;
+  std::int64_t prev = rig.now_ns();
+  for (int k = 0; k < frames; ++k) {
+    const std::int64_t t = rig.wait_rtde();
+    if (t - prev > 3 * labmm::test::TcpRig::kPeriodNs / 2) {
+      ++late;
+    }
+    prev = t;
+    labmm::core::runtime::ArmSetpointMsg sp;
+    sp.mode = labmm::core::runtime::ArmControlMode::kServoj;
+    sp.resume_count = rig.driver->state().resume_count;
+    sp.q_rad = q0;
+    sp.q_rad[0] += 0.2 * std::sin(k * 0.002);
+    rig.driver->set_setpoint(sp);
+    rig.driver->step(t);
+  }
+  rig.stop();
+  std::printf("RTDE packages the driver skipped (arrived two in one step): %u\n", rig.driver->state().skipped_packages);
+  const auto& runner = rig.emulator->runner();
+  const double miss = static_cast<double>(runner.stale_cycles()) / static_cast<double>(runner.streaming_cycles());
+  std::printf("SCHED_FIFO: driver %s, emulator %s; emulator late wake-ups %llu\n", rt ? "yes" : "no",
+              rig.realtime ? "yes" : "no", static_cast<unsigned long long>(rig.late_wakeups.load()));
+  std::printf("catch-up cycles of the late emulator without a command: %llu (not counted)\n",
+              static_cast<unsigned long long>(runner.catch_up_stale_cycles()));
+  std::printf("streaming cycles %llu, stale %llu, miss ratio %.5f, driver late wake-ups %llu\n",
+              static_cast<unsigned long long>(runner.streaming_cycles()),
+              static_cast<unsigned long long>(runner.stale_cycles()), miss, static_cast<unsigned long long>(late));
+  EXPECT_EQ(runner.state(), labmm::drivers::sim::ExternalControlRunner::State::kRunning);
+  EXPECT_GT(runner.streaming_cycles(), static_cast<std::uint64_t>(frames) * 9 / 10);
+  EXPECT_LT(miss, 0.005);
+}
+
+}  // namespace
