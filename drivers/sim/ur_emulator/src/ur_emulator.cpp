@@ -163,8 +163,13 @@ void UrEmulator::step(std::int64_t now_ns) {
     next_ns_ = now_ns;
   }
   while (next_ns_ <= now_ns) {
-    // A cycle followed by another one in this call is a catch-up of a late wake-up.
-    cycle(next_ns_, next_ns_ + cycle_ns_ > now_ns);
+    // A cycle counts a missing command as a miss only if the previous state went out at least
+    // half a period ago, so the driver had time to answer it. A late wake-up of the emulator
+    // (wall clock on a loaded machine) and its catch-up cycles are the emulator's fault, not
+    // the driver's; a real controller's cycle does not slip.
+    const bool on_time = last_cycle_wall_ns_ < 0 || now_ns - last_cycle_wall_ns_ >= cycle_ns_ / 2;
+    last_cycle_wall_ns_ = now_ns;
+    cycle(next_ns_, on_time);
     next_ns_ += cycle_ns_;
   }
 }

@@ -71,6 +71,7 @@ class UrEmulator final : public ScriptSink, public DashboardHandler {
   UrEmulatorStreams streams_;
   std::int64_t cycle_ns_;
   std::int64_t next_ns_ = -1;
+  std::int64_t last_cycle_wall_ns_ = -1;
   std::int64_t now_ns_ = 0;
   JointModel model_;
   ControllerIo io_;
