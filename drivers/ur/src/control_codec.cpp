@@ -23,8 +23,10 @@ std::int32_t to_fixed(double v, double mult) {
 std::size_t write_reverse(std::span<std::byte> out, const ReverseMessage& m) {
   BeWriter w(out);
   w.i32(m.read_timeout_ms);
+  // FORWARD and FREEDRIVE carry plain integers (action, point count), not scaled values.
+  const bool raw = m.mode == ControlMode::kForward || m.mode == ControlMode::kFreedrive;
   for (double v : m.values) {
-    w.i32(to_fixed(v, kMultJointState));
+    w.i32(raw ? to_fixed(v, 1.0) : to_fixed(v, kMultJointState));
   }
   w.i32(static_cast<std::int32_t>(m.mode));
   return w.ok() ? w.size() : 0;
@@ -37,14 +39,19 @@ std::optional<ReverseMessage> parse_reverse(std::span<const std::byte> in) {
   BeReader r(in);
   ReverseMessage m;
   m.read_timeout_ms = r.i32();
-  for (double& v : m.values) {
-    v = r.i32() / kMultJointState;
+  std::array<std::int32_t, 6> raw{};
+  for (auto& v : raw) {
+    v = r.i32();
   }
   const std::int32_t mode = r.i32();
   if (mode < -2 || mode > 8) {
     return std::nullopt;
   }
   m.mode = static_cast<ControlMode>(mode);
+  const bool plain = m.mode == ControlMode::kForward || m.mode == ControlMode::kFreedrive;
+  for (std::size_t i = 0; i < 6; ++i) {
+    m.values[i] = plain ? static_cast<double>(raw[i]) : raw[i] / kMultJointState;
+  }
   return m;
 }
 

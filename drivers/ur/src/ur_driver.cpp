@@ -26,7 +26,7 @@ UrDriver::UrDriver(UrDriverConfig config, UrDriverStreams streams)
       primary_(streams.primary),
       dashboard_(streams.dashboard),
       reverse_(streams.reverse),
-      trajectory_(streams.trajectory),
+      trajectory_(streams.trajectory, kMaxTrajectoryPoints * control::kTrajectoryPointBytes),
       script_command_(streams.script_command),
       program_(external_control_program(config_.script)),
       upload_(headless_upload(config_.script)) {}
@@ -72,6 +72,8 @@ void UrDriver::lose(std::int64_t now_ns, RtdeError why) {
   if (state_.control_connected) {
     emit(now_ns, ArmEventKind::kProgramStopped);
   }
+  traj_points_ = 0;
+  traj_active_ = false;
   if (was_connected_) {
     emit(now_ns, ArmEventKind::kDisconnected, static_cast<std::int32_t>(why));
   } else if (why == RtdeError::kInputInUse) {
@@ -224,6 +226,23 @@ bool UrDriver::set_speed_fraction(double fraction) {
   return w.ok() && rtde_.send_inputs(w.written());
 }
 
+bool UrDriver::start_trajectory(std::span<const control::TrajectoryPoint> points) {
+  if (!state_.control_connected || trajectory_running() || points.empty() || points.size() > kMaxTrajectoryPoints ||
+      !trajectory_.connected()) {
+    return false;
+  }
+  for (const auto& p : points) {
+    std::array<std::byte, control::kTrajectoryPointBytes> b{};
+    control::write_trajectory_point(b, p);
+    if (!trajectory_.write(b)) {
+      return false;
+    }
+  }
+  trajectory_.step();
+  traj_points_ = static_cast<std::int32_t>(points.size());
+  return true;
+}
+
 void UrDriver::control_step(std::int64_t now_ns) {
   const bool control = reverse_.connected();
   if (control && !state_.control_connected) {
@@ -236,6 +255,8 @@ void UrDriver::control_step(std::int64_t now_ns) {
     phase_ = UrDriverPhase::kControlling;
   } else if (!control && state_.control_connected) {
     emit(now_ns, ArmEventKind::kProgramStopped);
+    traj_points_ = 0;
+    traj_active_ = false;
   }
   state_.control_connected = control;
   if (!control) {
@@ -244,6 +265,33 @@ void UrDriver::control_step(std::int64_t now_ns) {
   const double dt = 1.0 / (rtde_.rate_hz() > 0.0 ? rtde_.rate_hz() : 500.0);
   control::ReverseMessage m;
   m.read_timeout_ms = config_.read_timeout_ms;
+  std::int32_t result = 0;
+  if (traj_active_ && trajectory_.pop_result(result)) {
+    traj_active_ = false;
+    emit(now_ns, ArmEventKind::kTrajectoryDone, result);
+    // Back to streaming from where the trajectory left the arm, never from the old target.
+    cmd_q_ = state_.q_rad;
+    cmd_qd_ = {};
+    ++state_.resume_count;
+    emit(now_ns, ArmEventKind::kResumed, static_cast<std::int32_t>(state_.resume_count));
+  }
+  if (traj_points_ > 0 || traj_active_) {
+    m.mode = control::ControlMode::kForward;
+    m.read_timeout_ms = 200;
+    m.values[0] = static_cast<double>(traj_points_ > 0 ? control::TrajectoryAction::kStart : control::TrajectoryAction::kNoop);
+    m.values[1] = traj_points_;
+    if (traj_points_ > 0) {
+      traj_points_ = 0;
+      traj_active_ = true;
+    }
+    std::array<std::byte, control::kReverseBytes> msg{};
+    control::write_reverse(msg, m);
+    if (reverse_.write(msg)) {
+      ++commands_sent_;
+    }
+    reverse_.step();
+    return;
+  }
   const bool current = setpoint_.resume_count == state_.resume_count;
   const ArmControlMode mode = current ? setpoint_.mode : ArmControlMode::kServoj;
   bool limited = false;

@@ -209,3 +209,56 @@ TEST(UrDriverEmulator, SpeedSliderInputReachesTheController) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(UrDriverEmulator, ForwardedTrajectoryRunsToTheLastPointAndReportsSuccess) {
+  SimRig rig;
+  ASSERT_TRUE(rig.run_until([&] { return rig.driver->state().control_connected; }, 2000));
+  const auto q0 = rig.driver->state().q_rad;
+  std::array<labmm::drivers::ur::control::TrajectoryPoint, 3> pts{};
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    pts[i].target = q0;
+    pts[i].target[0] = q0[0] + 0.1 * static_cast<double>(i + 1);
+    pts[i].duration_s = 0.5;
+    pts[i].motion_type = 0;  // MOVEJ
+  }
+  ASSERT_TRUE(rig.driver->start_trajectory(pts));
+  EXPECT_TRUE(rig.driver->trajectory_running());
+  bool done = false;
+  std::int32_t result = -1;
+  for (int k = 0; k < 1500 && !done; ++k) {
+    rig.frame();
+    ArmEventMsg e;
+    while (rig.driver->pop_event(e)) {
+      if (e.kind == ArmEventKind::kTrajectoryDone) {
+        done = true;
+        result = e.value;
+      }
+    }
+  }
+  ASSERT_TRUE(done);
+  EXPECT_EQ(result, 0);  // SUCCESS
+  EXPECT_EQ(rig.emulator->runner().trajectories_done(), 1U);
+  EXPECT_NEAR(rig.emulator->model().q()[0], q0[0] + 0.3, 0.01);
+  EXPECT_FALSE(rig.driver->trajectory_running());
+  EXPECT_EQ(rig.emulator->runner().state(), ExternalControlRunner::State::kRunning);
+}
+
+TEST(UrDriverEmulator, UrcapPlayFetchesTheProgramFromTheScriptSender) {
+  labmm::drivers::ur::UrDriverConfig cfg;
+  cfg.headless = false;
+  SimRig rig(true, cfg);
+  rig.emu_config.script_sender_host = "127.0.0.1";
+  rig.emu_config.script_sender_port = labmm::drivers::sim::MemoryLink::kScriptSenderPort;
+  rig.restart_emulator();
+  for (int k = 0; k < 300; ++k) {
+    rig.frame();
+  }
+  EXPECT_FALSE(rig.driver->state().control_connected);  // not headless: nothing sent on 30001
+  EXPECT_EQ(rig.emulator->on_dashboard("play"), "Starting program");
+  ASSERT_TRUE(rig.run_until([&] { return rig.driver->state().control_connected; }, 1000));
+  EXPECT_EQ(rig.emulator->runner().state(), ExternalControlRunner::State::kRunning);
+}
+
+}  // namespace

@@ -47,6 +47,22 @@ TEST(ControlCodec, StoppedAndNegativeValues) {
   EXPECT_EQ(p->values[0], -1.0);
 }
 
+TEST(ControlCodec, ForwardCarriesPlainIntegers) {
+  control::ReverseMessage m;
+  m.mode = control::ControlMode::kForward;
+  m.read_timeout_ms = 200;
+  m.values[0] = 1;  // START
+  m.values[1] = 3;  // points
+  std::array<std::byte, 32> b{};
+  control::write_reverse(b, m);
+  EXPECT_EQ(b[7], std::byte{1});
+  EXPECT_EQ(b[11], std::byte{3});
+  const auto p = control::parse_reverse(b);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->values[0], 1.0);
+  EXPECT_EQ(p->values[1], 3.0);
+}
+
 TEST(ControlCodec, FixedPointSaturatesAndMapsNanToZero) {
   EXPECT_EQ(control::to_fixed(1e9, 1e6), std::numeric_limits<std::int32_t>::max());
   EXPECT_EQ(control::to_fixed(-1e9, 1e6), std::numeric_limits<std::int32_t>::min());

@@ -31,12 +31,13 @@ enum class ControlMode : std::int32_t {
   kTorque = 8,
 };
 
-enum class TrajectoryAction : std::int32_t { kCancel = -1, kStart = 1, kStreamStart = 2, kStreamEnd = 3 };
+enum class TrajectoryAction : std::int32_t { kCancel = -1, kNoop = 0, kStart = 1, kStreamStart = 2, kStreamEnd = 3 };
 enum class TrajectoryResult : std::int32_t { kSuccess = 0, kCanceled = 1, kFailure = 2 };
 
 struct ReverseMessage {
   std::int32_t read_timeout_ms = 0;  // timeout of the robot's NEXT read; 0 blocks forever
-  std::array<double, 6> values{};    // q (SERVOJ), qd (SPEEDJ), ...; FORWARD: [0] action, [1] count
+  std::array<double, 6> values{};    // q (SERVOJ), qd (SPEEDJ), ... x1e6 on the wire; FORWARD: [0] action,
+                                     // [1] point count, unscaled
   ControlMode mode = ControlMode::kIdle;
 };
 

@@ -13,7 +13,8 @@ namespace labmm::drivers::ur {
 
 class ControlServer {
  public:
-  explicit ControlServer(core::runtime::ConnectableStream& stream) : stream_(stream) {}
+  explicit ControlServer(core::runtime::ConnectableStream& stream, std::size_t tx_capacity = 4096)
+      : stream_(stream), tx_(tx_capacity) {}
   // Accepts, reads results, flushes. Returns true while a client is connected.
   bool step();
   void drop();  // closes the client connection (the server keeps listening)
@@ -26,7 +27,7 @@ class ControlServer {
 
  private:
   core::runtime::ConnectableStream& stream_;
-  TxBuffer tx_{4096};
+  TxBuffer tx_;
   std::array<std::byte, 4> rbuf_{};
   std::size_t rlen_ = 0;
   std::array<std::int32_t, 16> results_{};

@@ -15,6 +15,7 @@
 
 #include "labmm/core/runtime/hal/connectable_stream.hpp"
 #include "labmm/core/runtime/messages/arm_msgs.hpp"
+#include "labmm/drivers/ur/control_codec.hpp"
 #include "labmm/drivers/ur/control_server.hpp"
 #include "labmm/drivers/ur/dashboard_client.hpp"
 #include "labmm/drivers/ur/external_control_script.hpp"
@@ -68,6 +69,12 @@ class UrDriver {
   std::uint64_t commands_sent() const { return commands_sent_; }
   std::uint64_t reconnects() const { return reconnects_; }
   std::uint64_t limited_setpoints() const { return limited_; }
+  // Forwards a joint trajectory (MOVEJ / SPLINE points) to the program over 50003 and runs it
+  // in FORWARD mode; setpoints are ignored until it ends. False if not controlling, one is
+  // already running, or the points do not fit (at most kMaxTrajectoryPoints).
+  static constexpr std::size_t kMaxTrajectoryPoints = 256;
+  bool start_trajectory(std::span<const control::TrajectoryPoint> points);
+  bool trajectory_running() const { return traj_points_ > 0 || traj_active_; }
   // Writes the speed slider (RTDE inputs speed_slider_mask, speed_slider_fraction).
   bool set_speed_fraction(double fraction);
 
@@ -106,6 +113,8 @@ class UrDriver {
   std::size_t idx_q_ = 0, idx_qd_ = 0, idx_tq_ = 0, idx_pose_ = 0, idx_mode_ = 0, idx_safety_ = 0, idx_scaling_ = 0,
               idx_ts_ = 0;
   bool have_q_ = false;
+  std::int32_t traj_points_ = 0;  // points announced in the next START
+  bool traj_active_ = false;
 
   std::array<core::runtime::ArmEventMsg, 64> events_{};
   std::size_t ev_head_ = 0;

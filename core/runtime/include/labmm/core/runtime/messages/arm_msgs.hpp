@@ -80,6 +80,7 @@ enum class ArmEventKind : std::uint8_t {
   kRtdeInputInUse,       // RTDE SETUP_INPUTS answered IN_USE
   kRtdeFieldNotFound,    // RTDE SETUP_OUTPUTS/INPUTS answered NOT_FOUND
   kProgramStopped,       // the external-control program ended
+  kTrajectoryDone,       // a forwarded trajectory ended (value: 0 success, 1 canceled, 2 failure)
 };
 
 struct ArmEventMsg {
