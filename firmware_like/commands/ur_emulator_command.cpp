@@ -21,7 +21,9 @@ namespace labmm::firmware {
 namespace {
 
 std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+void on_signal(int) {
+  g_stop = true;
+}
 
 // The URScript's sockets to the PC: one TCP client per (host, port), made on first use.
 class TcpFactory final : public drivers::sim::StreamFactory {
@@ -35,13 +37,15 @@ class TcpFactory final : public drivers::sim::StreamFactory {
   }
 
  private:
-  std::map<std::pair<std::string, std::uint16_t>, std::unique_ptr<drivers::linux::TcpClientStream>> clients_;
+  std::map<std::pair<std::string, std::uint16_t>, std::unique_ptr<drivers::linux::TcpClientStream>>
+      clients_;
 };
 
 }  // namespace
 
 void add_ur_emulator_command(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("ur-emulator", "Run an emulated UR controller (RTDE, primary, dashboard) on TCP");
+  auto* cmd = app.add_subcommand("ur-emulator",
+                                 "Run an emulated UR controller (RTDE, primary, dashboard) on TCP");
   struct Options {
     std::string host = "127.0.0.1";
     std::string model = "ur5e";
@@ -53,14 +57,18 @@ void add_ur_emulator_command(CLI::App& app, int& exit_code) {
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--host", opt->host, "Interface address to listen on")->capture_default_str();
-  cmd->add_option("--model", opt->model, "Arm model")->check(CLI::IsMember({"ur5e", "ur5"}))->capture_default_str();
+  cmd->add_option("--model", opt->model, "Arm model")
+      ->check(CLI::IsMember({"ur5e", "ur5"}))
+      ->capture_default_str();
   cmd->add_option("--port-offset", opt->port_offset, "Added to every port (tests side by side)")
       ->check(CLI::Range(0, 30000));
   cmd->add_flag("--running", opt->running, "Start powered on with the brakes released");
   cmd->add_option("--duration", opt->duration_s, "Stop after this many seconds (0: until a signal)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--urcap-host", opt->urcap_host, "PC address the URCap fetches the program from on `play`");
-  cmd->add_option("--urcap-port", opt->urcap_port, "Script-sender port for `play`")->check(CLI::Range(0, 65535));
+  cmd->add_option("--urcap-host", opt->urcap_host,
+                  "PC address the URCap fetches the program from on `play`");
+  cmd->add_option("--urcap-port", opt->urcap_port, "Script-sender port for `play`")
+      ->check(CLI::Range(0, 65535));
   cmd->callback([opt, &exit_code] {
     const auto port = [&](int base) { return static_cast<std::uint16_t>(base + opt->port_offset); };
     drivers::linux::TcpServerStream dashboard(opt->host, port(29999));
@@ -68,9 +76,10 @@ void add_ur_emulator_command(CLI::App& app, int& exit_code) {
     drivers::linux::TcpServerStream secondary(opt->host, port(30002));
     drivers::linux::TcpServerStream rtde(opt->host, port(30004));
     for (auto* s : {&dashboard, &primary, &secondary, &rtde}) {
-      if (s->open_step() == core::runtime::OpenStatus::kError || s->open_step() == core::runtime::OpenStatus::kUnreachable) {
-        std::fprintf(stderr, "labmm ur-emulator: cannot listen on %s:%u (errno %d)\n", opt->host.c_str(),
-                     static_cast<unsigned>(s->port()), s->last_errno());
+      if (s->open_step() == core::runtime::OpenStatus::kError ||
+          s->open_step() == core::runtime::OpenStatus::kUnreachable) {
+        std::fprintf(stderr, "labmm ur-emulator: cannot listen on %s:%u (errno %d)\n",
+                     opt->host.c_str(), static_cast<unsigned>(s->port()), s->last_errno());
         exit_code = s->last_errno() == 0 ? 2 : 1;
         return;
       }
@@ -82,9 +91,10 @@ void add_ur_emulator_command(CLI::App& app, int& exit_code) {
     cfg.script_sender_host = opt->urcap_host;
     cfg.script_sender_port = static_cast<std::uint16_t>(opt->urcap_port);
     drivers::sim::UrEmulator emu(cfg, {dashboard, primary, secondary, rtde, factory});
-    nlohmann::json ready = {{"listening", true},   {"host", opt->host},          {"model", opt->model},
-                            {"dashboard", port(29999)}, {"primary", port(30001)}, {"secondary", port(30002)},
-                            {"rtde", port(30004)}, {"cycle_ns", emu.cycle_ns()}};
+    nlohmann::json ready = {{"listening", true},      {"host", opt->host},
+                            {"model", opt->model},    {"dashboard", port(29999)},
+                            {"primary", port(30001)}, {"secondary", port(30002)},
+                            {"rtde", port(30004)},    {"cycle_ns", emu.cycle_ns()}};
     std::printf("%s\n", ready.dump().c_str());
     std::fflush(stdout);
     std::signal(SIGINT, on_signal);

@@ -17,7 +17,8 @@ using core::runtime::IoResult;
 using core::runtime::IoStatus;
 using core::runtime::OpenStatus;
 
-TcpClientStream::TcpClientStream(std::string host, std::uint16_t port) : host_(std::move(host)), port_(port) {
+TcpClientStream::TcpClientStream(std::string host, std::uint16_t port)
+    : host_(std::move(host)), port_(port) {
   in_addr a{};
   if (inet_pton(AF_INET, host_.c_str(), &a) == 1) {
     addr_be_ = a.s_addr;
@@ -36,7 +37,9 @@ TcpClientStream::TcpClientStream(std::string host, std::uint16_t port) : host_(s
   }
 }
 
-TcpClientStream::~TcpClientStream() { close(); }
+TcpClientStream::~TcpClientStream() {
+  close();
+}
 
 void TcpClientStream::close() {
   if (fd_ >= 0) {
@@ -122,7 +125,8 @@ IoResult TcpClientStream::write_some(std::span<const std::byte> in) {
   }
   const ssize_t n = ::send(fd_, in.data(), in.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n >= 0) {
-    return {static_cast<std::size_t>(n), n == 0 && !in.empty() ? IoStatus::kWouldBlock : IoStatus::kOk};
+    return {static_cast<std::size_t>(n),
+            n == 0 && !in.empty() ? IoStatus::kWouldBlock : IoStatus::kOk};
   }
   if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
     return {0, IoStatus::kWouldBlock};

@@ -15,9 +15,12 @@ using core::runtime::IoResult;
 using core::runtime::IoStatus;
 using core::runtime::OpenStatus;
 
-TcpServerStream::TcpServerStream(std::string bind_host, std::uint16_t port) : host_(std::move(bind_host)), port_(port) {}
+TcpServerStream::TcpServerStream(std::string bind_host, std::uint16_t port)
+    : host_(std::move(bind_host)), port_(port) {}
 
-TcpServerStream::~TcpServerStream() { shutdown(); }
+TcpServerStream::~TcpServerStream() {
+  shutdown();
+}
 
 void TcpServerStream::close() {
   if (client_fd_ >= 0) {
@@ -42,8 +45,10 @@ void TcpServerStream::refuse_extra_clients() {
     }
     ::close(fd);
     ++refused_;
-    std::fprintf(stderr, "Connection attempt on port %u while maximum number of clients (1) is already connected\n",
-                 static_cast<unsigned>(port_));
+    std::fprintf(
+        stderr,
+        "Connection attempt on port %u while maximum number of clients (1) is already connected\n",
+        static_cast<unsigned>(port_));
   }
 }
 
@@ -62,7 +67,8 @@ OpenStatus TcpServerStream::open_step() {
     }
     const int one = 1;
     ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0 || ::listen(listen_fd_, 1) != 0) {
+    if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0 ||
+        ::listen(listen_fd_, 1) != 0) {
       last_errno_ = errno;
       ::close(listen_fd_);
       listen_fd_ = -1;
@@ -110,7 +116,8 @@ IoResult TcpServerStream::write_some(std::span<const std::byte> in) {
   }
   const ssize_t n = ::send(client_fd_, in.data(), in.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n >= 0) {
-    return {static_cast<std::size_t>(n), n == 0 && !in.empty() ? IoStatus::kWouldBlock : IoStatus::kOk};
+    return {static_cast<std::size_t>(n),
+            n == 0 && !in.empty() ? IoStatus::kWouldBlock : IoStatus::kOk};
   }
   if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
     return {0, IoStatus::kWouldBlock};

@@ -14,7 +14,9 @@ void ControlServer::drop() {
   connected_ = false;
 }
 
-bool ControlServer::write(std::span<const std::byte> message) { return connected_ && tx_.append(message); }
+bool ControlServer::write(std::span<const std::byte> message) {
+  return connected_ && tx_.append(message);
+}
 
 bool ControlServer::pop_result(std::int32_t& result) {
   if (rcount_ == 0) {

@@ -39,7 +39,8 @@ void sub_package(BeWriter& w, std::uint8_t subtype, Body&& body) {
 }
 
 template <typename Body>
-std::size_t message(std::span<std::byte> out, std::uint64_t ts, std::uint8_t msg_type, Body&& body) {
+std::size_t message(std::span<std::byte> out, std::uint64_t ts, std::uint8_t msg_type,
+                    Body&& body) {
   return package(out, kRobotMessage, [&](BeWriter& w) {
     w.u64(ts);
     w.i8(-2);  // source: controller
@@ -58,7 +59,8 @@ FrameResult next_frame(std::span<const std::byte> buf, FrameView& f, std::size_t
   BeReader r(buf);
   const std::int32_t size = r.i32();
   const std::uint8_t type = r.u8();
-  if (size < static_cast<std::int32_t>(kHeaderBytes) || static_cast<std::size_t>(size) > kMaxFrameBytes) {
+  if (size < static_cast<std::int32_t>(kHeaderBytes) ||
+      static_cast<std::size_t>(size) > kMaxFrameBytes) {
     return FrameResult::kInvalid;
   }
   const auto n = static_cast<std::size_t>(size);
@@ -255,8 +257,8 @@ std::optional<RuntimeExceptionMessage> parse_runtime_exception(std::span<const s
   return e;
 }
 
-std::size_t write_robot_state(std::span<std::byte> out, const RobotModeData& m, const ConfigurationData* c,
-                              const KinematicsInfo* k) {
+std::size_t write_robot_state(std::span<std::byte> out, const RobotModeData& m,
+                              const ConfigurationData* c, const KinematicsInfo* k) {
   return package(out, kRobotState, [&](BeWriter& w) {
     sub_package(w, kRobotModeData, [&](BeWriter& b) {
       b.u64(m.timestamp);
@@ -337,7 +339,8 @@ std::size_t write_key(std::span<std::byte> out, std::uint64_t ts, const KeyMessa
   });
 }
 
-std::size_t write_error_code(std::span<std::byte> out, std::uint64_t ts, const ErrorCodeMessage& e) {
+std::size_t write_error_code(std::span<std::byte> out, std::uint64_t ts,
+                             const ErrorCodeMessage& e) {
   return message(out, ts, kErrorCode, [&](BeWriter& w) {
     w.i32(e.code);
     w.i32(e.argument);
@@ -348,7 +351,8 @@ std::size_t write_error_code(std::span<std::byte> out, std::uint64_t ts, const E
   });
 }
 
-std::size_t write_runtime_exception(std::span<std::byte> out, std::uint64_t ts, const RuntimeExceptionMessage& e) {
+std::size_t write_runtime_exception(std::span<std::byte> out, std::uint64_t ts,
+                                    const RuntimeExceptionMessage& e) {
   return message(out, ts, kRuntimeException, [&](BeWriter& w) {
     w.u32(e.line);
     w.u32(e.column);

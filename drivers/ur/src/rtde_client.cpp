@@ -206,7 +206,9 @@ void RtdeClient::handle(const rtde::FrameView& f, std::int64_t now_ns) {
       }
       version_ = *v;
       const double max_hz = version_.major < 5 ? 125.0 : 500.0;
-      rate_hz_ = (config_.frequency_hz <= 0.0 || config_.frequency_hz > max_hz) ? max_hz : config_.frequency_hz;
+      rate_hz_ = (config_.frequency_hz <= 0.0 || config_.frequency_hz > max_hz)
+                     ? max_hz
+                     : config_.frequency_hz;
       state_ = RtdeState::kSetupOutputs;
       send(rtde::write_setup_outputs(scratch_, protocol_, rate_hz_, outputs_.names_csv()), now_ns);
       return;
@@ -265,7 +267,8 @@ void RtdeClient::handle(const rtde::FrameView& f, std::int64_t now_ns) {
         return;
       }
       const auto p = rtde::parse_data_package(f.payload, protocol_ >= 2);
-      if (!p || p->values.size() != outputs_.payload_bytes() || (protocol_ >= 2 && p->recipe_id != outputs_.id)) {
+      if (!p || p->values.size() != outputs_.payload_bytes() ||
+          (protocol_ >= 2 && p->recipe_id != outputs_.id)) {
         return fail(RtdeError::kProtocol);
       }
       if (fresh_) {
@@ -283,7 +286,8 @@ void RtdeClient::handle(const rtde::FrameView& f, std::int64_t now_ns) {
 }
 
 bool RtdeClient::send_inputs(std::span<const std::byte> values) {
-  if (state_ != RtdeState::kStreaming || inputs_.empty() || values.size() != inputs_.payload_bytes()) {
+  if (state_ != RtdeState::kStreaming || inputs_.empty() ||
+      values.size() != inputs_.payload_bytes()) {
     return false;
   }
   const std::size_t n = rtde::write_data_package(scratch_, true, inputs_.id, values);

@@ -47,8 +47,8 @@ std::size_t write_request_protocol_version(std::span<std::byte> out, std::uint16
 std::size_t write_get_urcontrol_version(std::span<std::byte> out) {
   return frame(out, kGetUrcontrolVersion, [](BeWriter&) {});
 }
-std::size_t write_setup_outputs(std::span<std::byte> out, std::uint16_t protocol, double frequency_hz,
-                                std::string_view names_csv) {
+std::size_t write_setup_outputs(std::span<std::byte> out, std::uint16_t protocol,
+                                double frequency_hz, std::string_view names_csv) {
   return frame(out, kSetupOutputs, [&](BeWriter& w) {
     if (protocol >= 2) {
       w.f64(frequency_hz);
@@ -59,8 +59,12 @@ std::size_t write_setup_outputs(std::span<std::byte> out, std::uint16_t protocol
 std::size_t write_setup_inputs(std::span<std::byte> out, std::string_view names_csv) {
   return frame(out, kSetupInputs, [&](BeWriter& w) { w.text(names_csv); });
 }
-std::size_t write_start(std::span<std::byte> out) { return frame(out, kStart, [](BeWriter&) {}); }
-std::size_t write_pause(std::span<std::byte> out) { return frame(out, kPause, [](BeWriter&) {}); }
+std::size_t write_start(std::span<std::byte> out) {
+  return frame(out, kStart, [](BeWriter&) {});
+}
+std::size_t write_pause(std::span<std::byte> out) {
+  return frame(out, kPause, [](BeWriter&) {});
+}
 std::size_t write_data_package(std::span<std::byte> out, bool with_id, std::uint8_t recipe_id,
                                std::span<const std::byte> values) {
   return frame(out, kDataPackage, [&](BeWriter& w) {
@@ -82,8 +86,8 @@ std::size_t write_urcontrol_version(std::span<std::byte> out, const ControllerVe
     w.u32(v.build);
   });
 }
-std::size_t write_setup_reply(std::span<std::byte> out, std::uint8_t type, bool with_id, std::uint8_t recipe_id,
-                              std::string_view types_csv) {
+std::size_t write_setup_reply(std::span<std::byte> out, std::uint8_t type, bool with_id,
+                              std::uint8_t recipe_id, std::string_view types_csv) {
   return frame(out, type, [&](BeWriter& w) {
     if (with_id) {
       w.u8(recipe_id);
@@ -91,8 +95,9 @@ std::size_t write_setup_reply(std::span<std::byte> out, std::uint8_t type, bool 
     w.text(types_csv);
   });
 }
-std::size_t write_text_message(std::span<std::byte> out, std::uint16_t protocol, std::string_view message,
-                               std::string_view source, std::uint8_t level) {
+std::size_t write_text_message(std::span<std::byte> out, std::uint16_t protocol,
+                               std::string_view message, std::string_view source,
+                               std::uint8_t level) {
   return frame(out, kTextMessage, [&](BeWriter& w) {
     if (protocol >= 2) {
       const auto m = message.substr(0, 255);
@@ -180,7 +185,8 @@ std::optional<DataPackage> parse_data_package(std::span<const std::byte> payload
   return p;
 }
 
-std::optional<TextMessage> parse_text_message(std::span<const std::byte> payload, std::uint16_t protocol) {
+std::optional<TextMessage> parse_text_message(std::span<const std::byte> payload,
+                                              std::uint16_t protocol) {
   BeReader r(payload);
   TextMessage m;
   if (protocol >= 2) {
@@ -206,11 +212,21 @@ BeReader at(std::span<const std::byte> values, std::size_t offset) {
 }
 }  // namespace
 
-double read_double(std::span<const std::byte> values, std::size_t offset) { return at(values, offset).f64(); }
-std::int32_t read_int32(std::span<const std::byte> values, std::size_t offset) { return at(values, offset).i32(); }
-std::uint32_t read_uint32(std::span<const std::byte> values, std::size_t offset) { return at(values, offset).u32(); }
-std::uint64_t read_uint64(std::span<const std::byte> values, std::size_t offset) { return at(values, offset).u64(); }
-std::uint8_t read_uint8(std::span<const std::byte> values, std::size_t offset) { return at(values, offset).u8(); }
+double read_double(std::span<const std::byte> values, std::size_t offset) {
+  return at(values, offset).f64();
+}
+std::int32_t read_int32(std::span<const std::byte> values, std::size_t offset) {
+  return at(values, offset).i32();
+}
+std::uint32_t read_uint32(std::span<const std::byte> values, std::size_t offset) {
+  return at(values, offset).u32();
+}
+std::uint64_t read_uint64(std::span<const std::byte> values, std::size_t offset) {
+  return at(values, offset).u64();
+}
+std::uint8_t read_uint8(std::span<const std::byte> values, std::size_t offset) {
+  return at(values, offset).u8();
+}
 std::array<double, 6> read_vector6d(std::span<const std::byte> values, std::size_t offset) {
   BeReader r = at(values, offset);
   std::array<double, 6> v{};

@@ -124,7 +124,8 @@ constexpr std::array kEntries{
 };
 
 constexpr std::array<std::string_view, 10> kTypeNames{
-    "BOOL", "UINT8", "UINT32", "UINT64", "INT32", "DOUBLE", "VECTOR3D", "VECTOR6D", "VECTOR6INT32", "VECTOR6UINT32"};
+    "BOOL",   "UINT8",    "UINT32",   "UINT64",       "INT32",
+    "DOUBLE", "VECTOR3D", "VECTOR6D", "VECTOR6INT32", "VECTOR6UINT32"};
 
 std::optional<int> parse_index(std::string_view digits) {
   if (digits.empty() || digits.size() > 3) {
@@ -167,7 +168,9 @@ std::size_t rtde_type_size(RtdeType type) {
   return 0;
 }
 
-std::string_view rtde_type_name(RtdeType type) { return kTypeNames[static_cast<std::size_t>(type)]; }
+std::string_view rtde_type_name(RtdeType type) {
+  return kTypeNames[static_cast<std::size_t>(type)];
+}
 
 std::optional<RtdeType> rtde_type_from_name(std::string_view name) {
   for (std::size_t i = 0; i < kTypeNames.size(); ++i) {
@@ -190,7 +193,8 @@ std::optional<RtdeFieldRef> rtde_find_field(std::string_view name) {
     if (name.size() > e.name.size() && name.substr(0, e.name.size()) == e.name) {
       const auto idx = parse_index(name.substr(e.name.size()));
       if (idx && *idx >= e.bank_lo && *idx <= e.bank_hi) {
-        return RtdeFieldRef{static_cast<std::uint16_t>(i), static_cast<std::uint8_t>(*idx), e.type, e.input};
+        return RtdeFieldRef{static_cast<std::uint16_t>(i), static_cast<std::uint8_t>(*idx), e.type,
+                            e.input};
       }
     }
   }

@@ -41,7 +41,8 @@ bool RtdeRecipe::add_csv(std::string_view csv) {
 }
 
 std::string_view RtdeRecipe::name(std::size_t i) const {
-  return i < count_ ? std::string_view(names_.data() + name_at_[i], name_len_[i]) : std::string_view{};
+  return i < count_ ? std::string_view(names_.data() + name_at_[i], name_len_[i])
+                    : std::string_view{};
 }
 
 std::optional<std::size_t> RtdeRecipe::find(std::string_view n) const {

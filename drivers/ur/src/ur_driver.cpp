@@ -80,7 +80,8 @@ void UrDriver::lose(std::int64_t now_ns, RtdeError why) {
     emit(now_ns, ArmEventKind::kRtdeInputInUse);
   } else if (why == RtdeError::kFieldNotFound) {
     emit(now_ns, ArmEventKind::kRtdeFieldNotFound);
-  } else if (why == RtdeError::kRefused || why == RtdeError::kUnreachable || why == RtdeError::kTimeout) {
+  } else if (why == RtdeError::kRefused || why == RtdeError::kUnreachable ||
+             why == RtdeError::kTimeout) {
     emit(now_ns, ArmEventKind::kUnreachable, static_cast<std::int32_t>(why));
   }
   state_.rtde_connected = false;
@@ -151,7 +152,8 @@ void UrDriver::update_state(std::int64_t now_ns) {
       emit(now_ns, ArmEventKind::kSafetyModeChanged, static_cast<std::int32_t>(s));
       if (s == ArmSafetyMode::kProtectiveStop) {
         emit(now_ns, ArmEventKind::kProtectiveStop);
-      } else if (s == ArmSafetyMode::kRobotEmergencyStop || s == ArmSafetyMode::kSystemEmergencyStop) {
+      } else if (s == ArmSafetyMode::kRobotEmergencyStop ||
+                 s == ArmSafetyMode::kSystemEmergencyStop) {
         emit(now_ns, ArmEventKind::kEmergencyStop, static_cast<std::int32_t>(s));
       }
       state_.safety_mode = s;
@@ -227,8 +229,8 @@ bool UrDriver::set_speed_fraction(double fraction) {
 }
 
 bool UrDriver::start_trajectory(std::span<const control::TrajectoryPoint> points) {
-  if (!state_.control_connected || trajectory_running() || points.empty() || points.size() > kMaxTrajectoryPoints ||
-      !trajectory_.connected()) {
+  if (!state_.control_connected || trajectory_running() || points.empty() ||
+      points.size() > kMaxTrajectoryPoints || !trajectory_.connected()) {
     return false;
   }
   for (const auto& p : points) {
@@ -278,7 +280,8 @@ void UrDriver::control_step(std::int64_t now_ns) {
   if (traj_points_ > 0 || traj_active_) {
     m.mode = control::ControlMode::kForward;
     m.read_timeout_ms = 200;
-    m.values[0] = static_cast<double>(traj_points_ > 0 ? control::TrajectoryAction::kStart : control::TrajectoryAction::kNoop);
+    m.values[0] = static_cast<double>(traj_points_ > 0 ? control::TrajectoryAction::kStart
+                                                       : control::TrajectoryAction::kNoop);
     m.values[1] = traj_points_;
     if (traj_points_ > 0) {
       traj_points_ = 0;
@@ -302,7 +305,8 @@ void UrDriver::control_step(std::int64_t now_ns) {
     for (std::size_t i = 0; i < 6; ++i) {
       const double target = current ? setpoint_.q_rad[i] : cmd_q_[i];
       double v = (target - cmd_q_[i]) / dt;
-      const double clamped = std::clamp(std::clamp(v, -vmax, vmax), cmd_qd_[i] - dv, cmd_qd_[i] + dv);
+      const double clamped =
+          std::clamp(std::clamp(v, -vmax, vmax), cmd_qd_[i] - dv, cmd_qd_[i] + dv);
       if (std::abs(clamped - v) > 1e-9) {
         limited = true;
         limited_joint = static_cast<std::int32_t>(i);
@@ -378,7 +382,8 @@ void UrDriver::step(std::int64_t now_ns) {
     backoff_ns_ = 0;
     emit(now_ns, ArmEventKind::kConnected);
   }
-  const bool safe = state_.safety_mode == ArmSafetyMode::kNormal || state_.safety_mode == ArmSafetyMode::kReduced;
+  const bool safe =
+      state_.safety_mode == ArmSafetyMode::kNormal || state_.safety_mode == ArmSafetyMode::kReduced;
   if (safe && state_.robot_mode != ArmRobotMode::kRunning) {
     phase_ = UrDriverPhase::kPowering;
     if (config_.power_on && dashboard_.ready() &&
@@ -393,7 +398,8 @@ void UrDriver::step(std::int64_t now_ns) {
     }
   } else if (safe && !reverse_.connected()) {
     phase_ = UrDriverPhase::kArming;
-    if (config_.headless && (script_sent_ns_ < 0 || now_ns - script_sent_ns_ > config_.arm_retry_ns)) {
+    if (config_.headless &&
+        (script_sent_ns_ < 0 || now_ns - script_sent_ns_ > config_.arm_retry_ns)) {
       if (primary_.send_script(upload_)) {
         script_sent_ns_ = now_ns;
       }

@@ -32,11 +32,21 @@ void* operator new(std::size_t n) {
   }
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -51,13 +61,15 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-labmm::core::runtime::ArmSetpointMsg wave(std::uint32_t resume, const std::array<double, 6>& q0, double t) {
+labmm::core::runtime::ArmSetpointMsg wave(std::uint32_t resume, const std::array<double, 6>& q0,
+                                          double t) {
   labmm::core::runtime::ArmSetpointMsg sp;
   sp.mode = labmm::core::runtime::ArmControlMode::kServoj;
   sp.resume_count = resume;
   sp.q_rad = q0;
   for (std::size_t i = 0; i < 6; ++i) {
-    sp.q_rad[i] += 0.3 * (std::sin(0.5 * t + static_cast<double>(i)) - std::sin(static_cast<double>(i)));
+    sp.q_rad[i] +=
+        0.3 * (std::sin(0.5 * t + static_cast<double>(i)) - std::sin(static_cast<double>(i)));
   }
   return sp;
 }
@@ -105,12 +117,15 @@ int main(int argc, char** argv) {
   const auto commands = rig.emulator->runner().commands_received() - cmd0;
   const auto cycles = rig.emulator->cycles() - cyc0;
   const double missed = static_cast<double>(cycles) - static_cast<double>(commands);
-  std::fprintf(stderr, "virtual: %d frames, %llu controller cycles, %llu commands, driver step p50 %.2f us p99 %.2f us\n",
-               frames, static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(commands),
-               percentile(step_us, 0.5), percentile(step_us, 0.99));
+  std::fprintf(stderr,
+               "virtual: %d frames, %llu controller cycles, %llu commands, driver step p50 %.2f us "
+               "p99 %.2f us\n",
+               frames, static_cast<unsigned long long>(cycles),
+               static_cast<unsigned long long>(commands), percentile(step_us, 0.5),
+               percentile(step_us, 0.99));
 
   // --- wall clock over loopback TCP ---
-  labmm::test::TcpRig tcp(2300);
+  labmm::test::TcpRig tcp(2300, 100);  // 100 ms keepalive: a shared VM stalls now and then
   const bool rt = labmm::test::TcpRig::make_realtime(70);
   tcp.start();
   bool armed = false;
@@ -145,17 +160,20 @@ int main(int argc, char** argv) {
       probe_sent_ns = tcp.now_ns();
     }
     tcp.driver->step(t);  // sends the new target; the state it read is still the old one
-    if (probe_sent_ns >= 0 && std::abs(tcp.driver->state().target_q_rad[5] - current) < 2e-6 && !start_probe) {
+    if (probe_sent_ns >= 0 && std::abs(tcp.driver->state().target_q_rad[5] - current) < 2e-6 &&
+        !start_probe) {
       rtt_us.push_back(static_cast<double>(tcp.now_ns() - probe_sent_ns) * 1e-3);
       probe_sent_ns = -1;
     }
   }
   tcp.stop();
   const auto& runner = tcp.emulator->runner();
-  const double wall_miss = static_cast<double>(runner.stale_cycles() - base) /
-                           static_cast<double>(std::max<std::uint64_t>(1, runner.streaming_cycles() - base_streaming));
-  std::fprintf(stderr, "wall: SCHED_FIFO %s, %zu round trips, emulator late wake-ups %llu\n", rt ? "yes" : "no",
-               rtt_us.size(), static_cast<unsigned long long>(tcp.late_wakeups.load()));
+  const double wall_miss =
+      static_cast<double>(runner.stale_cycles() - base) /
+      static_cast<double>(std::max<std::uint64_t>(1, runner.streaming_cycles() - base_streaming));
+  std::fprintf(stderr, "wall: SCHED_FIFO %s, %zu round trips, emulator late wake-ups %llu\n",
+               rt ? "yes" : "no", rtt_us.size(),
+               static_cast<unsigned long long>(tcp.late_wakeups.load()));
 
   std::printf("RESULT ur_rtt_us_p50 %.1f us\n", percentile(rtt_us, 0.5));
   std::printf("RESULT ur_rtt_us_p99 %.1f us\n", percentile(rtt_us, 0.99));

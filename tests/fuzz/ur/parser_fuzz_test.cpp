@@ -43,7 +43,8 @@ struct Rng {
 Bytes mutate(const std::vector<Bytes>& seeds, Rng& rng) {
   Bytes b = seeds[rng.below(seeds.size())];
   const std::size_t rounds = 1 + rng.below(4);
-  static constexpr std::array<std::uint8_t, 8> kMagic{0x00, 0x01, 0x02, 0x03, 0x7F, 0x80, 0xFE, 0xFF};
+  static constexpr std::array<std::uint8_t, 8> kMagic{0x00, 0x01, 0x02, 0x03,
+                                                      0x7F, 0x80, 0xFE, 0xFF};
   for (std::size_t r = 0; r < rounds; ++r) {
     switch (rng.below(7)) {
       case 0:
@@ -57,7 +58,8 @@ Bytes mutate(const std::vector<Bytes>& seeds, Rng& rng) {
         }
         break;
       case 2:
-        b.insert(b.begin() + static_cast<std::ptrdiff_t>(rng.below(b.size() + 1)), static_cast<std::byte>(rng.next()));
+        b.insert(b.begin() + static_cast<std::ptrdiff_t>(rng.below(b.size() + 1)),
+                 static_cast<std::byte>(rng.next()));
         break;
       case 3:
         if (!b.empty()) {
@@ -84,7 +86,9 @@ Bytes mutate(const std::vector<Bytes>& seeds, Rng& rng) {
   return b;
 }
 
-Bytes of(std::span<const std::byte> s) { return Bytes(s.begin(), s.end()); }
+Bytes of(std::span<const std::byte> s) {
+  return Bytes(s.begin(), s.end());
+}
 template <typename Fn>
 Bytes make(Fn&& fn) {
   std::array<std::byte, 8192> buf{};
@@ -97,19 +101,33 @@ std::vector<Bytes> rtde_seeds() {
   return {
       make([](auto b) { return rtde::write_request_protocol_version(b, 2); }),
       make([](auto b) { return rtde::write_accepted(b, rtde::kRequestProtocolVersion, true); }),
-      make([](auto b) { return rtde::write_urcontrol_version(b, {5, 15, 0, 1}); }),
-      make([](auto b) { return rtde::write_setup_outputs(b, 2, 500.0, "timestamp,actual_q,robot_mode"); }),
-      make([](auto b) { return rtde::write_setup_reply(b, rtde::kSetupOutputs, true, 1, "DOUBLE,VECTOR6D,INT32"); }),
-      make([](auto b) { return rtde::write_setup_inputs(b, "speed_slider_mask,speed_slider_fraction"); }),
-      make([](auto b) { return rtde::write_setup_reply(b, rtde::kSetupInputs, true, 1, "UINT32,DOUBLE"); }),
+      make([](auto b) {
+        return rtde::write_urcontrol_version(b, {5, 15, 0, 1});
+      }),
+      make([](auto b) {
+        return rtde::write_setup_outputs(b, 2, 500.0, "timestamp,actual_q,robot_mode");
+      }),
+      make([](auto b) {
+        return rtde::write_setup_reply(b, rtde::kSetupOutputs, true, 1, "DOUBLE,VECTOR6D,INT32");
+      }),
+      make([](auto b) {
+        return rtde::write_setup_inputs(b, "speed_slider_mask,speed_slider_fraction");
+      }),
+      make([](auto b) {
+        return rtde::write_setup_reply(b, rtde::kSetupInputs, true, 1, "UINT32,DOUBLE");
+      }),
       make([](auto b) { return rtde::write_start(b); }),
       make([](auto b) { return rtde::write_accepted(b, rtde::kStart, true); }),
-      make([&](auto b) { return rtde::write_data_package(b, true, 1, std::span<const std::byte>(values).first(60)); }),
+      make([&](auto b) {
+        return rtde::write_data_package(b, true, 1, std::span<const std::byte>(values).first(60));
+      }),
       make([](auto b) { return rtde::write_text_message(b, 2, "warning", "RTDE", 1); }),
   };
 }
 
-std::size_t cases() { return labmm::test::case_count(20000); }
+std::size_t cases() {
+  return labmm::test::case_count(20000);
+}
 
 TEST(UrFuzz, RtdeFramesAndPayloads) {
   Rng rng{labmm::test::seed()};
@@ -155,10 +173,18 @@ TEST(UrFuzz, PrimaryPackages) {
   const std::vector<Bytes> seeds{
       make([&](auto b) { return primary::write_robot_state(b, mode, &cfg, &kin); }),
       make([&](auto b) { return primary::write_robot_state(b, mode, nullptr, nullptr); }),
-      make([](auto b) { return primary::write_version(b, 1, {"URControl", 5, 15, 0, 1, "date"}); }),
-      make([](auto b) { return primary::write_key(b, 1, {0, 0, "PROGRAM_XXX_STARTED", "externalControl"}); }),
-      make([](auto b) { return primary::write_error_code(b, 1, {1, 2, 3, 4, 5, "x"}); }),
-      make([](auto b) { return primary::write_runtime_exception(b, 1, {1, 2, "boom"}); }),
+      make([](auto b) {
+        return primary::write_version(b, 1, {"URControl", 5, 15, 0, 1, "date"});
+      }),
+      make([](auto b) {
+        return primary::write_key(b, 1, {0, 0, "PROGRAM_XXX_STARTED", "externalControl"});
+      }),
+      make([](auto b) {
+        return primary::write_error_code(b, 1, {1, 2, 3, 4, 5, "x"});
+      }),
+      make([](auto b) {
+        return primary::write_runtime_exception(b, 1, {1, 2, "boom"});
+      }),
   };
   std::uint64_t states = 0;
   for (std::size_t c = 0; c < cases(); ++c) {
@@ -188,7 +214,9 @@ TEST(UrFuzz, PrimaryPackages) {
 TEST(UrFuzz, ControlMessages) {
   Rng rng{labmm::test::seed() + 2};
   const std::vector<Bytes> seeds{
-      make([](auto b) { return control::write_reverse(b, {20, {1, 2, 3, 4, 5, 6}, control::ControlMode::kServoj}); }),
+      make([](auto b) {
+        return control::write_reverse(b, {20, {1, 2, 3, 4, 5, 6}, control::ControlMode::kServoj});
+      }),
       make([](auto b) { return control::write_trajectory_point(b, {}); }),
       make([](auto b) { return control::write_script_command(b, {}); }),
       make([](auto b) { return control::write_result(b, 0); }),
@@ -207,9 +235,10 @@ TEST(UrFuzz, ControlMessages) {
 TEST(UrFuzz, ScriptTextAndExternalControlRecognition) {
   Rng rng{labmm::test::seed() + 3};
   const std::string prog = labmm::drivers::ur::headless_upload({});
-  const std::vector<Bytes> seeds{of(labmm::drivers::ur::as_bytes(prog)),
-                                 of(labmm::drivers::ur::as_bytes("power on\nset robotmode run\n")),
-                                 of(labmm::drivers::ur::as_bytes("def p():\n  if x:\n  end\nend\n"))};
+  const std::vector<Bytes> seeds{
+      of(labmm::drivers::ur::as_bytes(prog)),
+      of(labmm::drivers::ur::as_bytes("power on\nset robotmode run\n")),
+      of(labmm::drivers::ur::as_bytes("def p():\n  if x:\n  end\nend\n"))};
   struct Sink : labmm::drivers::sim::ScriptSink {
     std::size_t n = 0;
     void on_script_command(std::string_view) override { ++n; }
@@ -222,7 +251,8 @@ TEST(UrFuzz, ScriptTextAndExternalControlRecognition) {
   for (std::size_t c = 0; c < n; ++c) {
     const Bytes in = mutate(seeds, rng);
     a.feed(std::string_view(reinterpret_cast<const char*>(in.data()), in.size()));
-    (void)labmm::drivers::sim::parse_external_control(std::string_view(reinterpret_cast<const char*>(in.data()), in.size()));
+    (void)labmm::drivers::sim::parse_external_control(
+        std::string_view(reinterpret_cast<const char*>(in.data()), in.size()));
     if (c % 16 == 0) {
       a.reset();
     }
@@ -237,10 +267,14 @@ TEST(UrFuzz, DriverClientsOnMutatedStreams) {
   primary::ConfigurationData cfg;
   primary::KinematicsInfo kin;
   primary::RobotModeData mode;
-  const std::vector<Bytes> pseeds{make([&](auto b) { return primary::write_robot_state(b, mode, &cfg, &kin); }),
-                                  make([](auto b) { return primary::write_version(b, 1, {"URControl", 5, 15, 0, 1, "d"}); })};
-  const std::vector<Bytes> dseeds{of(labmm::drivers::ur::as_bytes("Connected: Universal Robots Dashboard Server\n")),
-                                  of(labmm::drivers::ur::as_bytes("Powering on\n"))};
+  const std::vector<Bytes> pseeds{
+      make([&](auto b) { return primary::write_robot_state(b, mode, &cfg, &kin); }),
+      make([](auto b) {
+        return primary::write_version(b, 1, {"URControl", 5, 15, 0, 1, "d"});
+      })};
+  const std::vector<Bytes> dseeds{
+      of(labmm::drivers::ur::as_bytes("Connected: Universal Robots Dashboard Server\n")),
+      of(labmm::drivers::ur::as_bytes("Powering on\n"))};
   labmm::core::runtime::MemoryChannel r(1 << 16);
   labmm::core::runtime::MemoryChannel p(1 << 16);
   labmm::core::runtime::MemoryChannel d(1 << 12);
@@ -285,10 +319,12 @@ TEST(UrFuzz, DriverClientsOnMutatedStreams) {
 TEST(UrFuzz, EmulatorServersOnMutatedStreams) {
   Rng rng{labmm::test::seed() + 5};
   const auto seeds = rtde_seeds();
-  const std::vector<Bytes> dseeds{of(labmm::drivers::ur::as_bytes("robotmode\npower on\nplay\n")),
-                                  of(labmm::drivers::ur::as_bytes("load a.urp\nprogramState\nquit\n"))};
-  const std::vector<Bytes> sseeds{of(labmm::drivers::ur::as_bytes(labmm::drivers::ur::headless_upload({}))),
-                                  of(labmm::drivers::ur::as_bytes("power on\nset robotmode run\nstop program\n"))};
+  const std::vector<Bytes> dseeds{
+      of(labmm::drivers::ur::as_bytes("robotmode\npower on\nplay\n")),
+      of(labmm::drivers::ur::as_bytes("load a.urp\nprogramState\nquit\n"))};
+  const std::vector<Bytes> sseeds{
+      of(labmm::drivers::ur::as_bytes(labmm::drivers::ur::headless_upload({}))),
+      of(labmm::drivers::ur::as_bytes("power on\nset robotmode run\nstop program\n"))};
   labmm::drivers::sim::MemoryLink link;
   labmm::drivers::sim::UrEmulatorConfig cfg;
   cfg.start_running = true;

@@ -8,3 +8,8 @@ if(Python3_Interpreter_FOUND AND TARGET labmm AND NOT LABMM_SANITIZE)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/rtde_python_client.py $<TARGET_FILE:labmm> 1700)
   set_tests_properties(ur_python_rtde_client PROPERTIES LABELS integration TIMEOUT 60)
 endif()
+labmm_add_test(NAME ur_tcp_rearm_test SOURCES tcp_rearm_test.cpp LABELS integration
+  LIBS labmm_ur labmm_sim_ur_emulator labmm_linux Threads::Threads TIMEOUT 60)
+if(TARGET ur_tcp_rearm_test)
+  target_include_directories(ur_tcp_rearm_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/timing/ur)
+endif()

@@ -103,7 +103,8 @@ TEST(UrDriverEmulator, DriverStallMakesTheScriptHaltWithStopj) {
     rig.frame(/*driver_runs=*/false);
   }
   EXPECT_EQ(rig.emulator->runner().state(), ExternalControlRunner::State::kHalted);
-  EXPECT_EQ(rig.emulator->runner().halt_reason(), "Socket timed out waiting for command on reverse_socket");
+  EXPECT_EQ(rig.emulator->runner().halt_reason(),
+            "Socket timed out waiting for command on reverse_socket");
   EXPECT_EQ(rig.emulator->runner().timeouts(), 1U);
   for (int k = 0; k < 200; ++k) {
     rig.frame(false);
@@ -111,6 +112,13 @@ TEST(UrDriverEmulator, DriverStallMakesTheScriptHaltWithStopj) {
   for (double v : rig.emulator->model().qd()) {
     EXPECT_EQ(v, 0.0);  // stopj(4.0) brought the arm to rest
   }
+  // The driver comes back: it sees the program gone, re-sends it and re-arms from the actual
+  // joints (the arm has moved since its last command).
+  const auto resumes = rig.driver->state().resume_count;
+  ASSERT_TRUE(rig.run_until([&] { return !rig.driver->state().control_connected; }, 10));
+  ASSERT_TRUE(rig.run_until([&] { return rig.driver->state().control_connected; }, 1500));
+  EXPECT_EQ(rig.driver->state().resume_count, resumes + 1);
+  EXPECT_EQ(rig.emulator->runner().state(), ExternalControlRunner::State::kRunning);
 }
 
 TEST(UrDriverEmulator, ReconnectsWithin1sOfTheControllerComingBackAndRearms) {
@@ -150,7 +158,8 @@ TEST(UrDriverEmulator, ProtectiveStopIsReportedAndResumeStartsFromActualJoints) 
     rig.driver->set_setpoint(sp);
     rig.frame();
   }
-  ASSERT_TRUE(rig.run_until([&] { return rig.driver->state().safety_mode == ArmSafetyMode::kProtectiveStop; }, 50));
+  ASSERT_TRUE(rig.run_until(
+      [&] { return rig.driver->state().safety_mode == ArmSafetyMode::kProtectiveStop; }, 50));
   EXPECT_TRUE(saw_event(rig, ArmEventKind::kProtectiveStop));
   ASSERT_TRUE(rig.run_until([&] { return !rig.driver->state().control_connected; }, 50));
   auto stale = sp;  // the task still holds its old (far) target

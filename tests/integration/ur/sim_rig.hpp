@@ -20,9 +20,10 @@ struct SimRig {
     cfg.script.trajectory_port = drivers::sim::MemoryLink::kTrajectoryPort;
     cfg.script.script_command_port = drivers::sim::MemoryLink::kScriptCommandPort;
     driver = std::make_unique<drivers::ur::UrDriver>(
-        cfg, drivers::ur::UrDriverStreams{link.rtde.client(), link.primary.client(), link.dashboard.client(),
-                                         link.reverse.server(), link.trajectory.server(),
-                                         link.script_command.server(), &link.script_sender.server()});
+        cfg, drivers::ur::UrDriverStreams{link.rtde.client(), link.primary.client(),
+                                          link.dashboard.client(), link.reverse.server(),
+                                          link.trajectory.server(), link.script_command.server(),
+                                          &link.script_sender.server()});
   }
   // A new controller on the same ports (the old one went away).
   void restart_emulator(bool start_running = true) {

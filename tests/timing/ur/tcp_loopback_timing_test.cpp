@@ -11,7 +11,9 @@
 namespace {
 
 TEST(UrTcpTiming, ServojStreamOverLoopbackMissesUnderHalfAPercent) {
-  labmm::test::TcpRig rig(2100);
+  // A 100 ms keepalive: this test measures missed cycles, and a shared VM stalls a process for
+  // more than the default 20 ms now and then (the stall case has its own test).
+  labmm::test::TcpRig rig(2100, 100);
   const bool rt = labmm::test::TcpRig::make_realtime(70);
   rig.start();
   bool armed = false;
@@ -41,17 +43,22 @@ TEST(UrTcpTiming, ServojStreamOverLoopbackMissesUnderHalfAPercent) {
     rig.driver->step(t);
   }
   rig.stop();
-  std::printf("RTDE packages the driver skipped (arrived two in one step): %u\n", rig.driver->state().skipped_packages);
+  std::printf("RTDE packages the driver skipped (arrived two in one step): %u\n",
+              rig.driver->state().skipped_packages);
   const auto& runner = rig.emulator->runner();
-  const double miss = static_cast<double>(runner.stale_cycles()) / static_cast<double>(runner.streaming_cycles());
-  std::printf("SCHED_FIFO: driver %s, emulator %s; emulator late wake-ups %llu\n", rt ? "yes" : "no",
-              rig.realtime ? "yes" : "no", static_cast<unsigned long long>(rig.late_wakeups.load()));
+  const double miss =
+      static_cast<double>(runner.stale_cycles()) / static_cast<double>(runner.streaming_cycles());
+  std::printf("SCHED_FIFO: driver %s, emulator %s; emulator late wake-ups %llu\n",
+              rt ? "yes" : "no", rig.realtime ? "yes" : "no",
+              static_cast<unsigned long long>(rig.late_wakeups.load()));
   std::printf("catch-up cycles of the late emulator without a command: %llu (not counted)\n",
               static_cast<unsigned long long>(runner.catch_up_stale_cycles()));
   std::printf("streaming cycles %llu, stale %llu, miss ratio %.5f, driver late wake-ups %llu\n",
               static_cast<unsigned long long>(runner.streaming_cycles()),
-              static_cast<unsigned long long>(runner.stale_cycles()), miss, static_cast<unsigned long long>(late));
-  EXPECT_EQ(runner.state(), labmm::drivers::sim::ExternalControlRunner::State::kRunning);
+              static_cast<unsigned long long>(runner.stale_cycles()), miss,
+              static_cast<unsigned long long>(late));
+  EXPECT_EQ(runner.state(), labmm::drivers::sim::ExternalControlRunner::State::kRunning)
+      << runner.halt_reason();
   EXPECT_GT(runner.streaming_cycles(), static_cast<std::uint64_t>(frames) * 9 / 10);
   EXPECT_LT(miss, 0.005);
 }

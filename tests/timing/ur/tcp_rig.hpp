@@ -32,14 +32,15 @@ class TcpFactory final : public drivers::sim::StreamFactory {
   }
 
  private:
-  std::map<std::pair<std::string, std::uint16_t>, std::unique_ptr<drivers::linux::TcpClientStream>> clients_;
+  std::map<std::pair<std::string, std::uint16_t>, std::unique_ptr<drivers::linux::TcpClientStream>>
+      clients_;
 };
 
 struct TcpRig {
   using Clock = std::chrono::steady_clock;
   static constexpr std::int64_t kPeriodNs = 2'000'000;
 
-  explicit TcpRig(int offset)
+  explicit TcpRig(int offset, std::int32_t read_timeout_ms = 20)
       : dash_s("127.0.0.1", port(29999, offset)),
         prim_s("127.0.0.1", port(30001, offset)),
         sec_s("127.0.0.1", port(30002, offset)),
@@ -52,20 +53,26 @@ struct TcpRig {
         script_command("127.0.0.1", port(50004, offset)) {
     drivers::sim::UrEmulatorConfig ecfg;
     ecfg.start_running = true;
-    emulator = std::make_unique<drivers::sim::UrEmulator>(ecfg,
-                                                          drivers::sim::UrEmulatorStreams{dash_s, prim_s, sec_s, rtde_s, factory});
+    emulator = std::make_unique<drivers::sim::UrEmulator>(
+        ecfg, drivers::sim::UrEmulatorStreams{dash_s, prim_s, sec_s, rtde_s, factory});
     drivers::ur::UrDriverConfig cfg;
+    cfg.read_timeout_ms = read_timeout_ms;
     cfg.script.reverse_port = port(50001, offset);
     cfg.script.trajectory_port = port(50003, offset);
     cfg.script.script_command_port = port(50004, offset);
     driver = std::make_unique<drivers::ur::UrDriver>(
-        cfg, drivers::ur::UrDriverStreams{rtde_c, prim_c, dash_c, reverse, trajectory, script_command, nullptr});
+        cfg, drivers::ur::UrDriverStreams{rtde_c, prim_c, dash_c, reverse, trajectory,
+                                          script_command, nullptr});
     t0 = Clock::now();
   }
   ~TcpRig() { stop(); }
 
-  static std::uint16_t port(int base, int offset) { return static_cast<std::uint16_t>(base + offset); }
-  std::int64_t now_ns() const { return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count(); }
+  static std::uint16_t port(int base, int offset) {
+    return static_cast<std::uint16_t>(base + offset);
+  }
+  std::int64_t now_ns() const {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+  }
 
   // SCHED_FIFO for the calling thread, as the controller and the arm task run on hardware;
   // false (and the thread stays as it was) without the privilege.
@@ -101,9 +108,10 @@ struct TcpRig {
   // loop on the controller's stream; returns the time to step the driver at.
   std::int64_t wait_rtde() {
     pollfd p{rtde_c.fd(), POLLIN, 0};
-    if (p.fd >= 0) {
-      ::poll(&p, 1, 4);
+    if (p.fd < 0 || !driver->rtde().streaming()) {
+      return wait_driver_slot();  // reconnecting: keep the 2 ms rhythm instead of spinning
     }
+    ::poll(&p, 1, 4);
     return now_ns();
   }
   // Sleeps to the driver's next slot (half a period after a controller cycle); returns its time.

@@ -9,6 +9,7 @@
 #include "labmm/drivers/sim/ur_emulator/external_control_params.hpp"
 #include "labmm/drivers/sim/ur_emulator/joint_model.hpp"
 #include "labmm/drivers/sim/ur_emulator/memory_link.hpp"
+#include "labmm/drivers/sim/ur_emulator/nominal_kinematics.hpp"
 #include "labmm/drivers/sim/ur_emulator/script_sink.hpp"
 #include "labmm/drivers/sim/ur_emulator/ur_emulator.hpp"
 #include "labmm/drivers/ur/external_control_script.hpp"
@@ -72,7 +73,17 @@ TEST(ExternalControlParams, AcceptsPlainSocketOpenAndRejectsIncompletePrograms) 
   const auto e = parse_external_control(prog);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->reverse_port, 50001);
-  EXPECT_FALSE(parse_external_control("def p():\n  socket_open(\"h\", 1, \"reverse_socket\")\nend\n"));
+  EXPECT_FALSE(
+      parse_external_control("def p():\n  socket_open(\"h\", 1, \"reverse_socket\")\nend\n"));
+}
+
+TEST(Kinematics, FlangePoseAtZeroIsTheKnownUr5ePose) {
+  // UR5e at q = 0: the arm stretched along -x; flange at (-(a2 + a3), -(d4 + d6), d1 - d5).
+  const auto p = flange_pose(ArmModel::kUr5e, {0, 0, 0, 0, 0, 0});
+  EXPECT_NEAR(p[0], -0.8172, 1e-9);
+  EXPECT_NEAR(p[1], -0.2329, 1e-9);
+  EXPECT_NEAR(p[2], 0.0628, 1e-9);
+  EXPECT_NEAR(nominal_dh(ArmModel::kUr5).d_m[0], 0.089159, 1e-9);
 }
 
 TEST(JointModel, PowerBrakeAndProtectiveStopOnOverSpeed) {
@@ -169,7 +180,8 @@ TEST(Dashboard, GreetingAndQuitOverTheStream) {
   std::array<std::byte, 256> in{};
   const auto r = link.dashboard.client().read_some(in);
   const std::string got(reinterpret_cast<const char*>(in.data()), r.bytes);
-  EXPECT_EQ(got, "Connected: Universal Robots Dashboard Server\nRobotmode: POWER_OFF\nDisconnected\n");
+  EXPECT_EQ(got,
+            "Connected: Universal Robots Dashboard Server\nRobotmode: POWER_OFF\nDisconnected\n");
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ std::array<std::byte, 8192> buf;
 primary::FrameView frame_of(std::size_t n) {
   primary::FrameView f;
   std::size_t used = 0;
-  EXPECT_EQ(primary::next_frame(std::span<const std::byte>(buf).first(n), f, used), primary::FrameResult::kFrame);
+  EXPECT_EQ(primary::next_frame(std::span<const std::byte>(buf).first(n), f, used),
+            primary::FrameResult::kFrame);
   EXPECT_EQ(used, n);
   return f;
 }
@@ -119,21 +120,25 @@ TEST(PrimaryCodec, VersionMessage) {
 }
 
 TEST(PrimaryCodec, KeyErrorCodeAndRuntimeExceptionMessages) {
-  auto m = primary::parse_robot_message(frame_of(primary::write_key(buf, 1, {7, 8, "PROGRAM_XXX_STARTED", "externalControl"})).payload);
+  auto m = primary::parse_robot_message(
+      frame_of(primary::write_key(buf, 1, {7, 8, "PROGRAM_XXX_STARTED", "externalControl"}))
+          .payload);
   ASSERT_TRUE(m && m->type == primary::kKey);
   const auto k = primary::parse_key(m->body);
   ASSERT_TRUE(k);
   EXPECT_EQ(k->code, 7);
   EXPECT_EQ(k->title, "PROGRAM_XXX_STARTED");
   EXPECT_EQ(k->text, "externalControl");
-  m = primary::parse_robot_message(frame_of(primary::write_error_code(buf, 2, {210, 3, 1, 4, 5, "C210"})).payload);
+  m = primary::parse_robot_message(
+      frame_of(primary::write_error_code(buf, 2, {210, 3, 1, 4, 5, "C210"})).payload);
   ASSERT_TRUE(m && m->type == primary::kErrorCode);
   const auto e = primary::parse_error_code(m->body);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->code, 210);
   EXPECT_EQ(e->data, 5U);
   EXPECT_EQ(e->text, "C210");
-  m = primary::parse_robot_message(frame_of(primary::write_runtime_exception(buf, 3, {12, 4, "boom"})).payload);
+  m = primary::parse_robot_message(
+      frame_of(primary::write_runtime_exception(buf, 3, {12, 4, "boom"})).payload);
   ASSERT_TRUE(m && m->type == primary::kRuntimeException);
   const auto r = primary::parse_runtime_exception(m->body);
   ASSERT_TRUE(r);

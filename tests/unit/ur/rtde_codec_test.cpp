@@ -19,12 +19,15 @@ std::array<std::byte, 4096> buf;
 rtde::FrameView frame_of(std::size_t n) {
   rtde::FrameView f;
   std::size_t used = 0;
-  EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(n), f, used), rtde::FrameResult::kFrame);
+  EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(n), f, used),
+            rtde::FrameResult::kFrame);
   EXPECT_EQ(used, n);
   return f;
 }
 
-std::string_view text(std::span<const std::byte> s) { return {reinterpret_cast<const char*>(s.data()), s.size()}; }
+std::string_view text(std::span<const std::byte> s) {
+  return {reinterpret_cast<const char*>(s.data()), s.size()};
+}
 
 TEST(RtdeCodec, RequestProtocolVersionHasTheDocumentedBytes) {
   const auto n = rtde::write_request_protocol_version(buf, 2);
@@ -93,7 +96,8 @@ TEST(RtdeCodec, SetupRepliesWithAndWithoutRecipeId) {
 
 TEST(RtdeCodec, DataPackageValuesDecodeByRecipeOffsets) {
   RtdeRecipe r;
-  ASSERT_TRUE(r.add_csv("timestamp,actual_q,robot_mode,actual_digital_input_bits,elbow_position,tool_output_mode"));
+  ASSERT_TRUE(r.add_csv(
+      "timestamp,actual_q,robot_mode,actual_digital_input_bits,elbow_position,tool_output_mode"));
   EXPECT_EQ(r.payload_bytes(), 8U + 48U + 4U + 8U + 24U + 1U);
   std::array<std::byte, 256> values{};
   labmm::drivers::ur::BeWriter w(values);
@@ -141,13 +145,16 @@ TEST(RtdeCodec, FramingNeedsMoreAndRejectsBadSizes) {
   rtde::FrameView f;
   std::size_t used = 0;
   for (std::size_t cut = 0; cut < n; ++cut) {
-    EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(cut), f, used), rtde::FrameResult::kNeedMore);
+    EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(cut), f, used),
+              rtde::FrameResult::kNeedMore);
   }
   buf[0] = std::byte{0};
   buf[1] = std::byte{2};  // size 2 < header
-  EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(8), f, used), rtde::FrameResult::kInvalid);
+  EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(8), f, used),
+            rtde::FrameResult::kInvalid);
   buf[0] = std::byte{0xFF};
-  EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(8), f, used), rtde::FrameResult::kInvalid);
+  EXPECT_EQ(rtde::next_frame(std::span<const std::byte>(buf).first(8), f, used),
+            rtde::FrameResult::kInvalid);
 }
 
 TEST(RtdeFields, OfficialTypesAndRegisterBanks) {

@@ -56,8 +56,9 @@ std::optional<double> number_at(std::string_view s, std::size_t pos) {
     ++pos;
   }
   std::size_t end = pos;
-  while (end < s.size() && (std::isdigit(static_cast<unsigned char>(s[end])) != 0 || s[end] == '.' || s[end] == '-' ||
-                            s[end] == 'e' || s[end] == 'E' || s[end] == '+')) {
+  while (end < s.size() &&
+         (std::isdigit(static_cast<unsigned char>(s[end])) != 0 || s[end] == '.' || s[end] == '-' ||
+          s[end] == 'e' || s[end] == 'E' || s[end] == '+')) {
     ++end;
   }
   if (end == pos || end - pos > 32) {
@@ -77,7 +78,8 @@ std::string_view identifier_at(std::string_view s, std::size_t pos) {
     ++pos;
   }
   std::size_t end = pos;
-  while (end < s.size() && (std::isalnum(static_cast<unsigned char>(s[end])) != 0 || s[end] == '_')) {
+  while (end < s.size() &&
+         (std::isalnum(static_cast<unsigned char>(s[end])) != 0 || s[end] == '_')) {
     ++end;
   }
   return s.substr(pos, end - pos);
@@ -87,13 +89,16 @@ std::string_view identifier_at(std::string_view s, std::size_t pos) {
 std::optional<double> keyword_value(std::string_view prog, std::string_view key) {
   std::size_t at = 0;
   while ((at = prog.find(key, at)) != std::string_view::npos) {
-    const bool word_start = at == 0 || (std::isalnum(static_cast<unsigned char>(prog[at - 1])) == 0 && prog[at - 1] != '_');
+    const bool word_start =
+        at == 0 ||
+        (std::isalnum(static_cast<unsigned char>(prog[at - 1])) == 0 && prog[at - 1] != '_');
     std::size_t p = at + key.size();
     at = p;
     while (p < prog.size() && prog[p] == ' ') {
       ++p;
     }
-    if (!word_start || p >= prog.size() || prog[p] != '=' || (p + 1 < prog.size() && prog[p + 1] == '=')) {
+    if (!word_start || p >= prog.size() || prog[p] != '=' ||
+        (p + 1 < prog.size() && prog[p + 1] == '=')) {
       continue;
     }
     if (auto v = number_at(prog, p + 1)) {
@@ -107,7 +112,8 @@ std::optional<double> keyword_value(std::string_view prog, std::string_view key)
     std::size_t q = 0;
     while ((q = prog.find(name, q)) != std::string_view::npos) {
       std::size_t r = q + name.size();
-      const bool starts = q == 0 || (std::isalnum(static_cast<unsigned char>(prog[q - 1])) == 0 && prog[q - 1] != '_');
+      const bool starts = q == 0 || (std::isalnum(static_cast<unsigned char>(prog[q - 1])) == 0 &&
+                                     prog[q - 1] != '_');
       q = r;
       while (r < prog.size() && prog[r] == ' ') {
         ++r;
@@ -129,7 +135,8 @@ std::optional<ExternalControlParams> parse_external_control(std::string_view pro
   bool rev = false;
   bool traj = false;
   bool cmd = false;
-  for (std::size_t open = prog.find('('); open != std::string_view::npos; open = prog.find('(', open + 1)) {
+  for (std::size_t open = prog.find('('); open != std::string_view::npos;
+       open = prog.find('(', open + 1)) {
     Cursor c{prog, open + 1};
     const auto host = c.str();
     if (!host || !c.eat(',')) {

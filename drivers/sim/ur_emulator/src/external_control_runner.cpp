@@ -37,7 +37,8 @@ bool fill(core::runtime::ConnectableStream& s, std::byte* buf, std::size_t& len,
 void ExternalControlRunner::start(const ExternalControlParams& p, std::int64_t now_ns) {
   close_all();
   params_ = p;
-  socks_ = {factory_.client(p.host, p.trajectory_port), factory_.client(p.host, p.script_command_port),
+  socks_ = {factory_.client(p.host, p.trajectory_port),
+            factory_.client(p.host, p.script_command_port),
             factory_.client(p.host, p.reverse_port)};
   state_ = State::kConnecting;
   connecting_ = 0;
@@ -115,14 +116,16 @@ void ExternalControlRunner::apply(const control::ReverseMessage& m) {
       const Joints& ref = prev == ControlMode::kServoj ? servo_q_ : model_.q();
       bool too_fast = false;
       for (std::size_t i = 0; i < 6; ++i) {
-        too_fast = too_fast || std::abs(m.values[i] - ref[i]) / params_.steptime_s > kMaxSetpointSpeedRadS;
+        too_fast =
+            too_fast || std::abs(m.values[i] - ref[i]) / params_.steptime_s > kMaxSetpointSpeedRadS;
       }
       if (too_fast) {
         ++ignored_;  // the real script shows a popup and keeps the previous target
         return;
       }
       for (std::size_t i = 0; i < 6; ++i) {
-        servo_qd_[i] = prev == ControlMode::kServoj ? (m.values[i] - servo_q_[i]) / params_.steptime_s : 0.0;
+        servo_qd_[i] =
+            prev == ControlMode::kServoj ? (m.values[i] - servo_q_[i]) / params_.steptime_s : 0.0;
       }
       servo_q_ = m.values;
       fresh_ = true;
@@ -139,7 +142,8 @@ void ExternalControlRunner::apply(const control::ReverseMessage& m) {
           traj_t_ = 0.0;
           traj_from_ = model_.q();
         }
-      } else if (static_cast<int>(m.values[0]) == static_cast<int>(control::TrajectoryAction::kCancel) &&
+      } else if (static_cast<int>(m.values[0]) ==
+                     static_cast<int>(control::TrajectoryAction::kCancel) &&
                  traj_active_) {
         traj_active_ = false;
         points_.clear();
@@ -176,7 +180,8 @@ bool ExternalControlRunner::read_reverse(std::int64_t now_ns) {
       return any;
     }
     rlen_ = 0;
-    const auto m = control::parse_reverse(std::span<const std::byte>(rbuf_).first(control::kReverseBytes));
+    const auto m =
+        control::parse_reverse(std::span<const std::byte>(rbuf_).first(control::kReverseBytes));
     if (!m) {
       continue;
     }
@@ -185,7 +190,8 @@ bool ExternalControlRunner::read_reverse(std::int64_t now_ns) {
     got_first_ = true;
     std::int64_t timeout_ms = m->read_timeout_ms;
     if (realtime(m->mode)) {
-      timeout_ms = std::clamp<std::int64_t>(timeout_ms, static_cast<std::int64_t>(params_.steptime_s * 1000.0 + 0.5), 200);
+      timeout_ms = std::clamp<std::int64_t>(
+          timeout_ms, static_cast<std::int64_t>(params_.steptime_s * 1000.0 + 0.5), 200);
     }
     deadline_ns_ = timeout_ms > 0 ? now_ns + timeout_ms * 1'000'000 : 0;
     apply(*m);

@@ -6,7 +6,7 @@
 
 namespace labmm::drivers::sim {
 namespace {
-constexpr double kPowerOnDelayS = 0.2;      // the real arm takes seconds; tests want it short
+constexpr double kPowerOnDelayS = 0.2;  // the real arm takes seconds; tests want it short
 constexpr double kBrakeReleaseDelayS = 0.2;
 // Over-speed tolerance of the safety check: the commanded motion may exceed the limit by this
 // factor (discretisation) before the safety system stops the arm.
@@ -30,7 +30,8 @@ ArmLimits limits_of(ArmModel model) {
   return l;
 }
 
-JointModel::JointModel(ArmModel model, ArmPlant* plant) : limits_(limits_of(model)), plant_(plant ? plant : &ideal_) {
+JointModel::JointModel(ArmModel model, ArmPlant* plant)
+    : limits_(limits_of(model)), plant_(plant ? plant : &ideal_) {
   q_ = {0.0, -1.57, 1.57, -1.57, -1.57, 0.0};
   target_q_ = q_;
   servo_target_ = q_;
@@ -153,7 +154,9 @@ void JointModel::step(double dt) {
   }
   const bool stopping = motion_ == Motion::kStop || motion_ == Motion::kHold || !can_move();
   for (std::size_t i = 0; i < 6; ++i) {
-    const double a = stopping && motion_ == Motion::kStop ? accel_ : (motion_ == Motion::kSpeed ? accel_ : limits_.qdd_max_rad_s2[i]);
+    const double a = stopping && motion_ == Motion::kStop
+                         ? accel_
+                         : (motion_ == Motion::kSpeed ? accel_ : limits_.qdd_max_rad_s2[i]);
     const double amax = std::min(a, limits_.qdd_max_rad_s2[i]) * dt;
     double v = stopping ? 0.0 : qd_cmd[i];
     v = std::clamp(v, -limits_.qd_max_rad_s[i], limits_.qd_max_rad_s[i]);

@@ -1,69 +1,42 @@
 #include "labmm/drivers/sim/ur_emulator/nominal_kinematics.hpp"
 
-#include <cmath>
-#include <numbers>
+#include <Eigen/Geometry>
+
+#include "labmm/core/robot/dh_model.hpp"
+#include "labmm/core/robot/forward_kinematics.hpp"
 
 namespace labmm::drivers::sim {
+namespace {
 
-DhParameters nominal_dh(ArmModel model) {
-  constexpr double kHalfPi = std::numbers::pi / 2.0;
-  DhParameters dh;
-  dh.alpha_rad = {kHalfPi, 0.0, 0.0, kHalfPi, -kHalfPi, 0.0};
-  if (model == ArmModel::kUr5e) {
-    dh.a_m = {0.0, -0.425, -0.3922, 0.0, 0.0, 0.0};
-    dh.d_m = {0.1625, 0.0, 0.0, 0.1333, 0.0997, 0.0996};
-  } else {
-    dh.a_m = {0.0, -0.425, -0.39225, 0.0, 0.0, 0.0};
-    dh.d_m = {0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823};
-  }
-  return dh;
+const core::robot::ArmModel& robot_model(ArmModel model) {
+  static const core::robot::ArmModel ur5e = core::robot::ur5e_model();
+  static const core::robot::ArmModel ur5 = core::robot::ur5_model();
+  return model == ArmModel::kUr5e ? ur5e : ur5;
 }
 
-Joints dh_forward_pose(const DhParameters& dh, const Joints& q) {
-  // T = prod_i Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i), row-major 3x4.
-  double t[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+}  // namespace
+
+DhParameters nominal_dh(ArmModel model) {
+  const auto& dh = robot_model(model).dh;
+  DhParameters out;
   for (std::size_t i = 0; i < 6; ++i) {
-    const double th = q[i] + dh.theta_rad[i];
-    const double ct = std::cos(th);
-    const double st = std::sin(th);
-    const double ca = std::cos(dh.alpha_rad[i]);
-    const double sa = std::sin(dh.alpha_rad[i]);
-    const double a[3][4] = {{ct, -st * ca, st * sa, dh.a_m[i] * ct},
-                            {st, ct * ca, -ct * sa, dh.a_m[i] * st},
-                            {0.0, sa, ca, dh.d_m[i]}};
-    double r[3][4];
-    for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 4; ++col) {
-        r[row][col] = t[row][0] * a[0][col] + t[row][1] * a[1][col] + t[row][2] * a[2][col] + (col == 3 ? t[row][3] : 0.0);
-      }
-    }
-    for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 4; ++col) {
-        t[row][col] = r[row][col];
-      }
-    }
+    out.a_m[i] = dh.a_m[i];
+    out.d_m[i] = dh.d_m[i];
+    out.alpha_rad[i] = dh.alpha_rad[i];
+    out.theta_rad[i] = dh.theta_offset_rad[i];
   }
-  // Rotation matrix -> rotation vector.
-  const double tr = t[0][0] + t[1][1] + t[2][2];
-  const double angle = std::acos(std::fmax(-1.0, std::fmin(1.0, (tr - 1.0) / 2.0)));
-  double rx = 0.0;
-  double ry = 0.0;
-  double rz = 0.0;
-  if (angle > 1e-9 && angle < std::numbers::pi - 1e-6) {
-    const double k = angle / (2.0 * std::sin(angle));
-    rx = (t[2][1] - t[1][2]) * k;
-    ry = (t[0][2] - t[2][0]) * k;
-    rz = (t[1][0] - t[0][1]) * k;
-  } else if (angle >= std::numbers::pi - 1e-6) {
-    // Near pi: the axis from the diagonal, signs from the off-diagonal terms.
-    const double x = std::sqrt(std::fmax(0.0, (t[0][0] + 1.0) / 2.0));
-    const double y = std::copysign(std::sqrt(std::fmax(0.0, (t[1][1] + 1.0) / 2.0)), t[0][1] + 1e-300);
-    const double z = std::copysign(std::sqrt(std::fmax(0.0, (t[2][2] + 1.0) / 2.0)), t[0][2] + 1e-300);
-    rx = x * angle;
-    ry = y * angle;
-    rz = z * angle;
+  return out;
+}
+
+Joints flange_pose(ArmModel model, const Joints& q) {
+  core::robot::Joints qj;
+  for (std::size_t i = 0; i < 6; ++i) {
+    qj[static_cast<Eigen::Index>(i)] = q[i];
   }
-  return {t[0][3], t[1][3], t[2][3], rx, ry, rz};
+  const core::robot::Pose t = core::robot::fk_flange(robot_model(model), qj);
+  const Eigen::AngleAxisd aa(t.linear());
+  const Eigen::Vector3d r = aa.axis() * aa.angle();
+  return {t.translation().x(), t.translation().y(), t.translation().z(), r.x(), r.y(), r.z()};
 }
 
 }  // namespace labmm::drivers::sim

@@ -5,7 +5,8 @@ namespace labmm::drivers::sim {
 using core::runtime::IoStatus;
 using core::runtime::OpenStatus;
 
-PrimaryServer::PrimaryServer(core::runtime::ConnectableStream& stream, ScriptSink& sink, const PrimaryIdentity& id)
+PrimaryServer::PrimaryServer(core::runtime::ConnectableStream& stream, ScriptSink& sink,
+                             const PrimaryIdentity& id)
     : stream_(stream), assembler_(sink), id_(id) {}
 
 void PrimaryServer::send(std::size_t n) {
@@ -26,7 +27,8 @@ void PrimaryServer::send_runtime_exception(std::uint64_t ts, std::string_view te
   }
 }
 
-void PrimaryServer::step(std::uint64_t cycle, std::uint64_t state_every, const ur::primary::RobotModeData& mode) {
+void PrimaryServer::step(std::uint64_t cycle, std::uint64_t state_every,
+                         const ur::primary::RobotModeData& mode) {
   if (stream_.open_step() != OpenStatus::kConnected) {
     connected_ = false;
     return;

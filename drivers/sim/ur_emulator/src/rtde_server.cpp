@@ -10,8 +10,8 @@ namespace rtde = ur::rtde;
 using core::runtime::IoStatus;
 using core::runtime::OpenStatus;
 
-RtdeServer::RtdeServer(core::runtime::ConnectableStream& stream, ControllerIo& io, rtde::ControllerVersion version,
-                       double max_rate_hz)
+RtdeServer::RtdeServer(core::runtime::ConnectableStream& stream, ControllerIo& io,
+                       rtde::ControllerVersion version, double max_rate_hz)
     : stream_(stream), io_(io), version_(version), max_rate_hz_(max_rate_hz) {}
 
 void RtdeServer::reset() {
@@ -120,32 +120,34 @@ void RtdeServer::handle(const rtde::FrameView& f) {
       }
       const double requested = req->frequency_hz;
       rate_hz_ = (requested <= 0.0 || requested > max_rate_hz_) ? max_rate_hz_ : requested;
-      reply(rtde::write_setup_reply(scratch_, rtde::kSetupOutputs, protocol_ >= 2, all ? 1 : 0, types));
+      reply(rtde::write_setup_reply(scratch_, rtde::kSetupOutputs, protocol_ >= 2, all ? 1 : 0,
+                                    types));
       break;
     }
     case rtde::kSetupInputs: {
       std::string types;
       ur::RtdeRecipe recipe;
       bool all = true;
-      ur::for_each_csv(std::string_view(reinterpret_cast<const char*>(f.payload.data()), f.payload.size()),
-                       [&](std::string_view name) {
-                         if (!types.empty()) {
-                           types += ',';
-                         }
-                         const auto ref = ur::rtde_find_field(name);
-                         const bool reserved =
-                             std::find(reserved_.begin(), reserved_.end(), name) != reserved_.end();
-                         if (!ref || !ref->input) {
-                           types += "NOT_FOUND";
-                           all = false;
-                         } else if (reserved) {
-                           types += "IN_USE";
-                           all = false;
-                         } else {
-                           recipe.add(name);
-                           types += ur::rtde_type_name(ref->type);
-                         }
-                       });
+      ur::for_each_csv(
+          std::string_view(reinterpret_cast<const char*>(f.payload.data()), f.payload.size()),
+          [&](std::string_view name) {
+            if (!types.empty()) {
+              types += ',';
+            }
+            const auto ref = ur::rtde_find_field(name);
+            const bool reserved =
+                std::find(reserved_.begin(), reserved_.end(), name) != reserved_.end();
+            if (!ref || !ref->input) {
+              types += "NOT_FOUND";
+              all = false;
+            } else if (reserved) {
+              types += "IN_USE";
+              all = false;
+            } else {
+              recipe.add(name);
+              types += ur::rtde_type_name(ref->type);
+            }
+          });
       std::uint8_t id = 0;
       if (all && input_count_ < inputs_.size()) {
         id = static_cast<std::uint8_t>(input_count_ + 1);
@@ -169,12 +171,14 @@ void RtdeServer::handle(const rtde::FrameView& f) {
     case rtde::kDataPackage: {
       const auto p = rtde::parse_data_package(f.payload, true);
       if (!p || p->recipe_id == 0 || p->recipe_id > input_count_) {
-        reply(rtde::write_text_message(scratch_, protocol_, "RTDE input package with an unknown recipe id", "RTDE", 1));
+        reply(rtde::write_text_message(scratch_, protocol_,
+                                       "RTDE input package with an unknown recipe id", "RTDE", 1));
         break;
       }
       const auto& r = inputs_[p->recipe_id - 1];
       if (p->values.size() != r.payload_bytes()) {
-        reply(rtde::write_text_message(scratch_, protocol_, "RTDE input package of the wrong size", "RTDE", 1));
+        reply(rtde::write_text_message(scratch_, protocol_, "RTDE input package of the wrong size",
+                                       "RTDE", 1));
         break;
       }
       apply_inputs(r, p->values);
@@ -274,7 +278,8 @@ void RtdeServer::send_outputs() {
   if (!w.ok()) {
     return;
   }
-  const std::size_t n = rtde::write_data_package(scratch_, protocol_ >= 2, outputs_.id, w.written());
+  const std::size_t n =
+      rtde::write_data_package(scratch_, protocol_ >= 2, outputs_.id, w.written());
   if (n > 0 && tx_.append(std::span<const std::byte>(scratch_).first(n))) {
     ++sent_;
   }

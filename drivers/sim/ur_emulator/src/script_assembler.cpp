@@ -14,7 +14,8 @@ std::string_view trim(std::string_view s) {
 }
 
 bool starts_with_word(std::string_view s, std::string_view w) {
-  return s.size() > w.size() && s.substr(0, w.size()) == w && (s[w.size()] == ' ' || s[w.size()] == '\t');
+  return s.size() > w.size() && s.substr(0, w.size()) == w &&
+         (s[w.size()] == ' ' || s[w.size()] == '\t');
 }
 
 // Strips a trailing '#' comment that is not inside a string literal.
@@ -51,7 +52,8 @@ void ScriptAssembler::on_line(std::string_view raw) {
     }
     if ((starts_with_word(line, "def") || starts_with_word(line, "sec")) && line.back() == ':') {
       const auto open = line.find('(');
-      name_ = std::string(trim(line.substr(4, open == std::string_view::npos ? std::string_view::npos : open - 4)));
+      name_ = std::string(
+          trim(line.substr(4, open == std::string_view::npos ? std::string_view::npos : open - 4)));
       program_.assign(raw);
       program_ += '\n';
       depth_ = 1;
@@ -72,8 +74,8 @@ void ScriptAssembler::on_line(std::string_view raw) {
       program_.clear();
       name_.clear();
     }
-  } else if (!line.empty() && line.back() == ':' && !starts_with_word(line, "elif") && line != "else:" &&
-             line.substr(0, 4) != "else") {
+  } else if (!line.empty() && line.back() == ':' && !starts_with_word(line, "elif") &&
+             line != "else:" && line.substr(0, 4) != "else") {
     ++depth_;
   }
 }

@@ -12,7 +12,8 @@ using core::runtime::OpenStatus;
 namespace {
 
 ur::rtde::ControllerVersion version_of(ArmModel m) {
-  return m == ArmModel::kUr5e ? ur::rtde::ControllerVersion{5, 15, 0, 121432} : ur::rtde::ControllerVersion{3, 15, 8, 106339};
+  return m == ArmModel::kUr5e ? ur::rtde::ControllerVersion{5, 15, 0, 121432}
+                              : ur::rtde::ControllerVersion{3, 15, 8, 106339};
 }
 
 PrimaryIdentity identity_of(ArmModel m, const DhParameters& dh, const ArmLimits& lim) {
@@ -111,9 +112,9 @@ UrEmulator::UrEmulator(UrEmulatorConfig config, UrEmulatorStreams streams, ArmPl
       primary_(streams.primary, *this, identity_),
       secondary_(streams.secondary, *this, identity_),
       dashboard_(streams.dashboard, *this),
-      rtde_(streams.rtde, io_, version_of(config_.model), config_.model == ArmModel::kUr5e ? 500.0 : 125.0),
-      runner_(streams.pc, model_),
-      dh_(nominal_dh(config_.model)) {
+      rtde_(streams.rtde, io_, version_of(config_.model),
+            config_.model == ArmModel::kUr5e ? 500.0 : 125.0),
+      runner_(streams.pc, model_) {
   if (config_.start_running) {
     model_.power_on();
     model_.brake_release();
@@ -150,7 +151,8 @@ void UrEmulator::refresh_io() {
   io_.qd_rad_s = model_.qd();
   io_.target_q_rad = model_.target_q();
   io_.target_qd_rad_s = model_.target_qd();
-  io_.tcp_pose = config_.tcp_pose ? config_.tcp_pose(io_.q_rad) : dh_forward_pose(dh_, io_.q_rad);
+  io_.tcp_pose =
+      config_.tcp_pose ? config_.tcp_pose(io_.q_rad) : flange_pose(config_.model, io_.q_rad);
   io_.robot_mode = static_cast<std::int32_t>(model_.robot_mode());
   io_.safety_mode = static_cast<std::int32_t>(model_.safety_mode());
   io_.program_running = program_running_;
@@ -207,7 +209,8 @@ void UrEmulator::cycle(std::int64_t t_ns, bool on_time) {
     log_.push_back(std::string("safety: ") + safety_name(model_.safety_mode()));
     runner_.stop("protective stop");
   }
-  if (program_running_ && !runner_.running() && runner_.state() == ExternalControlRunner::State::kHalted) {
+  if (program_running_ && !runner_.running() &&
+      runner_.state() == ExternalControlRunner::State::kHalted) {
     program_ended(runner_.halt_reason());
   }
   refresh_io();

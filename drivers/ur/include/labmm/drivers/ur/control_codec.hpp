@@ -31,13 +31,19 @@ enum class ControlMode : std::int32_t {
   kTorque = 8,
 };
 
-enum class TrajectoryAction : std::int32_t { kCancel = -1, kNoop = 0, kStart = 1, kStreamStart = 2, kStreamEnd = 3 };
+enum class TrajectoryAction : std::int32_t {
+  kCancel = -1,
+  kNoop = 0,
+  kStart = 1,
+  kStreamStart = 2,
+  kStreamEnd = 3
+};
 enum class TrajectoryResult : std::int32_t { kSuccess = 0, kCanceled = 1, kFailure = 2 };
 
 struct ReverseMessage {
   std::int32_t read_timeout_ms = 0;  // timeout of the robot's NEXT read; 0 blocks forever
-  std::array<double, 6> values{};    // q (SERVOJ), qd (SPEEDJ), ... x1e6 on the wire; FORWARD: [0] action,
-                                     // [1] point count, unscaled
+  std::array<double, 6> values{};    // q (SERVOJ), qd (SPEEDJ), ... x1e6 on the wire; FORWARD: [0]
+                                     // action, [1] point count, unscaled
   ControlMode mode = ControlMode::kIdle;
 };
 
@@ -46,13 +52,13 @@ struct TrajectoryPoint {
   std::array<double, 6> block2{};  // velocities, via point or q_near
   std::array<double, 6> block3{};  // accelerations, or [v, a, mode, 0, 0, 0]
   double duration_s = 0.0;
-  double blend_radius_m = 0.0;  // or spline type (1 cubic, 2 quintic)
+  double blend_radius_m = 0.0;   // or spline type (1 cubic, 2 quintic)
   std::int32_t motion_type = 0;  // 0 MOVEJ, 1 MOVEL, 2 MOVEP, 3 MOVEC, 51 SPLINE, ...
 };
 
 struct ScriptCommand {
-  std::int32_t command = 0;        // 0 zero_ftsensor, 1 set_payload, ... 12 target payload
-  std::array<double, 27> args{};   // arguments, unscaled
+  std::int32_t command = 0;       // 0 zero_ftsensor, 1 set_payload, ... 12 target payload
+  std::array<double, 27> args{};  // arguments, unscaled
 };
 
 // The scaled integer of a value, saturated to int32 (a NaN maps to 0).

@@ -156,11 +156,13 @@ std::optional<ErrorCodeMessage> parse_error_code(std::span<const std::byte> body
 std::optional<RuntimeExceptionMessage> parse_runtime_exception(std::span<const std::byte> body);
 
 // Writers (emulator side). Each returns the package size, 0 if it does not fit.
-std::size_t write_robot_state(std::span<std::byte> out, const RobotModeData& mode, const ConfigurationData* config,
-                              const KinematicsInfo* kinematics);
-std::size_t write_version(std::span<std::byte> out, std::uint64_t timestamp, const VersionMessage& v);
+std::size_t write_robot_state(std::span<std::byte> out, const RobotModeData& mode,
+                              const ConfigurationData* config, const KinematicsInfo* kinematics);
+std::size_t write_version(std::span<std::byte> out, std::uint64_t timestamp,
+                          const VersionMessage& v);
 std::size_t write_key(std::span<std::byte> out, std::uint64_t timestamp, const KeyMessage& k);
-std::size_t write_error_code(std::span<std::byte> out, std::uint64_t timestamp, const ErrorCodeMessage& e);
+std::size_t write_error_code(std::span<std::byte> out, std::uint64_t timestamp,
+                             const ErrorCodeMessage& e);
 std::size_t write_runtime_exception(std::span<std::byte> out, std::uint64_t timestamp,
                                     const RuntimeExceptionMessage& e);
 

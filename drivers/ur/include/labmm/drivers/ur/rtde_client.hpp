@@ -18,11 +18,13 @@
 namespace labmm::drivers::ur {
 
 struct RtdeClientConfig {
-  std::string outputs = "timestamp,actual_q,actual_qd,target_q,actual_TCP_pose,robot_mode,safety_mode,speed_scaling,runtime_state";
+  std::string outputs =
+      "timestamp,actual_q,actual_qd,target_q,actual_TCP_pose,robot_mode,safety_mode,speed_scaling,"
+      "runtime_state";
   std::string inputs = "speed_slider_mask,speed_slider_fraction";  // empty: no input recipe
-  double frequency_hz = 0.0;                  // 0: the controller's maximum
-  std::int64_t request_timeout_ns = 1'000'000'000;  // every reply within 1 s
-  std::int64_t data_timeout_ns = 500'000'000;       // streaming stalls longer than this: lost
+  double frequency_hz = 0.0;                                       // 0: the controller's maximum
+  std::int64_t request_timeout_ns = 1'000'000'000;                 // every reply within 1 s
+  std::int64_t data_timeout_ns = 500'000'000;  // streaming stalls longer than this: lost
 };
 
 enum class RtdeState : std::uint8_t {
@@ -39,14 +41,14 @@ enum class RtdeState : std::uint8_t {
 
 enum class RtdeError : std::uint8_t {
   kNone,
-  kRefused,       // nobody listens on 30004 (controller down or not booted)
-  kUnreachable,   // host unreachable / bad address
-  kTimeout,       // a request got no reply within 1 s, or the stream stalled
-  kClosed,        // the controller closed the connection
-  kRejected,      // protocol version or START refused
-  kFieldNotFound, // NOT_FOUND in a recipe reply
-  kInputInUse,    // IN_USE in the input recipe reply (another client owns it)
-  kProtocol,      // malformed frame
+  kRefused,        // nobody listens on 30004 (controller down or not booted)
+  kUnreachable,    // host unreachable / bad address
+  kTimeout,        // a request got no reply within 1 s, or the stream stalled
+  kClosed,         // the controller closed the connection
+  kRejected,       // protocol version or START refused
+  kFieldNotFound,  // NOT_FOUND in a recipe reply
+  kInputInUse,     // IN_USE in the input recipe reply (another client owns it)
+  kProtocol,       // malformed frame
 };
 
 const char* to_string(RtdeError e);
@@ -71,7 +73,9 @@ class RtdeClient {
 
   // The newest output values (recipe order); `fresh` is set when a package arrived since the
   // last take_fresh().
-  std::span<const std::byte> latest() const { return std::span<const std::byte>(latest_).first(outputs_.payload_bytes()); }
+  std::span<const std::byte> latest() const {
+    return std::span<const std::byte>(latest_).first(outputs_.payload_bytes());
+  }
   bool take_fresh() {
     const bool f = fresh_;
     fresh_ = false;

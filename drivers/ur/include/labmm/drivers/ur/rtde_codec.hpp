@@ -68,8 +68,8 @@ struct TextMessage {
 // --- client -> controller ---
 std::size_t write_request_protocol_version(std::span<std::byte> out, std::uint16_t version);
 std::size_t write_get_urcontrol_version(std::span<std::byte> out);
-std::size_t write_setup_outputs(std::span<std::byte> out, std::uint16_t protocol, double frequency_hz,
-                                std::string_view names_csv);
+std::size_t write_setup_outputs(std::span<std::byte> out, std::uint16_t protocol,
+                                double frequency_hz, std::string_view names_csv);
 std::size_t write_setup_inputs(std::span<std::byte> out, std::string_view names_csv);
 std::size_t write_start(std::span<std::byte> out);
 std::size_t write_pause(std::span<std::byte> out);
@@ -80,10 +80,11 @@ std::size_t write_data_package(std::span<std::byte> out, bool with_id, std::uint
 // --- controller -> client ---
 std::size_t write_accepted(std::span<std::byte> out, std::uint8_t type, bool accepted);
 std::size_t write_urcontrol_version(std::span<std::byte> out, const ControllerVersion& v);
-std::size_t write_setup_reply(std::span<std::byte> out, std::uint8_t type, bool with_id, std::uint8_t recipe_id,
-                              std::string_view types_csv);
-std::size_t write_text_message(std::span<std::byte> out, std::uint16_t protocol, std::string_view message,
-                               std::string_view source, std::uint8_t level);
+std::size_t write_setup_reply(std::span<std::byte> out, std::uint8_t type, bool with_id,
+                              std::uint8_t recipe_id, std::string_view types_csv);
+std::size_t write_text_message(std::span<std::byte> out, std::uint16_t protocol,
+                               std::string_view message, std::string_view source,
+                               std::uint8_t level);
 
 // --- parsers (payload only, header already removed) ---
 std::optional<std::uint16_t> parse_protocol_version_request(std::span<const std::byte> payload);
@@ -93,7 +94,8 @@ std::optional<SetupOutputsRequest> parse_setup_outputs_request(std::span<const s
                                                                std::uint16_t protocol);
 std::optional<SetupReply> parse_setup_reply(std::span<const std::byte> payload, bool with_id);
 std::optional<DataPackage> parse_data_package(std::span<const std::byte> payload, bool with_id);
-std::optional<TextMessage> parse_text_message(std::span<const std::byte> payload, std::uint16_t protocol);
+std::optional<TextMessage> parse_text_message(std::span<const std::byte> payload,
+                                              std::uint16_t protocol);
 
 // --- values inside a data package (offset from RtdeRecipe) ---
 double read_double(std::span<const std::byte> values, std::size_t offset);

@@ -34,7 +34,9 @@ class RxBuffer {
     }
     return core::runtime::IoStatus::kOk;
   }
-  std::span<const std::byte> data() const { return std::span<const std::byte>(buf_).subspan(start_, len_ - start_); }
+  std::span<const std::byte> data() const {
+    return std::span<const std::byte>(buf_).subspan(start_, len_ - start_);
+  }
   void consume(std::size_t n) { start_ += std::min(n, len_ - start_); }
   bool full() const { return start_ == 0 && len_ == buf_.size(); }
   void clear() { start_ = len_ = 0; }

@@ -27,13 +27,14 @@ namespace labmm::drivers::ur {
 struct UrDriverConfig {
   ExternalControlScriptParams script;  // PC host and ports the program connects back to
   RtdeClientConfig rtde;
-  bool headless = true;      // upload the program over the primary interface; else serve it on 50002
-  bool power_on = true;      // power on and release the brakes over the dashboard if needed
+  bool headless = true;  // upload the program over the primary interface; else serve it on 50002
+  bool power_on = true;  // power on and release the brakes over the dashboard if needed
   std::int32_t read_timeout_ms = 20;  // the program's read timeout: the keepalive
   double max_joint_speed_rad_s = 3.14159265358979;
   double max_joint_accel_rad_s2 = 40.0;
   std::int64_t backoff_min_ns = 50'000'000;
-  std::int64_t backoff_max_ns = 400'000'000;  // bounded: reconnect well within 1 s of the robot's return
+  std::int64_t backoff_max_ns =
+      400'000'000;  // bounded: reconnect well within 1 s of the robot's return
   std::int64_t arm_retry_ns = 1'000'000'000;  // re-send the program if it has not connected back
 };
 
@@ -110,8 +111,8 @@ class UrDriver {
   std::array<double, 6> cmd_q_{};
   std::array<double, 6> cmd_qd_{};
   bool limited_episode_ = false;
-  std::size_t idx_q_ = 0, idx_qd_ = 0, idx_tq_ = 0, idx_pose_ = 0, idx_mode_ = 0, idx_safety_ = 0, idx_scaling_ = 0,
-              idx_ts_ = 0;
+  std::size_t idx_q_ = 0, idx_qd_ = 0, idx_tq_ = 0, idx_pose_ = 0, idx_mode_ = 0, idx_safety_ = 0,
+              idx_scaling_ = 0, idx_ts_ = 0;
   bool have_q_ = false;
   std::int32_t traj_points_ = 0;  // points announced in the next START
   bool traj_active_ = false;

@@ -34,21 +34,21 @@ enum class ArmSafetyMode : std::int8_t {
 
 // The newest arm state, published by the arm task every cycle.
 struct ArmStateMsg {
-  std::int64_t stamp_ns = 0;               // PC time the state was received
-  double controller_time_s = 0.0;          // RTDE timestamp (controller uptime)
-  std::uint64_t controller_cycle = 0;      // packages received since streaming started
-  std::array<double, 6> q_rad{};           // actual_q
-  std::array<double, 6> qd_rad_s{};        // actual_qd
-  std::array<double, 6> target_q_rad{};    // target_q
-  std::array<double, 6> tcp_pose{};        // actual_TCP_pose: x,y,z [m], rotation vector [rad]
-  double speed_scaling = 0.0;              // 0..1
+  std::int64_t stamp_ns = 0;             // PC time the state was received
+  double controller_time_s = 0.0;        // RTDE timestamp (controller uptime)
+  std::uint64_t controller_cycle = 0;    // packages received since streaming started
+  std::array<double, 6> q_rad{};         // actual_q
+  std::array<double, 6> qd_rad_s{};      // actual_qd
+  std::array<double, 6> target_q_rad{};  // target_q
+  std::array<double, 6> tcp_pose{};      // actual_TCP_pose: x,y,z [m], rotation vector [rad]
+  double speed_scaling = 0.0;            // 0..1
   ArmRobotMode robot_mode = ArmRobotMode::kDisconnected;
   ArmSafetyMode safety_mode = ArmSafetyMode::kNormal;
   bool rtde_connected = false;
-  bool control_connected = false;          // the URScript program is connected on 50001
+  bool control_connected = false;  // the URScript program is connected on 50001
   bool program_running = false;
-  std::uint32_t resume_count = 0;          // +1 each time control (re)starts from actual joints
-  std::uint32_t skipped_packages = 0;      // RTDE packages overwritten before being read
+  std::uint32_t resume_count = 0;      // +1 each time control (re)starts from actual joints
+  std::uint32_t skipped_packages = 0;  // RTDE packages overwritten before being read
 };
 
 enum class ArmControlMode : std::int8_t {
@@ -68,19 +68,20 @@ struct ArmSetpointMsg {
 };
 
 enum class ArmEventKind : std::uint8_t {
-  kConnected,            // all channels up, control script running
-  kDisconnected,         // a channel was lost; the driver is reconnecting
-  kRobotModeChanged,     // value = new robot_mode
-  kSafetyModeChanged,    // value = new safety_mode
-  kProtectiveStop,       // safety mode entered PROTECTIVE_STOP
-  kEmergencyStop,        // safety mode entered a SYSTEM/ROBOT_EMERGENCY_STOP
-  kResumed,              // control resumed; setpoint re-initialised from actual joints
-  kSetpointLimited,      // the commanded speed/acceleration exceeded the limits and was clamped (value = joint)
-  kUnreachable,          // a connect attempt failed (value = port)
-  kRtdeInputInUse,       // RTDE SETUP_INPUTS answered IN_USE
-  kRtdeFieldNotFound,    // RTDE SETUP_OUTPUTS/INPUTS answered NOT_FOUND
-  kProgramStopped,       // the external-control program ended
-  kTrajectoryDone,       // a forwarded trajectory ended (value: 0 success, 1 canceled, 2 failure)
+  kConnected,          // all channels up, control script running
+  kDisconnected,       // a channel was lost; the driver is reconnecting
+  kRobotModeChanged,   // value = new robot_mode
+  kSafetyModeChanged,  // value = new safety_mode
+  kProtectiveStop,     // safety mode entered PROTECTIVE_STOP
+  kEmergencyStop,      // safety mode entered a SYSTEM/ROBOT_EMERGENCY_STOP
+  kResumed,            // control resumed; setpoint re-initialised from actual joints
+  kSetpointLimited,  // the commanded speed/acceleration exceeded the limits and was clamped (value
+                     // = joint)
+  kUnreachable,      // a connect attempt failed (value = port)
+  kRtdeInputInUse,   // RTDE SETUP_INPUTS answered IN_USE
+  kRtdeFieldNotFound,  // RTDE SETUP_OUTPUTS/INPUTS answered NOT_FOUND
+  kProgramStopped,     // the external-control program ended
+  kTrajectoryDone,     // a forwarded trajectory ended (value: 0 success, 1 canceled, 2 failure)
 };
 
 struct ArmEventMsg {

@@ -9,13 +9,13 @@
 namespace labmm::drivers::sim {
 
 struct ControllerIo {
-  double timestamp_s = 0.0;     // controller uptime
-  std::uint64_t cycle = 0;      // controller cycles since start
+  double timestamp_s = 0.0;  // controller uptime
+  std::uint64_t cycle = 0;   // controller cycles since start
   Joints q_rad{};
   Joints qd_rad_s{};
   Joints target_q_rad{};
   Joints target_qd_rad_s{};
-  Joints tcp_pose{};            // actual_TCP_pose
+  Joints tcp_pose{};  // actual_TCP_pose
   std::int32_t robot_mode = 3;
   std::int32_t safety_mode = 1;
   std::int32_t runtime_state = 1;  // 1 STOPPED, 2 PLAYING, 3 PAUSING... (UR runtime_state)

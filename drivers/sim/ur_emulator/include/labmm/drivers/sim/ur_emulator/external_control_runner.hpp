@@ -20,7 +20,8 @@ class ExternalControlRunner {
  public:
   enum class State : std::uint8_t { kIdle, kConnecting, kRunning, kHalted };
 
-  ExternalControlRunner(StreamFactory& factory, JointModel& model) : factory_(factory), model_(model) {}
+  ExternalControlRunner(StreamFactory& factory, JointModel& model)
+      : factory_(factory), model_(model) {}
   void start(const ExternalControlParams& p, std::int64_t now_ns);
   // `stop program`, a protective stop, power off: the program ends and its sockets close.
   void stop(std::string reason);

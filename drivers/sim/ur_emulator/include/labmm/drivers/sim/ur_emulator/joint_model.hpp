@@ -71,7 +71,10 @@ class JointModel {
   void set_q(const Joints& q) { q_ = target_q_ = q; }
   RobotMode robot_mode() const { return mode_; }
   SafetyMode safety_mode() const { return safety_; }
-  bool powered() const { return mode_ == RobotMode::kIdle || mode_ == RobotMode::kRunning || mode_ == RobotMode::kPowerOn; }
+  bool powered() const {
+    return mode_ == RobotMode::kIdle || mode_ == RobotMode::kRunning ||
+           mode_ == RobotMode::kPowerOn;
+  }
   bool can_move() const { return mode_ == RobotMode::kRunning && safety_ == SafetyMode::kNormal; }
   const ArmLimits& limits() const { return limits_; }
   std::uint64_t protective_stops() const { return protective_stops_; }

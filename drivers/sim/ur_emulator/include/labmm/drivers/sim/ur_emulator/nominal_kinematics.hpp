@@ -1,7 +1,8 @@
 #pragma once
-// The nominal DH parameters of the UR5e / UR5 and a small forward kinematics for the emulator's
-// actual_TCP_pose. It is injected (UrEmulatorConfig::tcp_pose) so the calibrated model of
-// core/robot replaces it once that module lands; until then this is the function used.
+// The arm's kinematics as the emulated controller reports it: DH tables (primary interface
+// ConfigurationData / KinematicsInfo) and actual_TCP_pose, both from core/robot's UR5e / UR5
+// models. The pose function is injectable (UrEmulatorConfig::tcp_pose), e.g. for a calibrated
+// model that differs from the nominal one.
 #include <functional>
 
 #include "labmm/drivers/sim/ur_emulator/joint_model.hpp"
@@ -16,8 +17,9 @@ struct DhParameters {
 };
 
 DhParameters nominal_dh(ArmModel model);
-// Flange pose in the base frame as UR reports it: x, y, z [m], rotation vector [rad].
-Joints dh_forward_pose(const DhParameters& dh, const Joints& q_rad);
+// Flange pose in the base frame as UR reports it: x, y, z [m], rotation vector [rad]
+// (core/robot's fk_flange of the model's nominal table).
+Joints flange_pose(ArmModel model, const Joints& q_rad);
 
 using TcpPoseFunction = std::function<Joints(const Joints& q_rad)>;
 

@@ -21,7 +21,8 @@ struct PrimaryIdentity {
 
 class PrimaryServer {
  public:
-  PrimaryServer(core::runtime::ConnectableStream& stream, ScriptSink& sink, const PrimaryIdentity& id);
+  PrimaryServer(core::runtime::ConnectableStream& stream, ScriptSink& sink,
+                const PrimaryIdentity& id);
   // One cycle: accept, read script text, send state when due (every `state_every` cycles).
   void step(std::uint64_t cycle, std::uint64_t state_every, const ur::primary::RobotModeData& mode);
   void send_key(std::uint64_t ts, std::string_view title, std::string_view text);

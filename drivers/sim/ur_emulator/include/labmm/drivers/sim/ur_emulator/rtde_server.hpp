@@ -17,8 +17,8 @@ namespace labmm::drivers::sim {
 
 class RtdeServer {
  public:
-  RtdeServer(core::runtime::ConnectableStream& stream, ControllerIo& io, ur::rtde::ControllerVersion version,
-             double max_rate_hz);
+  RtdeServer(core::runtime::ConnectableStream& stream, ControllerIo& io,
+             ur::rtde::ControllerVersion version, double max_rate_hz);
   // Input fields another (imaginary) client owns: SETUP_INPUTS naming them answers IN_USE.
   void reserve_input(std::string name) { reserved_.push_back(std::move(name)); }
   // One controller cycle: serve requests, then stream if it is due.

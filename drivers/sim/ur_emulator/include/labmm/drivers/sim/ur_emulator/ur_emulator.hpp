@@ -23,9 +23,9 @@ namespace labmm::drivers::sim {
 
 struct UrEmulatorConfig {
   ArmModel model = ArmModel::kUr5e;
-  bool start_running = false;   // begin powered on with the brakes released
-  double boot_uptime_s = 100.0; // controller uptime at start (>= 40 s skips clients' boot checks)
-  TcpPoseFunction tcp_pose;     // empty: the nominal DH forward kinematics
+  bool start_running = false;    // begin powered on with the brakes released
+  double boot_uptime_s = 100.0;  // controller uptime at start (>= 40 s skips clients' boot checks)
+  TcpPoseFunction tcp_pose;      // empty: core/robot's forward kinematics of the nominal model
   // URCap workflow: `play` asks the PC's script sender for the program.
   std::string script_sender_host;
   std::uint16_t script_sender_port = 0;
@@ -81,7 +81,6 @@ class UrEmulator final : public ScriptSink, public DashboardHandler {
   DashboardServer dashboard_;
   RtdeServer rtde_;
   ExternalControlRunner runner_;
-  DhParameters dh_;
   std::string program_name_;
   bool program_running_ = false;
   bool paused_ = false;
