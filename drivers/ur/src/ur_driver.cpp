@@ -245,6 +245,12 @@ bool UrDriver::start_trajectory(std::span<const control::TrajectoryPoint> points
   return true;
 }
 
+bool UrDriver::send_script_command(const control::ScriptCommand& command) {
+  std::array<std::byte, control::kScriptCommandBytes> b{};
+  control::write_script_command(b, command);
+  return state_.control_connected && script_command_.write(b) && script_command_.step();
+}
+
 void UrDriver::control_step(std::int64_t now_ns) {
   const bool control = reverse_.connected();
   if (control && !state_.control_connected) {

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "labmm/core/robot/forward_kinematics.hpp"
+#include "labmm/drivers/ur/calibrated_arm_model.hpp"
 #include "labmm/test/test_options.hpp"
 #include "sim_rig.hpp"
 
@@ -49,8 +51,19 @@ TEST(UrDriverEmulator, PowersOnArmsAndStreamsFromAPoweredOffController) {
   EXPECT_EQ(rig.driver->state().robot_mode, labmm::core::runtime::ArmRobotMode::kRunning);
   EXPECT_EQ(rig.driver->state().resume_count, 1U);
   EXPECT_TRUE(saw_event(rig, ArmEventKind::kResumed));
-  // The pose comes from forward kinematics of the reported joints: not all zeros.
+  // The model built from the reported KinematicsInfo reproduces the controller's TCP pose.
+  const auto nominal = labmm::core::robot::ur5e_model();
+  const auto model =
+      labmm::drivers::ur::calibrated_arm_model(nominal, rig.driver->primary().kinematics());
+  labmm::core::robot::Joints q;
+  for (int i = 0; i < 6; ++i) {
+    q[i] = rig.driver->state().q_rad[static_cast<std::size_t>(i)];
+  }
+  const auto t = labmm::core::robot::fk_flange(model, q);
   const auto& p = rig.driver->state().tcp_pose;
+  EXPECT_NEAR(t.translation().x(), p[0], 1e-9);
+  EXPECT_NEAR(t.translation().y(), p[1], 1e-9);
+  EXPECT_NEAR(t.translation().z(), p[2], 1e-9);
   EXPECT_GT(std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]), 0.1);
 }
 
@@ -252,6 +265,19 @@ TEST(UrDriverEmulator, ForwardedTrajectoryRunsToTheLastPointAndReportsSuccess) {
   EXPECT_NEAR(rig.emulator->model().q()[0], q0[0] + 0.3, 0.01);
   EXPECT_FALSE(rig.driver->trajectory_running());
   EXPECT_EQ(rig.emulator->runner().state(), ExternalControlRunner::State::kRunning);
+}
+
+TEST(UrDriverEmulator, ScriptCommandsReachTheProgram) {
+  SimRig rig;
+  ASSERT_TRUE(rig.run_until([&] { return rig.driver->state().control_connected; }, 2000));
+  labmm::drivers::ur::control::ScriptCommand c;
+  c.command = 1;  // set_payload
+  c.args[0] = 1.5;
+  ASSERT_TRUE(rig.driver->send_script_command(c));
+  c.command = 0;  // zero_ftsensor
+  ASSERT_TRUE(rig.driver->send_script_command(c));
+  rig.frame();
+  EXPECT_EQ(rig.emulator->runner().script_commands(), 2U);
 }
 
 TEST(UrDriverEmulator, UrcapPlayFetchesTheProgramFromTheScriptSender) {

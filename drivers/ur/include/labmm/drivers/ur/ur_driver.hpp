@@ -76,6 +76,9 @@ class UrDriver {
   static constexpr std::size_t kMaxTrajectoryPoints = 256;
   bool start_trajectory(std::span<const control::TrajectoryPoint> points);
   bool trajectory_running() const { return traj_points_ > 0 || traj_active_; }
+  // Sends one script command (zero_ftsensor, set_payload, tool voltage, force mode, ...) on
+  // 50004. False if the program is not connected or the queue is full.
+  bool send_script_command(const control::ScriptCommand& command);
   // Writes the speed slider (RTDE inputs speed_slider_mask, speed_slider_fraction).
   bool set_speed_fraction(double fraction);
 
