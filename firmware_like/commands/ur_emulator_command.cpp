@@ -76,11 +76,13 @@ void add_ur_emulator_command(CLI::App& app, int& exit_code) {
     drivers::linux::TcpServerStream secondary(opt->host, port(30002));
     drivers::linux::TcpServerStream rtde(opt->host, port(30004));
     for (auto* s : {&dashboard, &primary, &secondary, &rtde}) {
-      if (s->open_step() == core::runtime::OpenStatus::kError ||
-          s->open_step() == core::runtime::OpenStatus::kUnreachable) {
+      const auto st = s->open_step();  // binds and listens
+      if (st == core::runtime::OpenStatus::kError ||
+          st == core::runtime::OpenStatus::kUnreachable) {
         std::fprintf(stderr, "labmm ur-emulator: cannot listen on %s:%u (errno %d)\n",
                      opt->host.c_str(), static_cast<unsigned>(s->port()), s->last_errno());
-        exit_code = s->last_errno() == 0 ? 2 : 1;
+        exit_code =
+            st == core::runtime::OpenStatus::kUnreachable ? 2 : 1;  // bad address : port taken
         return;
       }
     }
