@@ -2,3 +2,9 @@
 add_library(labmm_test_support STATIC src/test_main.cpp src/test_options.cpp)
 target_include_directories(labmm_test_support PUBLIC include)
 target_link_libraries(labmm_test_support PUBLIC GTest::gtest PRIVATE labmm_build)
+
+# Replaces the global operator new/delete with counting ones (an OBJECT library, so the
+# replacement is always linked into the test that asks for it).
+add_library(labmm_test_counting_allocator OBJECT src/counting_allocator.cpp)
+target_include_directories(labmm_test_counting_allocator PUBLIC include)
+target_link_libraries(labmm_test_counting_allocator PRIVATE labmm_build)

@@ -13,22 +13,7 @@
 
 #include "base_rig.hpp"
 #include "labmm/drivers/can_wheels/fixed_point.hpp"
-
-// Counting global allocator: proves the cyclic path does not allocate.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "labmm/test/counting_allocator.hpp"
 
 namespace {
 
@@ -405,7 +390,7 @@ TEST(BaseController, CyclicPathDoesNotAllocate) {
   BaseRig rig;
   ASSERT_TRUE(rig.run_until(BaseMode::kRunning, kStartupPeriods));
   rig.drive(0.2, 0.1, 0.1, 5);
-  const long before = g_allocations.load();
+  const auto before = labmm::test::allocation_count();
   for (int i = 0; i < 200; ++i) {
     rig.controller.set_command({rig.now_ns, 0.2, 0.1, 0.1});
     rig.controller.drain(rig.now_ns);
@@ -419,7 +404,7 @@ TEST(BaseController, CyclicPathDoesNotAllocate) {
     rig.bus.step(rig.now_ns + 1'000'000);
     rig.now_ns += rig.period();
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(labmm::test::allocation_count(), before);
   EXPECT_EQ(rig.controller.state().power_cycles, 1u);
 }
 
