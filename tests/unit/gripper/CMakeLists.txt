@@ -11,7 +11,7 @@ labmm_add_test(NAME hande_driver_test SOURCES hande_driver_test.cpp
   LABELS unit LIBS labmm_sim_hande SANITIZE)
 # Replaces the global operator new to count allocations, so it stays out of the sanitizer trees.
 labmm_add_test(NAME hande_driver_no_alloc_test SOURCES hande_driver_no_alloc_test.cpp
-  LABELS unit LIBS labmm_sim_hande)
+  LABELS unit LIBS labmm_sim_hande labmm_test_counting_allocator)
 labmm_add_test(NAME hande_stream_server_test SOURCES hande_stream_server_test.cpp
   LABELS unit LIBS labmm_sim_hande SANITIZE)
 # The executive's gripper task (firmware_like/tasks) on the simulated Hand-E at 10 Hz, LET topics.

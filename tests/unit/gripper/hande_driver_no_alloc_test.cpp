@@ -10,22 +10,7 @@
 #include "labmm/drivers/sim/hande/hande_rtu_slave.hpp"
 #include "labmm/drivers/sim/hande/sim_register_port.hpp"
 #include "labmm/drivers/sim/hande/simulated_hande.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "labmm/test/counting_allocator.hpp"
 
 namespace g = labmm::drivers::gripper;
 namespace sim = labmm::drivers::sim;
@@ -41,7 +26,7 @@ TEST(HandeDriverNoAlloc, StepAndCommandsDoNotAllocate) {
   cfg.poll_period_ns = 5'000'000;
   g::HandeDriver driver(port, cfg);
 
-  const long before = g_allocations.load();
+  const auto before = labmm::test::allocation_count();
   std::int64_t t = 0;
   driver.activate();
   for (int i = 0; i < 3000; ++i) {
@@ -50,7 +35,7 @@ TEST(HandeDriverNoAlloc, StepAndCommandsDoNotAllocate) {
     t += 1'000'000;
     driver.step(t);
   }
-  const long after = g_allocations.load();
+  const auto after = labmm::test::allocation_count();
   EXPECT_EQ(after - before, 0);
   EXPECT_GT(driver.status().exchanges_ok, 100U);  // it did work
   EXPECT_TRUE(driver.status().activated);

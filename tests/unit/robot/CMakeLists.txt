@@ -22,7 +22,7 @@ if(TARGET robot_cli_test AND TARGET labmm)
   add_dependencies(robot_cli_test labmm)
 endif()
 labmm_add_test(NAME allocation_free_test SOURCES allocation_free_test.cpp LABELS unit
-  LIBS labmm_robot)
+  LIBS labmm_robot labmm_test_counting_allocator)
 labmm_add_test(NAME dh_model_test SOURCES dh_model_test.cpp LABELS unit SANITIZE
   LIBS labmm_robot ARGS --cases 10000)
 labmm_add_test(NAME sin_cos_test SOURCES sin_cos_test.cpp LABELS unit SANITIZE

@@ -13,22 +13,7 @@
 #include "labmm/core/robot/frames.hpp"
 #include "labmm/core/robot/jacobian.hpp"
 #include "labmm/core/robot/link_geometry.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "labmm/test/counting_allocator.hpp"
 
 namespace robot = labmm::core::robot;
 
@@ -45,7 +30,7 @@ TEST(AllocationFree, CyclicKinematicsCallsDoNotAllocate) {
   robot::IkTracker tracker(m, q, 0.2);
   double sink = 0.0;
 
-  const long before = g_allocations.load();
+  const auto before = labmm::test::allocation_count();
   for (int k = 0; k < 100; ++k) {
     q[0] += 0.001;
     const robot::Pose T = robot::fk_flange(m, q);
@@ -63,6 +48,6 @@ TEST(AllocationFree, CyclicKinematicsCallsDoNotAllocate) {
     sink += robot::fk_world(m, frames, robot::BasePose2d{1.0, 2.0, 0.3}, q, robot::Frame::kCamera)(
         0, 3);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(labmm::test::allocation_count() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
