@@ -4,7 +4,9 @@ file(GLOB_RECURSE _firmware_sources CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp"
   "${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cpp"
   "${CMAKE_CURRENT_SOURCE_DIR}/wiring/*.cpp"
-  "${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp")
+  "${CMAKE_CURRENT_SOURCE_DIR}/config/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/mission/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp")
 add_library(labmm_firmware STATIC ${_firmware_sources})
 target_include_directories(labmm_firmware PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(labmm_firmware PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
