@@ -3,8 +3,8 @@
 //   → the chosen grasp: TCP, flange and pre-grasp poses (16 numbers, DH base frame), the joint
 //     solution, its margins, the source's three angles (ψ, θ, φ) and the evaluations spent.
 // The object frame is in the arm's DH base frame, its z axis the face normal. The scene is the
-// analytic stand-in (the lab table top and the Ridgeback body, planners/grasp/table_clearance.hpp)
-// unless --no-scene.
+// one `labmm plan` plans in: --scene S.yaml, or the built-in lab scene; --no-scene: none. The
+// fingers may touch the object's support (the table under it, reported as "support").
 // Exit codes: 0 a grasp was chosen, 1 nothing feasible (status names why: unreachable,
 // joint_limits, singular, collision; the JSON is still printed), 2 bad input (names the option).
 #include <cstdio>
@@ -14,8 +14,10 @@
 
 #include "commands/commands.hpp"
 #include "commands/robot_cli.hpp"
+#include "config/scene_config.hpp"
+#include "labmm/planners/collision/robot_link_frames.hpp"
 #include "labmm/planners/grasp/grasp_selector.hpp"
-#include "labmm/planners/grasp/table_clearance.hpp"
+#include "labmm/planners/grasp/scene_clearance.hpp"
 
 namespace labmm::firmware {
 
@@ -32,6 +34,7 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
     std::string model = "ur5e";
     std::string object_pose;
     std::string near;
+    std::string scene;
     double depth_m = 0.01;
     double opening_m = 0.05;
     double stand_off_m = 0.10;
@@ -59,11 +62,13 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--offset-range", opt->offset_range_m,
                   "Approach offset searched within ± this (m)");
   cmd->add_option("--seed", opt->seed, "NLopt seed");
+  cmd->add_option("--scene", opt->scene, "Scene YAML (default: the built-in lab scene)");
   cmd->add_flag("--no-scene", opt->no_scene, "No collision scene (reachability only)");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
   cmd->callback([opt, &exit_code] {
     namespace robot = core::robot;
     namespace grasp = planners::grasp;
+    namespace col = planners::collision;
     try {
       const robot::ArmModel model = robot_cli::parse_model(opt->model);
       const robot::Pose T_o = robot_cli::parse_pose(opt->object_pose, "--object-pose");
@@ -95,11 +100,26 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
       family.offset_min_m = -opt->offset_range_m;
       family.offset_max_m = opt->offset_range_m;
 
+      if (opt->no_scene && !opt->scene.empty()) {
+        throw robot_cli::BadInput("--scene: cannot be combined with --no-scene");
+      }
+      col::Scene scene;
+      try {
+        scene = opt->scene.empty() ? col::default_lab_scene() : config::load_scene_file(opt->scene);
+      } catch (const config::SceneError& e) {
+        throw robot_cli::BadInput(e.what());
+      }
+      if (opt->no_scene) scene.objects.clear();
+
       const robot::ArmFrames frames;
-      grasp::TableClearance scene(model, frames);
+      col::ToolGeometry tool;
+      tool.gripper_opening_m = family.opening_m;  // the fingers as they approach
+      const col::RobotLinkFrames link_frames(model);
+      grasp::SceneClearance clearance(scene, col::ArmCapsuleModel::for_arm(model, tool),
+                                      link_frames);
       grasp::SelectorConfig cfg;
       cfg.seed = opt->seed;
-      grasp::GraspSelector selector(model, frames, opt->no_scene ? nullptr : &scene, cfg);
+      grasp::GraspSelector selector(model, frames, opt->no_scene ? nullptr : &clearance, cfg);
       grasp::GraspRequest req;
       req.T_base_object = T_o;
       req.families = &family;
@@ -107,10 +127,28 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
       req.q_current_rad = has_near ? &near : nullptr;
       const grasp::GraspChoice c = selector.select(req);
 
+      const int support = clearance.support_object();
       nlohmann::json out = {
           {"status", c.ok() ? "ok" : "infeasible"},
           {"reason", c.ok() ? nullptr : nlohmann::json(grasp::to_string(c.status))},
-          {"evaluations", c.evaluations}};
+          {"evaluations", c.evaluations},
+          {"scene", opt->no_scene ? nlohmann::json(nullptr) : nlohmann::json(scene.name)},
+          {"support", support >= 0 ? nlohmann::json(clearance.object_name(support))
+                                   : nlohmann::json(nullptr)}};
+      // The selector's clearance is bounded (reach_m); report the exact one and what it is to.
+      double exact_clearance = 0.0;
+      nlohmann::json nearest = nullptr;
+      if (c.ok() && !opt->no_scene) {
+        exact_clearance = clearance.exact_clearance_m(c.score.q_rad);
+        const grasp::ClearanceWitness& w = clearance.witness();
+        if (w.capsule >= 0) {
+          nearest = {{"capsule", std::string(clearance.arm().capsule(w.capsule).name)}};
+          if (w.object >= 0) nearest["object"] = clearance.object_name(w.object);
+          if (w.other_capsule >= 0) {
+            nearest["other_capsule"] = std::string(clearance.arm().capsule(w.other_capsule).name);
+          }
+        }
+      }
       if (c.ok()) {
         const auto& m = c.score.margins;
         out["T_tcp"] = robot_cli::pose_to_row_major(c.T_base_tcp);
@@ -128,12 +166,13 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
                           {"shoulder_m", m.shoulder_m},
                           {"min_normalised", m.min_normalised},
                           {"joint_limit_rad", c.score.joint_limit_margin_rad},
-                          {"clearance_m",
-                           opt->no_scene ? nlohmann::json(nullptr) : nlohmann::json(c.clearance_m)},
+                          {"clearance_m", opt->no_scene ? nlohmann::json(nullptr)
+                                                        : nlohmann::json(exact_clearance)},
                           {"distance_rad", c.score.distance_rad}};
         out["angles"] = {{"psi_rad", c.angles.psi_rad},
                          {"theta_rad", c.angles.theta_rad},
                          {"phi_rad", c.angles.phi_rad}};
+        out["clearance_nearest"] = nearest;
         out["objective"] = c.score.objective;
         out["opening_m"] = family.opening_m;
       }
@@ -144,7 +183,7 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
         std::printf(
             "grasp ok: branch %d, manipulability %.5f, min factor %.3f, clearance %.3f m, %d "
             "evaluations\n",
-            c.branch, c.score.manipulability, c.score.margins.min_normalised, c.clearance_m,
+            c.branch, c.score.manipulability, c.score.margins.min_normalised, exact_clearance,
             c.evaluations);
         std::printf("q   %10.6f %10.6f %10.6f %10.6f %10.6f %10.6f\n", q[0], q[1], q[2], q[3], q[4],
                     q[5]);

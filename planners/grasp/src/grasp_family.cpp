@@ -33,11 +33,12 @@ GraspFamily record_grasp(const Pose& T_base_object, const Pose& T_base_tcp) {
 
 GraspFamily define_grasp(double depth_m, double opening_m, double stand_off_m) {
   GraspFamily f;
-  // Tool z = -object z, tool y = object x (the closing axis); right-handed: x_t = y_t × z_t =
-  // x_o × (-z_o) = y_o.
+  // Tool z = -object z, tool x = object x (the closing axis: planners/collision's Hand-E moves
+  // its fingers along the flange's x, the wrist camera sits on its y); right-handed:
+  // y_t = z_t × x_t = -z_o × x_o = -y_o. That is Rx(π).
   Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d::UnitY();
-  R.col(1) = Eigen::Vector3d::UnitX();
+  R.col(0) = Eigen::Vector3d::UnitX();
+  R.col(1) = -Eigen::Vector3d::UnitY();
   R.col(2) = -Eigen::Vector3d::UnitZ();
   f.T_object_tcp.linear() = R;
   f.T_object_tcp.translation() = Eigen::Vector3d(0.0, 0.0, -depth_m);

@@ -648,6 +648,7 @@ bool GraspSelector::start(const GraspRequest& request) {
   s.has_current = request.q_current_rad != nullptr;
   if (s.has_current) s.q_current = *request.q_current_rad;
   s.req.q_current_rad = nullptr;  // copied: the caller's vector need not outlive start()
+  if (clearance_ != nullptr) clearance_->set_object(request.T_base_object);
   s.phase = Impl::Phase::kPrescreen;
   s.evaluations = 0;
   s.furthest = Infeasible::kNone;
@@ -745,6 +746,7 @@ GraspChoice GraspSelector::evaluate(const GraspRequest& request, int family,
   s.has_current = request.q_current_rad != nullptr;
   if (s.has_current) s.q_current = *request.q_current_rad;
   s.req.q_current_rad = nullptr;
+  if (clearance_ != nullptr) clearance_->set_object(request.T_base_object);
   s.furthest = Infeasible::kNone;
   s.phase = Impl::Phase::kIdle;
   const GraspFamily& f = request.families[family];

@@ -1,20 +1,33 @@
-// bench_grasp: grasp selection quality and cost.
+// bench_grasp: grasp selection quality and cost in planners/collision's lab scene.
 //
 // 200 seeded object poses on the lab table in front of the arm (x 0.55..0.75 m, y ±0.35 m, the
-// object's face 0.03 m above the table top, any yaw, up to 5° of tilt). For each pose a dense grid
-// over the family (yaw every 1° over one symmetry period, offset at 3 levels, tilt on an 11×11
-// lattice inside the cone) × every IK branch gives the reference: the largest Yoshikawa
-// manipulability with every constraint met. Figures:
+// object's face 0.03 m above the table top, any yaw, up to 5° of tilt; poses whose 6 cm footprint
+// would overlap an instrument are drawn again, so objects stand beside the balance and the
+// hotplate, not in them). The clearance is SceneClearance: planners/collision's capsules and the
+// planner's scene, the fingers exempt against the table under the object, bounded at 5 cm. For
+// each pose a dense grid over the family (yaw every 1° over one symmetry period, offset at 3
+// levels, tilt on an 11×11 lattice inside the cone) × every IK branch gives the reference: the
+// largest Yoshikawa manipulability with every constraint met. A choice counts only when every
+// constraint holds when checked again from scratch, the clearance with two plain
+// ArmCollisionCheckers. Figures:
 //   grasp_within_2pct          selections within 2 % of the grid optimum, every constraint met
 //   grasp_fixed_within_2pct    the same for the fixed (canonical) grasp on its best branch
 //   grasp_within_5pct, grasp_fixed_within_5pct
 //   grasp_ms_per_selection     CPU per selection (median of 5 rounds over the 200 poses)
-//   grasp_evaluations_mean     evaluations per selection
+//   grasp_evaluations_mean, grasp_clearance_queries_mean   per selection
 //   grasp_multistart_peer_*    the plain multistart (8 branches × 3 starts × 40 COBYLA
 //                              evaluations, issue 9's throwaway scheme), same objective and data
 //   grasp_vs_multistart_time_ratio  CPU per selection, ours / the peer's (below 1: faster)
-// Usage: bench_grasp [--poses N] [--seed S] [--starts K] [--local-evals E] [--algorithm
-// cobyla|bobyqa|sbplx]
+// Where the time goes, on the configurations the selector actually queried (same run):
+//   grasp_clearance_us_checker     ArmCollisionChecker::clearance() twice (the full arm against the
+//                                  scene without the table, the arm without fingers against the
+//                                  table): every capsule × object, FCL distance for the flask
+//   grasp_clearance_us_unbounded   SceneClearance without the bound (cull by the best so far)
+//   grasp_clearance_us             SceneClearance as used (bounded at 5 cm)
+//   grasp_ms_per_selection_checker the selection with the checker pair as its clearance
+//   grasp_ms_per_selection_no_scene the selection with no clearance at all (IK + scoring + NLopt)
+// Usage: bench_grasp [--poses N] [--seed S] [--starts K] [--local-evals E] [--reach M]
+// [--algorithm cobyla|bobyqa|sbplx]
 #include <nlopt.h>
 #include <time.h>
 
@@ -23,17 +36,23 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "labmm/core/robot/forward_kinematics.hpp"
 #include "labmm/core/robot/inverse_kinematics.hpp"
 #include "labmm/core/robot/split_mix_rng.hpp"
+#include "labmm/planners/collision/arm_collision_checker.hpp"
+#include "labmm/planners/collision/robot_link_frames.hpp"
+#include "labmm/planners/collision/scene.hpp"
 #include "labmm/planners/grasp/grasp_selector.hpp"
-#include "labmm/planners/grasp/table_clearance.hpp"
+#include "labmm/planners/grasp/scene_clearance.hpp"
 
 namespace robot = labmm::core::robot;
 namespace grasp = labmm::planners::grasp;
+namespace col = labmm::planners::collision;
 
 namespace {
 
@@ -43,9 +62,24 @@ double cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-robot::Pose object_pose(robot::SplitMixRng& rng) {
+// True when a 6 cm square footprint from the table top to the object's face at p overlaps a scene
+// object other than the table (an instrument).
+bool overlaps_instrument(const col::Scene& scene, const Eigen::Vector3d& p) {
+  const col::Aabb foot{Eigen::Vector3d(p.x() - 0.03, p.y() - 0.03, 0.301),
+                       Eigen::Vector3d(p.x() + 0.03, p.y() + 0.03, p.z())};
+  for (const col::SceneObject& o : scene.objects) {
+    if (o.name == "table_top") continue;
+    const col::CollisionWorld w(col::Scene{"", {o}});
+    if (w.object_aabb(0).overlaps(foot)) return true;
+  }
+  return false;
+}
+
+robot::Pose object_pose(robot::SplitMixRng& rng, const col::Scene& scene) {
   robot::Pose T = robot::Pose::Identity();
-  T.translation() = Eigen::Vector3d(rng.uniform(0.55, 0.75), rng.uniform(-0.35, 0.35), 0.33);
+  do {
+    T.translation() = Eigen::Vector3d(rng.uniform(0.55, 0.75), rng.uniform(-0.35, 0.35), 0.33);
+  } while (overlaps_instrument(scene, T.translation()));
   const double tilt = rng.uniform(0.0, 5.0 * std::numbers::pi / 180.0);
   const double dir = rng.uniform(-std::numbers::pi, std::numbers::pi);
   T.rotate(Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(dir), std::sin(dir), 0.0)));
@@ -54,9 +88,84 @@ robot::Pose object_pose(robot::SplitMixRng& rng) {
   return T;
 }
 
+// The grasp clearance from plain ArmCollisionCheckers and nothing of SceneClearance: the full arm
+// against the scene without the support (the table top), the arm without its fingers against the
+// support alone (both without self pairs), and the arm against an empty scene (self-clearance,
+// credited with the 5 mm margin unless in contact, as SceneClearance does). Also the "before"
+// clearance of the timing figures: every capsule against every object, FCL for the flask.
+class CheckerClearance final : public grasp::ClearanceModel {
+ public:
+  CheckerClearance(const col::Scene& scene, const std::string& support,
+                   const col::ArmCapsuleModel& arm, const col::LinkFrameSource& frames,
+                   double self_credit_m)
+      : rest_(without(scene, support, false)),
+        under_(without(scene, support, true)),
+        empty_(col::Scene{}),
+        full_(capsules(arm, true)),
+        body_(capsules(arm, false)),
+        a_(rest_, full_, frames),
+        b_(under_, body_, frames),
+        self_(empty_, arm, frames),
+        credit_(self_credit_m) {}
+
+  double clearance_m(const robot::Joints& q) override {
+    const double self = self_.clearance(q);
+    return std::min({a_.clearance(q), b_.clearance(q), self > 0.0 ? self + credit_ : 0.0});
+  }
+
+ private:
+  static col::Scene without(const col::Scene& scene, const std::string& support, bool keep) {
+    col::Scene out;
+    for (const col::SceneObject& o : scene.objects) {
+      if ((o.name == support) == keep) out.objects.push_back(o);
+    }
+    return out;
+  }
+  // All on one link: the checker then tests no self pairs.
+  static col::ArmCapsuleModel capsules(const col::ArmCapsuleModel& arm, bool fingers) {
+    std::vector<col::LinkCapsule> c;
+    for (int i = 0; i < arm.capsule_count(); ++i) {
+      col::LinkCapsule k = arm.capsule(i);
+      if (!fingers && k.name.substr(0, 6) == "finger") continue;
+      k.link = 0;
+      c.push_back(k);
+    }
+    return col::ArmCapsuleModel(c);
+  }
+  col::CollisionWorld rest_;
+  col::CollisionWorld under_;
+  col::CollisionWorld empty_;
+  col::ArmCapsuleModel full_;
+  col::ArmCapsuleModel body_;
+  col::ArmCollisionChecker a_;
+  col::ArmCollisionChecker b_;
+  col::ArmCollisionChecker self_;
+  double credit_;
+};
+
+// Counts the clearance queries and keeps the first configurations queried (for the timing).
+class RecordingClearance final : public grasp::ClearanceModel {
+ public:
+  explicit RecordingClearance(grasp::ClearanceModel& inner) : inner_(&inner) {
+    kept.reserve(kKeep);
+  }
+  void set_object(const robot::Pose& T) override { inner_->set_object(T); }
+  double clearance_m(const robot::Joints& q) override {
+    ++queries;
+    if (kept.size() < kKeep) kept.push_back(q);
+    return inner_->clearance_m(q);
+  }
+  static constexpr std::size_t kKeep = 20000;
+  long queries = 0;
+  std::vector<robot::Joints> kept;
+
+ private:
+  grasp::ClearanceModel* inner_;
+};
+
 // Every constraint, checked from scratch (not trusting the selector's bookkeeping).
 bool constraints_met(const robot::ArmModel& model, const robot::ArmFrames& frames,
-                     grasp::TableClearance& clearance, const grasp::GraspFamily& family,
+                     grasp::ClearanceModel& clearance, const grasp::GraspFamily& family,
                      const grasp::SelectorConfig& cfg, const robot::Pose& T_o,
                      const grasp::GraspChoice& c) {
   if (!c.ok() || !grasp::params_within(family, c.params, 1e-7)) return false;
@@ -76,9 +185,10 @@ struct GridResult {
 };
 
 GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& frames,
-                       grasp::TableClearance& clearance, const grasp::GraspFamily& f,
+                       grasp::ClearanceModel& clearance, const grasp::GraspFamily& f,
                        const grasp::SelectorConfig& cfg, const robot::Pose& T_o) {
   GridResult r;
+  clearance.set_object(T_o);
   const robot::Pose T_tcp_flange = frames.T_flange_tcp.inverse(Eigen::Isometry);
   const int n_yaw = 180;
   const int n_tilt = 11;
@@ -190,6 +300,39 @@ grasp::GraspChoice peer_select(grasp::GraspSelector& selector, const grasp::Gras
   return best;
 }
 
+// CPU per selection over every pose (ms), median of `rounds`.
+double ms_per_selection(grasp::GraspSelector& selector, const grasp::GraspFamily& family,
+                        const std::vector<robot::Pose>& T_objects, int rounds) {
+  std::vector<double> t;
+  for (int r = 0; r < rounds; ++r) {
+    const double t0 = cpu_seconds();
+    for (const robot::Pose& T_o : T_objects) {
+      grasp::GraspRequest req;
+      req.T_base_object = T_o;
+      req.families = &family;
+      req.family_count = 1;
+      selector.select(req);
+    }
+    t.push_back((cpu_seconds() - t0) * 1e3 / static_cast<double>(T_objects.size()));
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// CPU per clearance query (µs) over the recorded configurations, median of 5 rounds.
+double us_per_query(grasp::ClearanceModel& c, const std::vector<robot::Joints>& qs,
+                    const robot::Pose& T_o, double& checksum) {
+  c.set_object(T_o);
+  std::vector<double> t;
+  for (int r = 0; r < 5; ++r) {
+    const double t0 = cpu_seconds();
+    for (const robot::Joints& q : qs) checksum += c.clearance_m(q);
+    t.push_back((cpu_seconds() - t0) * 1e6 / static_cast<double>(qs.size()));
+  }
+  std::sort(t.begin(), t.end());
+  return t[2];
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,11 +340,13 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   grasp::SelectorConfig cfg;
   cfg.weights.distance = 0.0;  // no current configuration: rank by manipulability alone
+  grasp::SceneClearanceConfig ccfg;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--poses") == 0) poses = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--seed") == 0) seed = std::strtoull(argv[i + 1], nullptr, 10);
     if (std::strcmp(argv[i], "--starts") == 0) cfg.starts = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--local-evals") == 0) cfg.local_evaluations = std::atoi(argv[i + 1]);
+    if (std::strcmp(argv[i], "--reach") == 0) ccfg.reach_m = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--yaw-step") == 0)
       cfg.prescreen_yaw_step_rad = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--algorithm") == 0) {
@@ -211,31 +356,47 @@ int main(int argc, char** argv) {
   }
   const robot::ArmModel model = robot::ur5e_model();
   const robot::ArmFrames frames;
-  grasp::TableClearance clearance(model, frames);
+  const col::Scene scene = col::default_lab_scene();
+  const col::ArmCapsuleModel arm = col::ArmCapsuleModel::for_arm(model);
+  const col::RobotLinkFrames link_frames(model);
+  grasp::SceneClearance clearance(scene, arm, link_frames, ccfg);
+  grasp::SceneClearanceConfig unbounded_cfg = ccfg;
+  unbounded_cfg.reach_m = std::numeric_limits<double>::infinity();
+  grasp::SceneClearance unbounded(scene, arm, link_frames, unbounded_cfg);
+  CheckerClearance checker(scene, "table_top", arm, link_frames, ccfg.self_credit_m);
+  RecordingClearance recording(clearance);
   const grasp::GraspFamily family = grasp::define_grasp(0.01, 0.05, 0.10);
-  grasp::GraspSelector selector(model, frames, &clearance, cfg);
+  grasp::GraspSelector selector(model, frames, &recording, cfg);
 
   robot::SplitMixRng rng(seed);
   std::vector<robot::Pose> T_objects;
-  for (int i = 0; i < poses; ++i) T_objects.push_back(object_pose(rng));
+  for (int i = 0; i < poses; ++i) T_objects.push_back(object_pose(rng, scene));
 
   int within2 = 0, within5 = 0, fixed2 = 0, fixed5 = 0, peer2 = 0, grid_infeasible = 0;
-  int violations = 0;
+  int violations = 0, support_not_table = 0;
   long evaluations = 0;
+  long queries = 0;
   double worst_ratio = 1e9;
+  clearance.reset_stats();
   for (int i = 0; i < poses; ++i) {
     const robot::Pose& T_o = T_objects[static_cast<std::size_t>(i)];
     grasp::GraspRequest req;
     req.T_base_object = T_o;
     req.families = &family;
     req.family_count = 1;
+    const long q0 = recording.queries;
     const grasp::GraspChoice c = selector.select(req);
+    queries += recording.queries - q0;
     evaluations += c.evaluations;
+    if (clearance.support_object() < 0 ||
+        clearance.object_name(clearance.support_object()) != "table_top") {
+      ++support_not_table;
+    }
     const GridResult g = grid_search(model, frames, clearance, family, cfg, T_o);
     const grasp::GraspChoice pc = peer_select(selector, req, family, cfg, seed);
-    const bool peer_met = constraints_met(model, frames, clearance, family, cfg, T_o, pc);
+    const bool peer_met = constraints_met(model, frames, checker, family, cfg, T_o, pc);
     const grasp::GraspChoice fixed = selector.evaluate(req, 0, grasp::GraspParams{});
-    const bool met = constraints_met(model, frames, clearance, family, cfg, T_o, c);
+    const bool met = constraints_met(model, frames, checker, family, cfg, T_o, c);
     if (c.ok() && !met) ++violations;
     if (g.best_manipulability <= 0.0) {
       ++grid_infeasible;
@@ -268,20 +429,21 @@ int main(int argc, char** argv) {
     }
   }
 
-  // CPU per selection: 5 rounds over every pose, median round.
-  std::vector<double> rounds;
-  for (int r = 0; r < 5; ++r) {
-    const double t0 = cpu_seconds();
-    for (const robot::Pose& T_o : T_objects) {
-      grasp::GraspRequest req;
-      req.T_base_object = T_o;
-      req.families = &family;
-      req.family_count = 1;
-      selector.select(req);
-    }
-    rounds.push_back((cpu_seconds() - t0) * 1e3 / poses);
-  }
-  std::sort(rounds.begin(), rounds.end());
+  // Clearance cost per query, on the configurations the selections asked about (all objects on
+  // the table top: one support for every recorded query).
+  double checksum = 0.0;
+  const std::vector<robot::Joints> qs = recording.kept;
+  const double us_checker = us_per_query(checker, qs, T_objects[0], checksum);
+  const double us_unbounded = us_per_query(unbounded, qs, T_objects[0], checksum);
+  clearance.reset_stats();
+  const double us_ours = us_per_query(clearance, qs, T_objects[0], checksum);
+  const grasp::SceneClearanceStats st = clearance.stats();
+  const double per_q = static_cast<double>(st.queries);
+
+  // CPU per selection: ours (5 rounds), the peer (3), the checker pair as the clearance (3), and
+  // no clearance at all (3).
+  grasp::GraspSelector plain(model, frames, &clearance, cfg);
+  const double ms = ms_per_selection(plain, family, T_objects, 5);
   std::vector<double> peer_rounds;
   for (int r = 0; r < 3; ++r) {
     const double t0 = cpu_seconds();
@@ -290,26 +452,47 @@ int main(int argc, char** argv) {
       req.T_base_object = T_o;
       req.families = &family;
       req.family_count = 1;
-      peer_select(selector, req, family, cfg, seed);
+      peer_select(plain, req, family, cfg, seed);
     }
     peer_rounds.push_back((cpu_seconds() - t0) * 1e3 / poses);
   }
   std::sort(peer_rounds.begin(), peer_rounds.end());
+  grasp::GraspSelector with_checker(model, frames, &checker, cfg);
+  const double ms_checker = ms_per_selection(with_checker, family, T_objects, 3);
+  grasp::GraspSelector no_scene(model, frames, nullptr, cfg);
+  const double ms_no_scene = ms_per_selection(no_scene, family, T_objects, 3);
 
-  std::fprintf(stderr, "grid infeasible poses %d, constraint violations %d, worst ratio %.4f\n",
-               grid_infeasible, violations, worst_ratio);
+  std::fprintf(stderr,
+               "grid infeasible poses %d, constraint violations %d, worst ratio %.4f, support not "
+               "the table %d, checksum %.3f\n",
+               grid_infeasible, violations, worst_ratio, support_not_table, checksum);
+  std::fprintf(stderr,
+               "per bounded query: %.2f exact capsule-object distances (%.3f FCL mesh), %.2f "
+               "capsule pairs, over %zu recorded configurations\n",
+               static_cast<double>(st.object_tests) / per_q,
+               static_cast<double>(st.mesh_tests) / per_q,
+               static_cast<double>(st.self_tests) / per_q, qs.size());
   std::printf("RESULT grasp_within_2pct %.4f fraction\n", static_cast<double>(within2) / poses);
   std::printf("RESULT grasp_within_5pct %.4f fraction\n", static_cast<double>(within5) / poses);
   std::printf("RESULT grasp_fixed_within_2pct %.4f fraction\n",
               static_cast<double>(fixed2) / poses);
   std::printf("RESULT grasp_fixed_within_5pct %.4f fraction\n",
               static_cast<double>(fixed5) / poses);
+  std::printf("RESULT grasp_grid_infeasible_poses %d poses\n", grid_infeasible);
   std::printf("RESULT grasp_evaluations_mean %.1f evaluations\n",
               static_cast<double>(evaluations) / poses);
+  std::printf("RESULT grasp_clearance_queries_mean %.1f queries\n",
+              static_cast<double>(queries) / poses);
+  std::printf("RESULT grasp_clearance_us_checker %.3f us\n", us_checker);
+  std::printf("RESULT grasp_clearance_us_unbounded %.3f us\n", us_unbounded);
+  std::printf("RESULT grasp_clearance_us %.3f us\n", us_ours);
+  std::printf("RESULT grasp_clearance_vs_checker_time_ratio %.4f x\n", us_ours / us_checker);
+  std::printf("RESULT grasp_ms_per_selection_checker %.4f ms\n", ms_checker);
+  std::printf("RESULT grasp_ms_per_selection_no_scene %.4f ms\n", ms_no_scene);
   std::printf("RESULT grasp_multistart_peer_within_2pct %.4f fraction\n",
               static_cast<double>(peer2) / poses);
   std::printf("RESULT grasp_multistart_peer_ms_per_selection %.4f ms\n", peer_rounds[1]);
-  std::printf("RESULT grasp_vs_multistart_time_ratio %.3f x\n", rounds[2] / peer_rounds[1]);
-  std::printf("RESULT grasp_ms_per_selection %.4f ms\n", rounds[2]);
+  std::printf("RESULT grasp_vs_multistart_time_ratio %.3f x\n", ms / peer_rounds[1]);
+  std::printf("RESULT grasp_ms_per_selection %.4f ms\n", ms);
   return 0;
 }

@@ -1,5 +1,4 @@
-// Canonical grasps: record/adapt round trip, the source's three angles, the symmetry family and
-// the stand-in clearance's segment-box distance.
+// Canonical grasps: record/adapt round trip, the source's three angles and the symmetry family.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +10,6 @@
 #include "labmm/planners/grasp/grasp_angles.hpp"
 #include "labmm/planners/grasp/grasp_family.hpp"
 #include "labmm/planners/grasp/grasp_objective.hpp"
-#include "labmm/planners/grasp/table_clearance.hpp"
 #include "labmm/test/test_options.hpp"
 
 namespace robot = labmm::core::robot;
@@ -59,7 +57,8 @@ TEST(GraspFamily, DefinedGraspApproachesAgainstTheNormal) {
   EXPECT_TRUE(f.yaw_continuous());
   EXPECT_NEAR(f.T_object_tcp.linear().determinant(), 1.0, 1e-12);
   EXPECT_LT((f.T_object_tcp.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-12);
-  EXPECT_LT((f.T_object_tcp.linear().col(1) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);
+  // The jaws close along the object's x axis: planners/collision's fingers sit on the flange's x.
+  EXPECT_LT((f.T_object_tcp.linear().col(0) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);
   EXPECT_NEAR(f.T_object_tcp.translation().z(), -0.01, 1e-15);
   // The pre-grasp pose backs off along the approach: above the object by the stand-off.
   const Pose pre = grasp::pre_grasp_pose(f, f.T_object_tcp);
@@ -165,50 +164,4 @@ TEST(GraspFamily, RangesAndCopies) {
   EXPECT_EQ(f.copies(), 1);
   f.yaw_period_rad = kPi / 2;  // four-fold (a square lid)
   EXPECT_EQ(f.copies(), 4);
-}
-
-TEST(TableClearance, SegmentBoxDistanceMatchesDenseSampling) {
-  robot::SplitMixRng rng(labmm::test::seed() + 3);
-  const grasp::ClearanceBox box{Eigen::Vector3d(-0.2, -0.1, -0.3), Eigen::Vector3d(0.3, 0.2, 0.1),
-                                false};
-  const auto cases = labmm::test::case_count(2000) / 4;
-  for (std::uint64_t i = 0; i < cases; ++i) {
-    const Eigen::Vector3d a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    const Eigen::Vector3d b(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    const double d = grasp::segment_box_signed_distance(a, b, box);
-    double sampled = 1e9;
-    double deepest = 0.0;
-    for (int k = 0; k <= 4000; ++k) {
-      const Eigen::Vector3d p = a + (b - a) * (k / 4000.0);
-      const Eigen::Vector3d out =
-          (p - box.max_m).cwiseMax(box.min_m - p).cwiseMax(Eigen::Vector3d::Zero());
-      sampled = std::min(sampled, out.norm());
-      deepest = std::max(deepest, std::min((p - box.min_m).minCoeff(), (box.max_m - p).minCoeff()));
-    }
-    if (sampled > 1e-3) {
-      ASSERT_LE(d, sampled + 1e-12);  // exact minimum ≤ any sample
-      ASSERT_GT(d, sampled - 1e-3);   // and within the sampling step
-    } else if (deepest > 1e-3) {
-      ASSERT_LT(d, 0.0);
-      ASSERT_GE(-d, 0.5 * deepest);  // penetration reported from the sampled crossings
-    }
-  }
-}
-
-TEST(TableClearance, ArmAboveTheTableIsClearAndArmInsideItIsNot) {
-  const robot::ArmModel model = robot::ur5e_model();
-  const robot::ArmFrames frames;
-  grasp::TableClearance clearance(model, frames);
-  // Straight up: far from the table and from the Ridgeback below.
-  robot::Joints up;
-  up << 0, -kPi / 2, 0, -kPi / 2, 0, 0;
-  EXPECT_GT(clearance.clearance_m(up), 0.05);
-  // The flange inside the table top, pointing down.
-  const robot::IkSolutions sol =
-      robot::solve_ik(model, Pose(Eigen::Translation3d(0.7, 0.0, 0.28)) *
-                                 Pose(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())));
-  ASSERT_GT(sol.count, 0);
-  for (int k = 0; k < sol.count; ++k) {
-    EXPECT_LT(clearance.clearance_m(sol.q[static_cast<std::size_t>(k)]), 0.0);
-  }
 }

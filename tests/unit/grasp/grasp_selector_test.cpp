@@ -1,16 +1,19 @@
-// The NLopt grasp selection: better than the canonical grasp, constraints always met, the same
+// The NLopt grasp selection in planners/collision's lab scene: better than the canonical grasp,
+// constraints always met (the clearance checked again with plain ArmCollisionCheckers), the same
 // seed gives the same choice, small object motion keeps the branch, infeasible requests say why,
-// and a step never spends more than its evaluation budget.
+// a family blocked by an instrument is refused or another family taken, and a step never spends
+// more than its evaluation budget.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
 
+#include "lab_clearance.hpp"
 #include "labmm/core/robot/forward_kinematics.hpp"
 #include "labmm/core/robot/split_mix_rng.hpp"
 #include "labmm/planners/grasp/grasp_selector.hpp"
-#include "labmm/planners/grasp/table_clearance.hpp"
 #include "labmm/test/test_options.hpp"
 
 namespace robot = labmm::core::robot;
@@ -20,19 +23,25 @@ using robot::Pose;
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-// An object on the lab table in front of the arm (its face 0.03 m above the table top).
+// An object on the lab table in front of the arm (its face 0.03 m above the table top), in the
+// free strip between the balance (y < -0.28) and the hotplate (y > 0.25), with room to move.
 Pose table_pose(robot::SplitMixRng& rng) {
   Pose T = Pose::Identity();
-  T.translation() = Eigen::Vector3d(rng.uniform(0.55, 0.75), rng.uniform(-0.35, 0.35), 0.33);
+  T.translation() = Eigen::Vector3d(rng.uniform(0.55, 0.75), rng.uniform(-0.12, 0.10), 0.33);
   T.rotate(Eigen::AngleAxisd(rng.uniform(-0.08, 0.08), Eigen::Vector3d::UnitX()));
   T.rotate(Eigen::AngleAxisd(rng.uniform(-kPi, kPi), Eigen::Vector3d::UnitZ()));
   return T;
 }
 
 struct Fixture {
+  explicit Fixture(
+      labmm::planners::collision::Scene scene = labmm::planners::collision::default_lab_scene())
+      : lab(std::move(scene)) {}
+
   robot::ArmModel model = robot::ur5e_model();
   robot::ArmFrames frames;
-  grasp::TableClearance clearance{model, frames};
+  labmm::test::LabClearance lab;
+  grasp::SceneClearance& clearance = lab.clearance;
   grasp::GraspFamily family = grasp::define_grasp(0.01, 0.05, 0.10);
 
   grasp::GraspRequest request(const Pose& T_o, const robot::Joints* q = nullptr) const {
@@ -58,7 +67,10 @@ struct Fixture {
     EXPECT_GE(robot::singularity_margins(model, c.score.q_rad).min_normalised,
               sel.config().constraints.singular_floor);
     EXPECT_GE(robot::joint_limit_margins(model, c.score.q_rad).minCoeff(), 0.0);
-    EXPECT_GE(clearance.clearance_m(c.score.q_rad), sel.config().constraints.min_clearance_m);
+    clearance.set_object(T_o);
+    EXPECT_GE(lab.independent_clearance(c.score.q_rad, clearance.support_object()),
+              sel.config().constraints.min_clearance_m);
+    EXPECT_GE(c.clearance_m, sel.config().constraints.min_clearance_m);
     EXPECT_EQ(grasp::branch_of(model, c.score.q_rad), c.branch);
   }
 };
@@ -271,5 +283,56 @@ TEST(GraspSelector, StepsNeverSpendMoreThanTheirBudget) {
       EXPECT_EQ(0, std::memcmp(w.score.q_rad.data(), c.score.q_rad.data(), sizeof(double) * 6))
           << "budget " << budget;
     }
+  }
+}
+
+TEST(GraspSelector, AFamilyBlockedByAnInstrumentIsRefusedOrAnotherTaken) {
+  // A fixed two-jaw grasp (no tilt, no offset, yaw within ±0.1 rad of its two copies) of an
+  // object whose x axis points at a low tray rim 30 mm beside its axis: in either copy one finger
+  // is in the rim. The same grasp turned by 90° (jaws along y) clears it; the gripper body
+  // clears the rim's top either way.
+  robot::SplitMixRng rng(labmm::test::seed() + 50);
+  const auto cases = labmm::test::case_count(12) / 3 + 1;
+  for (std::uint64_t i = 0; i < cases; ++i) {
+    const double x = rng.uniform(0.58, 0.72);
+    const double y = rng.uniform(-0.1, 0.08);
+    const double yaw = rng.uniform(-kPi, kPi);
+    Pose T_o = Pose(Eigen::Translation3d(x, y, 0.33)) *
+               Pose(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    labmm::planners::collision::Scene scene = labmm::planners::collision::default_lab_scene();
+    labmm::planners::collision::SceneObject rim = labmm::planners::collision::make_box(
+        "tray_rim", Eigen::Vector3d::Zero(), Eigen::Vector3d(0.06, 0.12, 0.02));
+    rim.pose = T_o * Pose(Eigen::Translation3d(0.06, 0.0, -0.02));  // x 0.03..0.09, z 0.30..0.32
+    scene.objects.push_back(rim);
+
+    grasp::GraspFamily along_x = grasp::define_grasp(0.01, 0.05, 0.10);
+    along_x.yaw_half_range_rad = 0.1;
+    along_x.tilt_tolerance_rad = 0.0;
+    along_x.offset_min_m = along_x.offset_max_m = 0.0;
+    grasp::GraspFamily along_y = along_x;
+    along_y.T_object_tcp =
+        Pose(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())) * along_x.T_object_tcp;
+    const std::array<grasp::GraspFamily, 2> both{along_x, along_y};
+
+    Fixture clear_fx;  // control: without the rim the x family is fine
+    Fixture fx(scene);
+    grasp::GraspRequest req = fx.request(T_o);
+    req.families = &along_x;
+
+    grasp::GraspSelector control(clear_fx.model, clear_fx.frames, &clear_fx.clearance);
+    ASSERT_TRUE(control.select(req).ok()) << "case " << i;
+
+    grasp::GraspSelector sel(fx.model, fx.frames, &fx.clearance);
+    const grasp::GraspChoice refused = sel.select(req);
+    EXPECT_EQ(refused.status, grasp::Infeasible::kCollision) << "case " << i;
+    EXPECT_EQ(fx.clearance.object_name(fx.clearance.support_object()), "table_top");
+
+    req.families = both.data();
+    req.family_count = 2;
+    const grasp::GraspChoice c = sel.select(req);
+    ASSERT_TRUE(c.ok()) << "case " << i;
+    EXPECT_EQ(c.family, 1);
+    fx.family = along_y;
+    fx.expect_constraints_met(sel, T_o, c);
   }
 }

@@ -8,10 +8,10 @@ labmm_add_test(NAME runtime_task_table_test SOURCES task_table_test.cpp log_hist
                LABELS unit LIBS labmm_runtime ARGS --cases 300 SANITIZE)
 labmm_add_test(NAME runtime_executive_test SOURCES virtual_executive_test.cpp LABELS unit
                LIBS labmm_runtime ARGS --cases 200 SANITIZE)
-# Replaces the global operator new/delete, so it is a binary of its own and stays out of the
-# sanitizer trees (which interpose the allocator themselves).
+# Links the shared counting allocator (it replaces the global operator new/delete), so it is a
+# binary of its own and stays out of the sanitizer trees (which interpose the allocator).
 labmm_add_test(NAME runtime_alloc_test SOURCES no_allocation_test.cpp LABELS unit
-               LIBS labmm_runtime ARGS --cases 200000)
+               LIBS labmm_runtime labmm_test_counting_allocator ARGS --cases 200000)
 # The reference task table is feasible and `labmm exec-demo` runs it (2 s simulated, unpaced)
 # without a deadline miss. The product binary is not built in the sanitizer trees.
 if(NOT LABMM_SANITIZE AND TARGET labmm)

@@ -1,81 +1,30 @@
-// Proof that the cyclic path does not allocate: this binary replaces the global operator new and
-// delete with counting versions, wires a two-core system (stand-in tasks, a Ring between two
-// tasks on different cores, Latest topics read with LET, the stats topic), then counts every
-// allocation and free during a long virtual-time run. The count must be zero. A control checks
+// Proof that the cyclic path does not allocate: this binary links the shared counting allocator
+// (every form of the global operator new and delete, over-aligned ones included), wires a
+// two-core system (stand-in tasks, a Ring between two tasks on different cores, Latest topics
+// read with LET, the stats topic), then counts every allocation and free during a long
+// virtual-time run. The count must be zero. A control checks
 // that the counter does see an allocation made inside the window, so the test can fail.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
+#include <cstdint>
 #include <memory>
-#include <new>
 #include <vector>
 
 #include "labmm/core/runtime/latest_reader.hpp"
 #include "labmm/core/runtime/ring.hpp"
 #include "labmm/core/runtime/stand_in_task.hpp"
 #include "labmm/core/runtime/virtual_executive.hpp"
+#include "labmm/test/counting_allocator.hpp"
 #include "labmm/test/test_options.hpp"
 
 namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<std::uint64_t> g_events{0};
-
-void* counted_alloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_events.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
+// Allocations plus frees (the shared counting allocator, labmm_test_counting_allocator).
+std::int64_t events() {
+  return labmm::test::allocation_count() + labmm::test::deallocation_count();
 }
-void* counted_alloc_aligned(std::size_t n, std::align_val_t a) {
-  if (g_counting.load(std::memory_order_relaxed)) g_events.fetch_add(1, std::memory_order_relaxed);
-  const auto al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void counted_free(void* p) {
-  if (p != nullptr && g_counting.load(std::memory_order_relaxed)) {
-    g_events.fetch_add(1, std::memory_order_relaxed);
-  }
-  std::free(p);
-}
+// The control allocations escape through here, so the compiler cannot drop a new/delete pair.
+void* volatile g_sink = nullptr;
 }  // namespace
-
-void* operator new(std::size_t n) {
-  return counted_alloc(n);
-}
-void* operator new[](std::size_t n) {
-  return counted_alloc(n);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  return counted_alloc_aligned(n, a);
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return counted_alloc_aligned(n, a);
-}
-void operator delete(void* p) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p) noexcept {
-  counted_free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  counted_free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  counted_free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  counted_free(p);
-}
 
 namespace rt = labmm::core::runtime;
 
@@ -123,12 +72,22 @@ class ConsumerTask final : public rt::CyclicTask {
 }  // namespace
 
 TEST(NoAllocation, CountingAllocatorSeesAnAllocation) {
-  g_events = 0;
-  g_counting = true;
+  const std::int64_t before = events();
   auto p = std::make_unique<int>(3);
-  g_counting = false;
-  EXPECT_EQ(*p, 3);
-  EXPECT_EQ(g_events.load(), 1U);
+  g_sink = p.get();
+  const std::int64_t after_new = events();
+  p.reset();
+  EXPECT_EQ(after_new - before, 1);
+  EXPECT_EQ(events() - after_new, 1);
+  // Over-aligned types go through the aligned forms: counted too.
+  struct alignas(64) Wide {
+    double v[8];
+  };
+  const std::int64_t before_aligned = events();
+  auto w = std::make_unique<Wide>();
+  g_sink = w.get();
+  w.reset();
+  EXPECT_EQ(events() - before_aligned, 2);
 }
 
 TEST(NoAllocation, LongVirtualRunAllocatesNothing) {
@@ -162,12 +121,11 @@ TEST(NoAllocation, LongVirtualRunAllocatesNothing) {
   exec.run_frames(100);  // warm-up outside the window (nothing should need it; it is cheap)
 
   const std::uint64_t frames = labmm::test::case_count(200000);
-  g_events = 0;
-  g_counting = true;
+  const std::int64_t before = events();
   exec.run_frames(frames);
-  g_counting = false;
+  const std::int64_t during = events() - before;
 
-  EXPECT_EQ(g_events.load(), 0U) << "allocations or frees inside the cyclic path";
+  EXPECT_EQ(during, 0) << "allocations or frees inside the cyclic path";
   // The run really happened and exercised every path.
   EXPECT_EQ(exec.core(0).stats(0).runs(), frames + 100);
   EXPECT_GT(perception.frames_, frames / 4);

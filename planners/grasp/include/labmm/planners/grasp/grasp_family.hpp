@@ -53,8 +53,8 @@ GraspFamily record_grasp(const Pose& T_base_object, const Pose& T_base_tcp);
 
 // A defined grasp: approach against the object normal (the tool's z axis = -z of the object, whose
 // origin lies on the detected face), the TCP depth_m beyond the face along the approach (into
-// the object; negative: above it), the jaws closing along the object's x axis (tool y = object x,
-// Hand-E's fingers move along the tool's y axis).
+// the object; negative: above it), the jaws closing along the object's x axis (tool x = object x:
+// in planners/collision's Hand-E model the fingers move along the flange's x axis).
 GraspFamily define_grasp(double depth_m, double opening_m, double stand_off_m);
 
 // T_g' = T_o' · T_g: the canonical grasp carried to a new object pose.
