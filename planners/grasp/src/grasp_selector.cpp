@@ -94,6 +94,11 @@ struct GraspSelector::Impl {
   std::array<double, kMaxStarts> backup_clearance{};
   int backup_count = 0;
   int local_index = 0;
+  // When every start ended infeasible: one more round from the next distinct basins of the
+  // prescreen, whatever their clearance (the signed clearance leads COBYLA out of a collision).
+  bool rescued = false;
+  std::array<Candidate, kMaxStarts> tried{};
+  int tried_count = 0;
 
   // The local run in progress.
   Start* run = nullptr;
@@ -334,11 +339,13 @@ struct GraspSelector::Impl {
       spend();
       clearance = self->clearance_->clearance_m(c.q);
     }
-    if (clearance >= cfg().constraints.min_clearance_m) {
+    // A start may be slightly in collision: the clearance is signed, so COBYLA climbs out, and
+    // the best basin is often one whose lattice point grazes an instrument.
+    if (clearance >= cfg().constraints.min_clearance_m - cfg().start_clearance_tolerance_m) {
       ConfigScore s =
           score_configuration(model(), c.q, current(), cfg().weights, cfg().constraints);
-      const Best b{true, c.params, s, clearance};
-      add_start(c, &b);
+      const Best b{clearance >= cfg().constraints.min_clearance_m, c.params, s, clearance};
+      add_start(c, b.valid ? &b : nullptr);
       return;
     }
     note_failure(Infeasible::kCollision);
@@ -368,6 +375,29 @@ struct GraspSelector::Impl {
     }
     local_index = 0;
     phase = Phase::kLocal;
+  }
+
+  // Starts the rescue round; false when there is nothing left to try.
+  bool begin_rescue() {
+    rescued = true;
+    tried_count = 0;
+    for (int i = 0; i < start_count; ++i) {
+      tried[static_cast<std::size_t>(tried_count++)] = starts[static_cast<std::size_t>(i)].origin;
+    }
+    start_count = 0;
+    for (; pick_index < merged_count && start_count < wanted_starts(); ++pick_index) {
+      const Candidate& c = merged[static_cast<std::size_t>(pick_index)];
+      bool fresh = true;
+      for (int i = 0; fresh && i < tried_count; ++i) {
+        fresh = !same_basin(tried[static_cast<std::size_t>(i)], c);
+      }
+      for (int i = 0; fresh && i < start_count; ++i) {
+        fresh = !same_basin(starts[static_cast<std::size_t>(i)].origin, c);
+      }
+      if (fresh) add_start(c, nullptr);
+    }
+    local_index = 0;
+    return start_count > 0;
   }
 
   // ---- local runs -----------------------------------------------------------------------
@@ -661,6 +691,8 @@ bool GraspSelector::start(const GraspRequest& request) {
   s.start_count = 0;
   s.backup_count = 0;
   s.local_index = 0;
+  s.rescued = false;
+  s.tried_count = 0;
   s.chosen = {};
   result_ = GraspChoice{};
   return true;
@@ -700,6 +732,7 @@ StepResult GraspSelector::step(int max_evaluations) {
         }
         if (s.local_index >= s.start_count) {
           s.choose();
+          if (!s.chosen.valid && !s.rescued && s.begin_rescue()) break;
           s.phase = Phase::kFinish;
           break;
         }

@@ -56,6 +56,7 @@ SceneClearance::SceneClearance(const col::Scene& scene, const col::ArmCapsuleMod
                                const SceneClearanceConfig& config)
     : arm_(arm), kinematics_(&kinematics), config_(config) {
   objects_.reserve(scene.objects.size());
+  near_.resize(scene.objects.size());
   aabbs_.reserve(scene.objects.size());
   boxes_.reserve(scene.objects.size());
   for (const col::SceneObject& obj : scene.objects) {
@@ -137,15 +138,53 @@ double SceneClearance::query(const core::robot::Joints& q_rad, double reach_m) {
   arm_.place(frames_, caps_.data());
   witness_ = ClearanceWitness{reach_m, -1, -1, -1};
   double best = reach_m;
+  // Self pairs first: the wrist capsules are within ~1 cm of each other at every configuration,
+  // so they set a tight bound at once and the AABB cull below then drops nearly every object.
+  if (config_.self_collision) {
+    const double credit = config_.self_credit_m;
+    // Self distances count with the credit while apart, without it (signed) in contact.
+    auto reported = [credit](double contact) { return contact > 0.0 ? contact + credit : contact; };
+    for (const auto& [i, j] : arm_.self_pairs()) {
+      const col::Capsule& a = caps_[static_cast<std::size_t>(i)];
+      const col::Capsule& b = caps_[static_cast<std::size_t>(j)];
+      // Bounding spheres of the two segments first (a lower bound on the signed distance).
+      const double lower = (0.5 * (a.a + a.b - b.a - b.b)).norm() - 0.5 * (a.b - a.a).norm() -
+                           0.5 * (b.b - b.a).norm() - a.radius_m - b.radius_m;
+      if (reported(lower) >= best) continue;
+      ++stats_.self_tests;
+      const double d =
+          reported(col::segment_segment_distance(a.a, a.b, b.a, b.b) - a.radius_m - b.radius_m);
+      if (d < best) {
+        best = d;
+        witness_ = ClearanceWitness{d, i, -1, j};
+      }
+    }
+  }
+  if (world_count_ == 0) return best;
+  // The whole arm's AABB first: an object farther from it than the bound is dropped for every
+  // capsule at once (the floor, the legs, the shelf, most instruments).
+  col::Aabb arm_box = col::aabb_of(caps_[static_cast<std::size_t>(world_order_[0])], 0.0);
+  for (int k = 1; k < world_count_; ++k) {
+    const col::Aabb b = col::aabb_of(caps_[static_cast<std::size_t>(world_order_[k])], 0.0);
+    arm_box.min = arm_box.min.cwiseMin(b.min);
+    arm_box.max = arm_box.max.cwiseMax(b.max);
+  }
+  int near_count = 0;
+  for (int o = 0; o < object_count(); ++o) {
+    const double gap = aabb_gap(arm_box, aabbs_[static_cast<std::size_t>(o)]);
+    if (gap > 0.0 && gap >= best) continue;
+    near_[static_cast<std::size_t>(near_count++)] = o;
+  }
   // Objects whose AABB is farther than the best so far cannot lower it. Once something
   // penetrates, the other overlapping AABBs are still measured: the deepest penetration is the
   // value (a slope for the optimiser to climb out along).
-  for (int k = 0; k < world_count_; ++k) {
+  for (int k = 0; k < world_count_ && near_count > 0; ++k) {
     const int i = world_order_[static_cast<std::size_t>(k)];
     const col::Capsule& c = caps_[static_cast<std::size_t>(i)];
     const col::Aabb box = col::aabb_of(c, 0.0);
     const bool contact = contact_[static_cast<std::size_t>(i)];
-    for (int o = 0; o < object_count(); ++o) {
+    for (int n = 0; n < near_count; ++n) {
+      const int o = near_[static_cast<std::size_t>(n)];
       if (contact && o == support_) continue;
       const double gap = aabb_gap(box, aabbs_[static_cast<std::size_t>(o)]);
       if (gap > 0.0 && gap >= best) continue;
@@ -154,25 +193,6 @@ double SceneClearance::query(const core::robot::Joints& q_rad, double reach_m) {
         best = d;
         witness_ = ClearanceWitness{d, i, o, -1};
       }
-    }
-  }
-  if (!config_.self_collision) return best;
-  const double credit = config_.self_credit_m;
-  // Self distances count with the credit while apart, without it (signed) in contact.
-  auto reported = [credit](double contact) { return contact > 0.0 ? contact + credit : contact; };
-  for (const auto& [i, j] : arm_.self_pairs()) {
-    const col::Capsule& a = caps_[static_cast<std::size_t>(i)];
-    const col::Capsule& b = caps_[static_cast<std::size_t>(j)];
-    // Bounding spheres of the two segments first (a lower bound on the signed distance).
-    const double lower = (0.5 * (a.a + a.b - b.a - b.b)).norm() - 0.5 * (a.b - a.a).norm() -
-                         0.5 * (b.b - b.a).norm() - a.radius_m - b.radius_m;
-    if (reported(lower) >= best) continue;
-    ++stats_.self_tests;
-    const double d =
-        reported(col::segment_segment_distance(a.a, a.b, b.a, b.b) - a.radius_m - b.radius_m);
-    if (d < best) {
-      best = d;
-      witness_ = ClearanceWitness{d, i, -1, j};
     }
   }
   return best;

@@ -22,6 +22,7 @@
 //   grasp_clearance_us_checker     ArmCollisionChecker::clearance() twice (the full arm against the
 //                                  scene without the table, the arm without fingers against the
 //                                  table): every capsule × object, FCL distance for the flask
+//   grasp_clearance_us_checker_without_mesh  the same with the flask removed (FCL's share)
 //   grasp_clearance_us_unbounded   SceneClearance without the bound (cull by the best so far)
 //   grasp_clearance_us             SceneClearance as used (bounded at 5 cm)
 //   grasp_ms_per_selection_checker the selection with the checker pair as its clearance
@@ -341,12 +342,21 @@ int main(int argc, char** argv) {
   grasp::SelectorConfig cfg;
   cfg.weights.distance = 0.0;  // no current configuration: rank by manipulability alone
   grasp::SceneClearanceConfig ccfg;
+  bool quick = false;  // --quick 1: quality figures only (no timing rounds)
+  // --grid-cache FILE: the grid optima, read when FILE exists (same --poses and --seed), else
+  // computed and written (for trying selector variants quickly).
+  std::string grid_cache;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--poses") == 0) poses = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--seed") == 0) seed = std::strtoull(argv[i + 1], nullptr, 10);
     if (std::strcmp(argv[i], "--starts") == 0) cfg.starts = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--local-evals") == 0) cfg.local_evaluations = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--reach") == 0) ccfg.reach_m = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--start-tolerance") == 0)
+      cfg.start_clearance_tolerance_m = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--kept") == 0) cfg.kept_per_branch = std::atoi(argv[i + 1]);
+    if (std::strcmp(argv[i], "--quick") == 0) quick = std::atoi(argv[i + 1]) != 0;
+    if (std::strcmp(argv[i], "--grid-cache") == 0) grid_cache = argv[i + 1];
     if (std::strcmp(argv[i], "--yaw-step") == 0)
       cfg.prescreen_yaw_step_rad = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--algorithm") == 0) {
@@ -372,6 +382,15 @@ int main(int argc, char** argv) {
   std::vector<robot::Pose> T_objects;
   for (int i = 0; i < poses; ++i) T_objects.push_back(object_pose(rng, scene));
 
+  std::vector<double> grid_best(static_cast<std::size_t>(poses), -1.0);
+  if (!grid_cache.empty()) {
+    if (FILE* f = std::fopen(grid_cache.c_str(), "r")) {
+      for (double& g : grid_best) {
+        if (std::fscanf(f, "%lf", &g) != 1) g = -1.0;
+      }
+      std::fclose(f);
+    }
+  }
   int within2 = 0, within5 = 0, fixed2 = 0, fixed5 = 0, peer2 = 0, grid_infeasible = 0;
   int violations = 0, support_not_table = 0;
   long evaluations = 0;
@@ -392,7 +411,13 @@ int main(int argc, char** argv) {
         clearance.object_name(clearance.support_object()) != "table_top") {
       ++support_not_table;
     }
-    const GridResult g = grid_search(model, frames, clearance, family, cfg, T_o);
+    GridResult g;
+    if (grid_best[static_cast<std::size_t>(i)] >= 0.0) {
+      g.best_manipulability = grid_best[static_cast<std::size_t>(i)];
+    } else {
+      g = grid_search(model, frames, clearance, family, cfg, T_o);
+      grid_best[static_cast<std::size_t>(i)] = g.best_manipulability;
+    }
     const grasp::GraspChoice pc = peer_select(selector, req, family, cfg, seed);
     const bool peer_met = constraints_met(model, frames, checker, family, cfg, T_o, pc);
     const grasp::GraspChoice fixed = selector.evaluate(req, 0, grasp::GraspParams{});
@@ -429,11 +454,30 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (!grid_cache.empty()) {
+    if (FILE* f = std::fopen(grid_cache.c_str(), "w")) {
+      for (const double g : grid_best) std::fprintf(f, "%.17g\n", g);
+      std::fclose(f);
+    }
+  }
+  if (quick) {
+    std::printf("RESULT grasp_within_2pct %.4f fraction\n", static_cast<double>(within2) / poses);
+    std::printf("RESULT grasp_evaluations_mean %.1f evaluations\n",
+                static_cast<double>(evaluations) / poses);
+    std::printf("RESULT grasp_clearance_queries_mean %.1f queries\n",
+                static_cast<double>(queries) / poses);
+    return 0;
+  }
   // Clearance cost per query, on the configurations the selections asked about (all objects on
   // the table top: one support for every recorded query).
   double checksum = 0.0;
   const std::vector<robot::Joints> qs = recording.kept;
   const double us_checker = us_per_query(checker, qs, T_objects[0], checksum);
+  col::Scene boxes = scene;  // the same without the flask: FCL's share of the checker's time
+  std::erase_if(boxes.objects,
+                [](const col::SceneObject& o) { return o.kind != col::SceneObject::Kind::kBox; });
+  CheckerClearance checker_boxes(boxes, "table_top", arm, link_frames, ccfg.self_credit_m);
+  const double us_checker_boxes = us_per_query(checker_boxes, qs, T_objects[0], checksum);
   const double us_unbounded = us_per_query(unbounded, qs, T_objects[0], checksum);
   clearance.reset_stats();
   const double us_ours = us_per_query(clearance, qs, T_objects[0], checksum);
@@ -484,6 +528,7 @@ int main(int argc, char** argv) {
   std::printf("RESULT grasp_clearance_queries_mean %.1f queries\n",
               static_cast<double>(queries) / poses);
   std::printf("RESULT grasp_clearance_us_checker %.3f us\n", us_checker);
+  std::printf("RESULT grasp_clearance_us_checker_without_mesh %.3f us\n", us_checker_boxes);
   std::printf("RESULT grasp_clearance_us_unbounded %.3f us\n", us_unbounded);
   std::printf("RESULT grasp_clearance_us %.3f us\n", us_ours);
   std::printf("RESULT grasp_clearance_vs_checker_time_ratio %.4f x\n", us_ours / us_checker);

@@ -41,6 +41,9 @@ struct SelectorConfig {
   double prescreen_tilt_fraction = 0.6;    // ring of 4 tilts at this fraction of the tolerance
   int kept_per_branch = 4;                 // prescreen candidates kept per (family, branch)
   int starts = 3;
+  // A prescreen candidate this far inside the clearance margin may still start a local run (the
+  // clearance is signed: COBYLA climbs out); 0: clear starts only.
+  double start_clearance_tolerance_m = 0.02;
   int local_evaluations = 40;  // per start
   double hysteresis = 0.1;     // objective units (log manipulability: about 10 %)
   std::uint64_t seed = 1;

@@ -121,6 +121,7 @@ class SceneClearance final : public ClearanceModel {
   std::vector<collision::CollisionWorld> objects_;  // one world per scene object
   std::vector<collision::Aabb> aabbs_;
   std::vector<Box> boxes_;
+  std::vector<int> near_;  // per query: the objects near the arm's AABB
   collision::ArmCapsuleModel arm_;
   const collision::LinkFrameSource* kinematics_;
   SceneClearanceConfig config_;
