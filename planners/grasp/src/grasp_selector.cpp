@@ -93,6 +93,12 @@ struct GraspSelector::Impl {
   std::array<Candidate, kMaxStarts> backups{};  // collide, largest clearance first
   std::array<double, kMaxStarts> backup_clearance{};
   int backup_count = 0;
+  // A candidate whose symmetry copies are being tried (one per pick step).
+  bool pending = false;
+  Candidate pending_origin{};
+  Candidate pending_c{};  // the clearest copy so far
+  double pending_clearance = 0.0;
+  int pending_copy = 1;
   int local_index = 0;
   // When every start ended infeasible: one more round from the next distinct basins of the
   // prescreen, whatever their clearance (the signed clearance leads COBYLA out of a collision).
@@ -329,6 +335,26 @@ struct GraspSelector::Impl {
         return;
       }
     }
+    if (pending) {
+      // A symmetry copy of the pending candidate: the same grasp with θ6 turned, the wrist
+      // camera on the other side. One evaluation per call.
+      const GraspFamily& f = req.families[pending_c.family];
+      GraspParams p = pending_origin.params;
+      p.yaw_rad += pending_copy * (kTwoPi / f.copies());
+      ++pending_copy;
+      spend();
+      ConfigScore s;
+      double clearance = 0.0;
+      if (score_branch(f, p, pending_origin.branch, s, clearance) &&
+          s.failed != Infeasible::kUnreachable && clearance > pending_clearance) {
+        pending_c = {s.objective, p, s.q_rad, pending_origin.family, pending_origin.branch};
+        pending_clearance = clearance;
+      }
+      if (pending_copy < f.copies() && !start_clear(pending_clearance)) return;
+      pending = false;
+      accept(pending_c, pending_clearance);
+      return;
+    }
     if (pick_index >= merged_count) return;
     const Candidate& c = merged[static_cast<std::size_t>(pick_index++)];
     for (int i = 0; i < start_count; ++i) {
@@ -339,9 +365,30 @@ struct GraspSelector::Impl {
       spend();
       clearance = self->clearance_->clearance_m(c.q);
     }
-    // A start may be slightly in collision: the clearance is signed, so COBYLA climbs out, and
-    // the best basin is often one whose lattice point grazes an instrument.
-    if (clearance >= cfg().constraints.min_clearance_m - cfg().start_clearance_tolerance_m) {
+    // An axial family's copies reach the same grasp with θ6 turned by the period: the arm is
+    // the same but a non-symmetric tool (the wrist camera) is not, so a candidate that is not
+    // clear is tried in its other copies before it is given up.
+    const GraspFamily& f = req.families[c.family];
+    if (!start_clear(clearance) && f.axial() && f.copies() > 1) {
+      pending = true;
+      pending_origin = c;
+      pending_c = c;
+      pending_clearance = clearance;
+      pending_copy = 1;
+      return;
+    }
+    accept(c, clearance);
+  }
+
+  // A start may be slightly in collision: the clearance is signed, so COBYLA climbs out, and
+  // the best basin is often one whose lattice point grazes an instrument.
+  bool start_clear(double clearance) const {
+    return clearance >= cfg().constraints.min_clearance_m - cfg().start_clearance_tolerance_m;
+  }
+
+  // Starts from c when it is clear enough, else keeps it among the backups.
+  void accept(const Candidate& c, double clearance) {
+    if (start_clear(clearance)) {
       ConfigScore s =
           score_configuration(model(), c.q, current(), cfg().weights, cfg().constraints);
       const Best b{clearance >= cfg().constraints.min_clearance_m, c.params, s, clearance};
@@ -364,7 +411,7 @@ struct GraspSelector::Impl {
   }
 
   bool pick_finished() const {
-    return warm_done && (start_count >= wanted_starts() || pick_index >= merged_count);
+    return warm_done && !pending && (start_count >= wanted_starts() || pick_index >= merged_count);
   }
 
   void end_pick() {
@@ -693,6 +740,7 @@ bool GraspSelector::start(const GraspRequest& request) {
   s.local_index = 0;
   s.rescued = false;
   s.tried_count = 0;
+  s.pending = false;
   s.chosen = {};
   result_ = GraspChoice{};
   return true;

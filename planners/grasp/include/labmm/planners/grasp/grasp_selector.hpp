@@ -37,9 +37,9 @@ struct SelectorConfig {
   ObjectiveWeights weights{};
   Constraints constraints{};
   LocalAlgorithm algorithm = LocalAlgorithm::kCobyla;
-  double prescreen_yaw_step_rad = 0.2618;  // 15°
-  double prescreen_tilt_fraction = 0.6;    // ring of 4 tilts at this fraction of the tolerance
-  int kept_per_branch = 4;                 // prescreen candidates kept per (family, branch)
+  double prescreen_yaw_step_rad = 0.2;   // 11.5°: 16 yaws over a π period
+  double prescreen_tilt_fraction = 0.6;  // ring of 4 tilts at this fraction of the tolerance
+  int kept_per_branch = 4;               // prescreen candidates kept per (family, branch)
   int starts = 3;
   // A prescreen candidate this far inside the clearance margin may still start a local run (the
   // clearance is signed: COBYLA climbs out); 0: clear starts only.
