@@ -74,6 +74,13 @@ SceneClearance::SceneClearance(const col::Scene& scene, const col::ArmCapsuleMod
     box.half_extents = obj.half_extents_m;
     boxes_.push_back(box);
   }
+  for (const auto& [i, j] : arm_.self_pairs()) {
+    const col::LinkCapsule& a = arm_.capsule(i);
+    const col::LinkCapsule& b = arm_.capsule(j);
+    pairs_.push_back({i, j,
+                      0.5 * (a.b_local - a.a_local).norm() + 0.5 * (b.b_local - b.a_local).norm() +
+                          a.radius_m + b.radius_m});
+  }
   // Distal capsules (tool, wrists) are nearest the table: testing them first makes the bound
   // tight early, so the AABB cull drops most of the rest.
   for (int i = arm_.capsule_count() - 1; i >= 0; --i) {
@@ -144,30 +151,33 @@ double SceneClearance::query(const core::robot::Joints& q_rad, double reach_m) {
     const double credit = config_.self_credit_m;
     // Self distances count with the credit while apart, without it (signed) in contact.
     auto reported = [credit](double contact) { return contact > 0.0 ? contact + credit : contact; };
-    for (const auto& [i, j] : arm_.self_pairs()) {
-      const col::Capsule& a = caps_[static_cast<std::size_t>(i)];
-      const col::Capsule& b = caps_[static_cast<std::size_t>(j)];
-      // Bounding spheres of the two segments first (a lower bound on the signed distance).
-      const double lower = (0.5 * (a.a + a.b - b.a - b.b)).norm() - 0.5 * (a.b - a.a).norm() -
-                           0.5 * (b.b - b.a).norm() - a.radius_m - b.radius_m;
+    for (const SelfPair& pair : pairs_) {
+      const col::Capsule& a = caps_[static_cast<std::size_t>(pair.i)];
+      const col::Capsule& b = caps_[static_cast<std::size_t>(pair.j)];
+      // Bounding spheres of the two segments first (a lower bound on the signed distance; the
+      // segment lengths and radii are constants of the model).
+      const double lower = (0.5 * (a.a + a.b - b.a - b.b)).norm() - pair.reach_m;
       if (reported(lower) >= best) continue;
       ++stats_.self_tests;
       const double d =
           reported(col::segment_segment_distance(a.a, a.b, b.a, b.b) - a.radius_m - b.radius_m);
       if (d < best) {
         best = d;
-        witness_ = ClearanceWitness{d, i, -1, j};
+        witness_ = ClearanceWitness{d, pair.i, -1, pair.j};
       }
     }
   }
   if (world_count_ == 0) return best;
   // The whole arm's AABB first: an object farther from it than the bound is dropped for every
   // capsule at once (the floor, the legs, the shelf, most instruments).
-  col::Aabb arm_box = col::aabb_of(caps_[static_cast<std::size_t>(world_order_[0])], 0.0);
+  for (int k = 0; k < world_count_; ++k) {
+    boxes_of_caps_[static_cast<std::size_t>(k)] = col::aabb_of(
+        caps_[static_cast<std::size_t>(world_order_[static_cast<std::size_t>(k)])], 0.0);
+  }
+  col::Aabb arm_box = boxes_of_caps_[0];
   for (int k = 1; k < world_count_; ++k) {
-    const col::Aabb b = col::aabb_of(caps_[static_cast<std::size_t>(world_order_[k])], 0.0);
-    arm_box.min = arm_box.min.cwiseMin(b.min);
-    arm_box.max = arm_box.max.cwiseMax(b.max);
+    arm_box.min = arm_box.min.cwiseMin(boxes_of_caps_[static_cast<std::size_t>(k)].min);
+    arm_box.max = arm_box.max.cwiseMax(boxes_of_caps_[static_cast<std::size_t>(k)].max);
   }
   int near_count = 0;
   for (int o = 0; o < object_count(); ++o) {
@@ -181,7 +191,7 @@ double SceneClearance::query(const core::robot::Joints& q_rad, double reach_m) {
   for (int k = 0; k < world_count_ && near_count > 0; ++k) {
     const int i = world_order_[static_cast<std::size_t>(k)];
     const col::Capsule& c = caps_[static_cast<std::size_t>(i)];
-    const col::Aabb box = col::aabb_of(c, 0.0);
+    const col::Aabb& box = boxes_of_caps_[static_cast<std::size_t>(k)];
     const bool contact = contact_[static_cast<std::size_t>(i)];
     for (int n = 0; n < near_count; ++n) {
       const int o = near_[static_cast<std::size_t>(n)];

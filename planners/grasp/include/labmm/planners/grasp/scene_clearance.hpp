@@ -122,6 +122,13 @@ class SceneClearance final : public ClearanceModel {
   std::vector<collision::Aabb> aabbs_;
   std::vector<Box> boxes_;
   std::vector<int> near_;  // per query: the objects near the arm's AABB
+  struct SelfPair {
+    int i = 0;
+    int j = 0;
+    double reach_m = 0.0;  // half lengths + radii: the bounding-sphere test's constant
+  };
+  std::vector<SelfPair> pairs_;
+  std::array<collision::Aabb, collision::ArmCapsuleModel::kMaxCapsules> boxes_of_caps_{};
   collision::ArmCapsuleModel arm_;
   const collision::LinkFrameSource* kinematics_;
   SceneClearanceConfig config_;
