@@ -81,6 +81,13 @@ TEST(SceneClearance, EqualsArmCollisionCheckerQueriesBelowItsReach) {
     T_tcp.rotate(Eigen::AngleAxisd(rng.uniform(-kPi, kPi), Eigen::Vector3d::UnitZ()));
     T_tcp.rotate(Eigen::AngleAxisd(rng.uniform(-0.3, 0.3), Eigen::Vector3d::UnitX()));
     T_tcp.translate(Eigen::Vector3d(0.0, 0.0, rng.uniform(-0.15, 0.03)));
+    if (i % 4 == 0) {
+      // Every fourth case the tool points horizontally at the flask from a few centimetres (the
+      // flask is out of reach from above), so that its FCL mesh is measured at any --cases.
+      T_tcp = at(rng.uniform(0.81, 0.83), rng.uniform(-0.27, -0.23), rng.uniform(0.36, 0.45)) *
+              Pose(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY())) *
+              Pose(Eigen::AngleAxisd(rng.uniform(-kPi, kPi), Eigen::Vector3d::UnitZ()));
+    }
     const robot::IkSolutions sol = robot::solve_ik(lab.model, flange_for(T_tcp));
     for (int k = 0; k < sol.count; ++k) qs.push_back(sol.q[static_cast<std::size_t>(k)]);
     robot::Joints q;
