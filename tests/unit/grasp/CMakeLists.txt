@@ -10,3 +10,15 @@ labmm_add_test(NAME grasp_selector_test SOURCES grasp_selector_test.cpp LABELS u
 # binary, not run under the sanitizers (which intercept allocation themselves).
 labmm_add_test(NAME grasp_no_allocation_test SOURCES grasp_no_allocation_test.cpp LABELS unit
   LIBS labmm_grasp labmm_collision labmm_robot labmm_test_counting_allocator ARGS --cases 20)
+# `labmm grasp` in the built-in lab scene: a grasp on the table (the fingers may touch the table
+# top, its support) and one sunk into the table (refused: the gripper body would be in it).
+if(NOT LABMM_SANITIZE AND TARGET labmm)
+  add_test(NAME grasp_command_smoke
+    COMMAND labmm grasp --object-pose "1 0 0 0.65  0 1 0 0.0  0 0 1 0.33  0 0 0 1" --json)
+  set_tests_properties(grasp_command_smoke PROPERTIES LABELS unit TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "\"status\":\"ok\".*\"support\":\"table_top\"")
+  add_test(NAME grasp_command_collision
+    COMMAND labmm grasp --object-pose "1 0 0 0.6  0 1 0 0.0  0 0 1 0.22  0 0 0 1" --json)
+  set_tests_properties(grasp_command_collision PROPERTIES LABELS unit TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "\"reason\":\"collision\".*\"status\":\"infeasible\"")
+endif()
