@@ -93,7 +93,18 @@ struct GraspSelector::Impl {
   std::array<Candidate, kMaxStarts> backups{};  // collide, largest clearance first
   std::array<double, kMaxStarts> backup_clearance{};
   int backup_count = 0;
+  // A candidate whose symmetry copies are being tried (one per pick step).
+  bool pending = false;
+  Candidate pending_origin{};
+  Candidate pending_c{};  // the clearest copy so far
+  double pending_clearance = 0.0;
+  int pending_copy = 1;
   int local_index = 0;
+  // When every start ended infeasible: one more round from the next distinct basins of the
+  // prescreen, whatever their clearance (the signed clearance leads COBYLA out of a collision).
+  bool rescued = false;
+  std::array<Candidate, kMaxStarts> tried{};
+  int tried_count = 0;
 
   // The local run in progress.
   Start* run = nullptr;
@@ -324,6 +335,26 @@ struct GraspSelector::Impl {
         return;
       }
     }
+    if (pending) {
+      // A symmetry copy of the pending candidate: the same grasp with θ6 turned, the wrist
+      // camera on the other side. One evaluation per call.
+      const GraspFamily& f = req.families[pending_c.family];
+      GraspParams p = pending_origin.params;
+      p.yaw_rad += pending_copy * (kTwoPi / f.copies());
+      ++pending_copy;
+      spend();
+      ConfigScore s;
+      double clearance = 0.0;
+      if (score_branch(f, p, pending_origin.branch, s, clearance) &&
+          s.failed != Infeasible::kUnreachable && clearance > pending_clearance) {
+        pending_c = {s.objective, p, s.q_rad, pending_origin.family, pending_origin.branch};
+        pending_clearance = clearance;
+      }
+      if (pending_copy < f.copies() && !start_clear(pending_clearance)) return;
+      pending = false;
+      accept(pending_c, pending_clearance);
+      return;
+    }
     if (pick_index >= merged_count) return;
     const Candidate& c = merged[static_cast<std::size_t>(pick_index++)];
     for (int i = 0; i < start_count; ++i) {
@@ -334,11 +365,34 @@ struct GraspSelector::Impl {
       spend();
       clearance = self->clearance_->clearance_m(c.q);
     }
-    if (clearance >= cfg().constraints.min_clearance_m) {
+    // An axial family's copies reach the same grasp with θ6 turned by the period: the arm is
+    // the same but a non-symmetric tool (the wrist camera) is not, so a candidate that is not
+    // clear is tried in its other copies before it is given up.
+    const GraspFamily& f = req.families[c.family];
+    if (!start_clear(clearance) && f.axial() && f.copies() > 1) {
+      pending = true;
+      pending_origin = c;
+      pending_c = c;
+      pending_clearance = clearance;
+      pending_copy = 1;
+      return;
+    }
+    accept(c, clearance);
+  }
+
+  // A start may be slightly in collision: the clearance is signed, so COBYLA climbs out, and
+  // the best basin is often one whose lattice point grazes an instrument.
+  bool start_clear(double clearance) const {
+    return clearance >= cfg().constraints.min_clearance_m - cfg().start_clearance_tolerance_m;
+  }
+
+  // Starts from c when it is clear enough, else keeps it among the backups.
+  void accept(const Candidate& c, double clearance) {
+    if (start_clear(clearance)) {
       ConfigScore s =
           score_configuration(model(), c.q, current(), cfg().weights, cfg().constraints);
-      const Best b{true, c.params, s, clearance};
-      add_start(c, &b);
+      const Best b{clearance >= cfg().constraints.min_clearance_m, c.params, s, clearance};
+      add_start(c, b.valid ? &b : nullptr);
       return;
     }
     note_failure(Infeasible::kCollision);
@@ -357,7 +411,7 @@ struct GraspSelector::Impl {
   }
 
   bool pick_finished() const {
-    return warm_done && (start_count >= wanted_starts() || pick_index >= merged_count);
+    return warm_done && !pending && (start_count >= wanted_starts() || pick_index >= merged_count);
   }
 
   void end_pick() {
@@ -368,6 +422,29 @@ struct GraspSelector::Impl {
     }
     local_index = 0;
     phase = Phase::kLocal;
+  }
+
+  // Starts the rescue round; false when there is nothing left to try.
+  bool begin_rescue() {
+    rescued = true;
+    tried_count = 0;
+    for (int i = 0; i < start_count; ++i) {
+      tried[static_cast<std::size_t>(tried_count++)] = starts[static_cast<std::size_t>(i)].origin;
+    }
+    start_count = 0;
+    for (; pick_index < merged_count && start_count < wanted_starts(); ++pick_index) {
+      const Candidate& c = merged[static_cast<std::size_t>(pick_index)];
+      bool fresh = true;
+      for (int i = 0; fresh && i < tried_count; ++i) {
+        fresh = !same_basin(tried[static_cast<std::size_t>(i)], c);
+      }
+      for (int i = 0; fresh && i < start_count; ++i) {
+        fresh = !same_basin(starts[static_cast<std::size_t>(i)].origin, c);
+      }
+      if (fresh) add_start(c, nullptr);
+    }
+    local_index = 0;
+    return start_count > 0;
   }
 
   // ---- local runs -----------------------------------------------------------------------
@@ -648,6 +725,7 @@ bool GraspSelector::start(const GraspRequest& request) {
   s.has_current = request.q_current_rad != nullptr;
   if (s.has_current) s.q_current = *request.q_current_rad;
   s.req.q_current_rad = nullptr;  // copied: the caller's vector need not outlive start()
+  if (clearance_ != nullptr) clearance_->set_object(request.T_base_object);
   s.phase = Impl::Phase::kPrescreen;
   s.evaluations = 0;
   s.furthest = Infeasible::kNone;
@@ -660,6 +738,9 @@ bool GraspSelector::start(const GraspRequest& request) {
   s.start_count = 0;
   s.backup_count = 0;
   s.local_index = 0;
+  s.rescued = false;
+  s.tried_count = 0;
+  s.pending = false;
   s.chosen = {};
   result_ = GraspChoice{};
   return true;
@@ -699,6 +780,7 @@ StepResult GraspSelector::step(int max_evaluations) {
         }
         if (s.local_index >= s.start_count) {
           s.choose();
+          if (!s.chosen.valid && !s.rescued && s.begin_rescue()) break;
           s.phase = Phase::kFinish;
           break;
         }
@@ -745,6 +827,7 @@ GraspChoice GraspSelector::evaluate(const GraspRequest& request, int family,
   s.has_current = request.q_current_rad != nullptr;
   if (s.has_current) s.q_current = *request.q_current_rad;
   s.req.q_current_rad = nullptr;
+  if (clearance_ != nullptr) clearance_->set_object(request.T_base_object);
   s.furthest = Infeasible::kNone;
   s.phase = Impl::Phase::kIdle;
   const GraspFamily& f = request.families[family];
