@@ -18,6 +18,24 @@ int PlanarDetector::add_template(const PlanarTemplate& tpl) {
   std::vector<cv::KeyPoint> kp;
   cv::Mat desc;
   extractor_.extract(tpl.grey(), config_.max_template_features, kp, desc);
+  if (config_.min_feature_image_px > 0.0 && config_.nearest_distance_m > 0.0 && !kp.empty()) {
+    const double m_max =
+        config_.focal_hint_px * (tpl.width_m() / tpl.width_px()) / config_.nearest_distance_m;
+    const double min_size = config_.min_feature_image_px / m_max;
+    std::vector<cv::KeyPoint> kept;
+    cv::Mat kept_desc;
+    for (std::size_t i = 0; i < kp.size(); ++i) {
+      if (static_cast<double>(kp[i].size) >= min_size) {
+        kept.push_back(kp[i]);
+        kept_desc.push_back(desc.row(static_cast<int>(i)));
+      }
+    }
+    // A template so small that nothing survives keeps all of its features.
+    if (kept.size() >= 16) {
+      kp = std::move(kept);
+      desc = kept_desc;
+    }
+  }
   auto entry = std::make_unique<TemplateEntry>(tpl, config_);
   entry->keypoints = std::move(kp);
   entry->first_row = all_descriptors_.rows;
@@ -49,9 +67,10 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
   make_grey(frame.image);
   const double s = config_.detect_scale;
   const bool scaled = s > 0.0 && s < 1.0;
-  Detection d = detect_at(frame, only, scaled ? s : 1.0);
+  const cv::Rect whole(0, 0, grey_.cols, grey_.rows);
+  Detection d = detect_at(frame, only, scaled ? s : 1.0, whole);
   if (!d.detected && scaled && config_.full_resolution_fallback) {
-    Detection full = detect_at(frame, only, 1.0);
+    Detection full = detect_at(frame, only, 1.0, whole);
     if (full.detected || static_cast<int>(full.gate) > static_cast<int>(d.gate)) {
       d = std::move(full);
     }
@@ -59,14 +78,33 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
   return d;
 }
 
-Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale) {
+Detection PlanarDetector::detect_region(const FrameView& frame, const cv::Rect& region,
+                                        double scale, int only) {
+  make_grey(frame.image);
+  const cv::Rect r = region & cv::Rect(0, 0, grey_.cols, grey_.rows);
+  if (r.width < 16 || r.height < 16 || !(scale > 0.0)) {
+    return Detection{};
+  }
+  return detect_at(frame, only, std::min(scale, 1.0), r);
+}
+
+Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale,
+                                    const cv::Rect& region) {
+  region_origin_ = cv::Point2f(static_cast<float>(region.x), static_cast<float>(region.y));
+  const cv::Mat src = grey_(region);
+  // The feature budget (max_scene_features is that of a ½-scale frame) follows the square root
+  // of the pixels searched: twice it for the full-resolution frame, less for a small region.
+  int budget = config_.max_scene_features;
+  if (budget > 0) {
+    const double pixels = static_cast<double>(region.area()) * scale * scale /
+                          (static_cast<double>(grey_.total()) * 0.25);
+    budget = static_cast<int>(std::lround(budget * std::clamp(std::sqrt(pixels), 0.25, 2.0)));
+  }
   if (scale < 1.0) {
-    cv::resize(grey_, small_, cv::Size(), scale, scale, cv::INTER_AREA);
-    extractor_.extract(small_, config_.max_scene_features, scene_keypoints_, scene_descriptors_);
+    cv::resize(src, small_, cv::Size(), scale, scale, cv::INTER_AREA);
+    extractor_.extract(small_, budget, scene_keypoints_, scene_descriptors_);
   } else {
-    // Full resolution has four times the features of the ½ image: allow twice the budget.
-    extractor_.extract(grey_, config_.max_scene_features > 0 ? 2 * config_.max_scene_features : 0,
-                       scene_keypoints_, scene_descriptors_);
+    extractor_.extract(src, budget, scene_keypoints_, scene_descriptors_);
   }
   if (matcher_) {
     matcher_->match(scene_descriptors_, all_matches_);
@@ -111,8 +149,9 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index, double s
   for (const auto& m : matches_) {
     src_.push_back(e.keypoints[static_cast<std::size_t>(m.template_index)].pt);
     const cv::Point2f p = scene_keypoints_[static_cast<std::size_t>(m.scene_index)].pt;
-    dst_.emplace_back(static_cast<float>((static_cast<double>(p.x) + 0.5) / s - 0.5),
-                      static_cast<float>((static_cast<double>(p.y) + 0.5) / s - 0.5));
+    dst_.emplace_back(
+        static_cast<float>((static_cast<double>(p.x) + 0.5) / s - 0.5) + region_origin_.x,
+        static_cast<float>((static_cast<double>(p.y) + 0.5) / s - 0.5) + region_origin_.y);
   }
   const int method = config_.homography == HomographyMethod::kUsac ? cv::USAC_MAGSAC : cv::RANSAC;
   const cv::Mat hm =

@@ -1,5 +1,9 @@
 #include "labmm/core/vision/planar_tracker.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 #include <opencv2/imgproc.hpp>
 
 #include "labmm/core/vision/quad_gate.hpp"
@@ -13,6 +17,68 @@ void PlanarTracker::reset() {
   state_ = TrackState::kSearching;
   template_index_ = -1;
   has_prev_ = false;
+  has_last_ = false;
+  lost_frames_ = 0;
+  search_step_ = 0;
+}
+
+Detection PlanarTracker::search(const FrameView& frame) {
+  if (!config_.bounded_search) {
+    return detector_->detect(frame);
+  }
+  const cv::Size size = frame.image.size();
+  const double s0 = detector_->config().detect_scale;
+  const double base_scale = s0 > 0.0 && s0 < 1.0 ? s0 : 1.0;
+  // The pixels one attempt may search: those of the whole frame at the detector's scale.
+  const double budget_px = static_cast<double>(size.area()) * base_scale * base_scale;
+  auto scale_for = [&](const cv::Rect& r) {
+    return std::clamp(std::sqrt(budget_px / std::max(1, r.area())), base_scale, 1.0);
+  };
+  ++lost_frames_;
+  const cv::Rect whole(0, 0, size.width, size.height);
+  // Recently lost: the last region and the whole frame take turns (the region first, at up to
+  // full resolution: an occluded or far object is found where it was).
+  const bool recent = has_last_ && template_index_ >= 0 && lost_frames_ <= config_.region_frames;
+  if (recent && lost_frames_ % 2 == 0) {
+    return detector_->detect_region(frame, whole, base_scale);
+  }
+  if (recent) {
+    const PlanarTemplate& tpl = detector_->template_at(template_index_);
+    std::array<cv::Point2d, 4> q{};
+    if (project_corners(h_, tpl.width_px(), tpl.height_px(), q)) {
+      double x0 = q[0].x;
+      double x1 = q[0].x;
+      double y0 = q[0].y;
+      double y1 = q[0].y;
+      for (const auto& p : q) {
+        x0 = std::min(x0, p.x);
+        x1 = std::max(x1, p.x);
+        y0 = std::min(y0, p.y);
+        y1 = std::max(y1, p.y);
+      }
+      const double m = config_.region_margin * std::max(x1 - x0, y1 - y0) + 16.0;
+      cv::Rect region(static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m)),
+                      static_cast<int>(std::ceil(x1 - x0 + 2.0 * m)),
+                      static_cast<int>(std::ceil(y1 - y0 + 2.0 * m)));
+      region &= cv::Rect(0, 0, size.width, size.height);
+      if (region.width >= 32 && region.height >= 32) {
+        return detector_->detect_region(frame, region, scale_for(region));
+      }
+    }
+  }
+  // Nothing to go by: the whole frame at the detector's scale, then its tiles, one per frame.
+  const int step = search_step_;
+  search_step_ = (search_step_ + 1) % 5;
+  if (step == 0 || base_scale >= 1.0) {
+    return detector_->detect_region(frame, whole, base_scale);
+  }
+  // Tiles of 5/8 of the frame, overlapping by 1/4 of it: an object up to a quarter of the frame
+  // wide lies whole inside one of them.
+  const int tw = size.width * 5 / 8;
+  const int th = size.height * 5 / 8;
+  const int k = step - 1;
+  const cv::Rect tile((k % 2) * (size.width - tw), (k / 2) * (size.height - th), tw, th);
+  return detector_->detect_region(frame, tile, scale_for(tile));
 }
 
 bool PlanarTracker::track(const FrameView& frame, Detection& out) {
@@ -67,12 +133,15 @@ TrackUpdate PlanarTracker::update(const FrameView& frame) {
     }
   }
   u.redetected = true;
-  u.detection = detector_->detect(frame);
+  u.detection = search(frame);
   if (u.detection.detected) {
     state_ = TrackState::kTracking;
     template_index_ = u.detection.template_index;
     h_ = u.detection.h;
     has_prev_ = false;
+    has_last_ = true;
+    lost_frames_ = 0;
+    search_step_ = 0;
   } else if (state_ != TrackState::kLost) {
     state_ = TrackState::kSearching;
   }

@@ -50,6 +50,14 @@ struct DetectorConfig {
   int sift_octave_layers = 3;
   int max_scene_features = 1500;     // 0: no limit (binary detectors need one)
   int max_template_features = 0;     // 0: all (a capped template keeps only fine-scale features)
+  // Template features too fine to ever be seen: at the nearest working distance the template is
+  // magnified by m = focal · (metric width / pixel width) / distance, and a template feature of
+  // size s appears with size m·s. Below min_feature_image_px (≈ SIFT's finest scale in the ½
+  // image, in full-resolution pixels) it is never detected in the scene, yet it fills the search
+  // index (83 % of a 752-px painting's features) and only ever yields wrong matches. 0: keep all.
+  double min_feature_image_px = 3.0;
+  double nearest_distance_m = 0.25;
+  double focal_hint_px = 615.0;  // a D435 colour camera at 640×480
   double ransac_threshold_px = 4.0;  // full-resolution pixels
   bool refine = true;                // direct template alignment after the coarse fit
   int refine_iterations = 2;
@@ -73,6 +81,7 @@ inline DetectorConfig source_method_config() {
   c.full_resolution_fallback = false;
   c.max_scene_features = 0;
   c.max_template_features = 0;
+  c.min_feature_image_px = 0.0;
   c.ransac_threshold_px = 5.0;
   c.refine = false;
   c.gates.min_inliers = 10;

@@ -40,6 +40,15 @@ class PlanarDetector {
   // The best passing detection over all templates (or `only` when ≥ 0).
   Detection detect(const FrameView& frame, int only = -1);
 
+  // One detection attempt inside `region` of the image (clipped to it), with features found on
+  // that region resized by `scale` (0 < scale ≤ 1), and no full-resolution retry: the bounded
+  // search of the tracker (the predicted region after a loss, or one tile of a sliced full-
+  // resolution scan). Its cost grows with region area × scale², so a small region can be
+  // searched at full resolution for the price of a ½-scale full frame. Image coordinates stay
+  // those of the whole frame.
+  Detection detect_region(const FrameView& frame, const cv::Rect& region, double scale,
+                          int only = -1);
+
   // The grey full-resolution image of the last detect() (the tracker reuses it).
   const cv::Mat& grey() const { return grey_; }
   HomographyRefiner& refiner(int i) { return templates_[static_cast<std::size_t>(i)]->refiner; }
@@ -59,7 +68,7 @@ class PlanarDetector {
     HomographyRefiner refiner;
   };
 
-  Detection detect_at(const FrameView& frame, int only, double scale);
+  Detection detect_at(const FrameView& frame, int only, double scale, const cv::Rect& region);
   Detection detect_one(const FrameView& frame, int index, double scale);
   void make_grey(const cv::Mat& image);
 
@@ -75,6 +84,7 @@ class PlanarDetector {
   SeededRng rng_;
   cv::Mat grey_;
   cv::Mat small_;
+  cv::Point2f region_origin_{0.0F, 0.0F};  // of the region the scene keypoints were found in
   std::vector<cv::KeyPoint> scene_keypoints_;
   cv::Mat scene_descriptors_;
   std::vector<FeatureMatch> matches_;

@@ -20,6 +20,15 @@ struct TrackerConfig {
   double min_confirmed_ratio = 0.5;
   int min_confirmed = 20;
   bool redetect_on_loss = true;  // the same frame, so a loss costs one detection, not a frame
+  // Bounded search: every frame without a track runs exactly one detection attempt that costs
+  // about one ½-scale full-frame detection, never the detector's full-resolution retry (that
+  // retry quadrupled the worst frames). The attempts take turns: after a loss, the region
+  // around the last quadrilateral at up to full resolution; and a cycle over the whole frame at
+  // the detector's scale and four overlapping full-resolution tiles (a far object that the ½
+  // image misses is found in its tile a few frames later). false: detect() as before.
+  bool bounded_search = true;
+  double region_margin = 0.35;  // of the last quadrilateral's size, added on each side
+  int region_frames = 30;       // lost frames during which the region takes every other turn
 };
 
 struct TrackUpdate {
@@ -38,6 +47,7 @@ class PlanarTracker {
 
  private:
   bool track(const FrameView& frame, Detection& out);
+  Detection search(const FrameView& frame);
 
   PlanarDetector* detector_;
   TrackerConfig config_;
@@ -46,6 +56,9 @@ class PlanarTracker {
   cv::Matx33d h_ = cv::Matx33d::eye();
   cv::Matx33d h_prev_ = cv::Matx33d::eye();
   bool has_prev_ = false;
+  bool has_last_ = false;  // h_ holds the last tracked pose (the region to search after a loss)
+  int lost_frames_ = 0;
+  int search_step_ = 0;  // position in the whole-frame / tile cycle
   cv::Mat grey_;
 };
 
