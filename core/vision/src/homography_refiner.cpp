@@ -50,11 +50,18 @@ HomographyRefiner::HomographyRefiner(const PlanarTemplate& tpl, const DetectorCo
 
 RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h_initial,
                                        int lk_levels, int iterations, bool with_ncc) {
+  return refine(grey, h_initial, lk_levels, iterations, with_ncc, cv::Mat());
+}
+
+RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h_initial,
+                                       int lk_levels, int iterations, bool with_ncc,
+                                       const cv::Mat& occluded) {
   RefineResult r;
   cv::Matx33d h = h_initial;
   for (int it = 0; it < iterations; ++it) {
     const bool last = it + 1 == iterations;
-    if (!iterate(grey, h, it == 0 ? lk_levels : std::min(lk_levels, 1), r, last && with_ncc)) {
+    if (!iterate(grey, h, it == 0 ? lk_levels : std::min(lk_levels, 1), r, last && with_ncc,
+                 occluded)) {
       r.ok = false;
       return r;
     }
@@ -65,7 +72,7 @@ RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h
 }
 
 bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
-                                bool compute_ncc) {
+                                bool compute_ncc, const cv::Mat& occluded) {
   const int tw = tpl_->width_px();
   const int th = tpl_->height_px();
   std::array<cv::Point2f, 4> quad;
@@ -115,6 +122,9 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
                          cvRound(p.y - static_cast<float>(roi.y)));
   }
   cv::fillConvexPoly(mask_, q_roi.data(), 4, cv::Scalar(255));
+  if (!occluded.empty() && occluded.size() == grey.size()) {
+    mask_.setTo(0, occluded(roi));
+  }
   const cv::Mat scene = grey(roi);
   cv::Scalar m_s;
   cv::Scalar s_s;
@@ -214,8 +224,40 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     return false;
   }
   // Least squares + Levenberg–Marquardt on the inliers only.
-  const cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
+  cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
   h = cv::Matx33d(hl.empty() ? hm : hl);
+  if (config_.trim_residuals) {
+    // RANSAC's 1.5 px admits points that LK pulled part way (a window across an occluder's or a
+    // highlight's edge); good points agree to ~0.2 px. Drop residuals beyond 3 robust sigmas
+    // (at least 0.5 px) and fit once more.
+    residuals_.resize(inlier_template_.size());
+    for (std::size_t i = 0; i < inlier_template_.size(); ++i) {
+      const cv::Point2f d = apply(h, inlier_template_[i]) - inlier_image_[i];
+      residuals_[i] = std::sqrt(d.dot(d));
+    }
+    std::vector<float>& sorted = err_;  // reused scratch: LK's errors are no longer needed
+    sorted = residuals_;
+    std::nth_element(sorted.begin(),
+                     sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const float cut = std::max(0.5F, 3.0F * 1.4826F * sorted[sorted.size() / 2]);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < inlier_template_.size(); ++i) {
+      if (residuals_[i] <= cut) {
+        inlier_template_[kept] = inlier_template_[i];
+        inlier_image_[kept] = inlier_image_[i];
+        ++kept;
+      }
+    }
+    if (kept < inlier_template_.size() && kept >= 8) {
+      inlier_template_.resize(kept);
+      inlier_image_.resize(kept);
+      r.confirmed = static_cast<int>(kept);
+      hl = cv::findHomography(inlier_template_, inlier_image_, 0);
+      if (!hl.empty()) {
+        h = cv::Matx33d(hl);
+      }
+    }
+  }
   double sq = 0.0;
   for (std::size_t i = 0; i < inlier_template_.size(); ++i) {
     const cv::Point2f d = apply(h, inlier_template_[i]) - inlier_image_[i];

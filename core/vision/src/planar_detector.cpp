@@ -188,7 +188,31 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index, double s
   std::vector<cv::Point2f> tp;
   std::vector<cv::Point2f> ip;
   if (config_.refine) {
-    const RefineResult r = e.refiner.refine(grey_, h, 2, config_.refine_iterations);
+    RefineResult r;
+    if (config_.depth_occlusion_mask && !frame.depth.empty() && config_.refine_iterations >= 2) {
+      // First pass, then the pose it gives tells which pixels a closer surface hides, and the
+      // remaining passes leave those out.
+      r = e.refiner.refine(grey_, h, 2, 1, false);
+      if (r.ok) {
+        PoseInput in;
+        in.tpl = e.tpl.get();
+        in.camera = frame.camera;
+        in.h = r.h;
+        in.template_points = &e.refiner.template_points();
+        in.image_points = &e.refiner.image_points();
+        in.depth = frame.depth;
+        in.depth_unit_m = frame.depth_unit_m;
+        rng_ = SeededRng(config_.seed);
+        ObjectPose p;
+        const DepthPlaneResult pr =
+            estimate_pose_depth_plane(in, rng_, config_.min_depth_samples, p);
+        const cv::Mat& occ =
+            pr.ok ? occlusion_mask(frame, index, r.h, p, pr.depth_scale) : no_mask_;
+        r = e.refiner.refine(grey_, r.h, 1, config_.refine_iterations - 1, true, occ);
+      }
+    } else {
+      r = e.refiner.refine(grey_, h, 2, config_.refine_iterations);
+    }
     if (!r.ok || r.confirmed < config_.gates.min_refined_points ||
         r.confirmed < config_.gates.min_refined_ratio * r.tried) {
       d.gate = GateResult::kRefinementFailed;
@@ -214,6 +238,74 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index, double s
   }
   finish(frame, index, h, tp, ip, d);
   return d;
+}
+
+const cv::Mat& PlanarDetector::occlusion_mask(const FrameView& frame, int template_index,
+                                              const cv::Matx33d& h, const ObjectPose& pose,
+                                              double depth_scale) {
+  if (frame.depth.empty() || frame.depth.type() != CV_16UC1 || !(depth_scale > 0.0)) {
+    return no_mask_;
+  }
+  const PlanarTemplate& tpl = *templates_[static_cast<std::size_t>(template_index)]->tpl;
+  std::array<cv::Point2d, 4> q{};
+  if (!project_corners(h, tpl.width_px(), tpl.height_px(), q)) {
+    return no_mask_;
+  }
+  double x0 = q[0].x;
+  double x1 = q[0].x;
+  double y0 = q[0].y;
+  double y1 = q[0].y;
+  for (const auto& p : q) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  const cv::Rect image(0, 0, frame.depth.cols, frame.depth.rows);
+  const cv::Rect box =
+      cv::Rect(static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2,
+               static_cast<int>(std::ceil(x1 - x0)) + 5, static_cast<int>(std::ceil(y1 - y0)) + 5) &
+      image;
+  if (box.width <= 0 || box.height <= 0) {
+    return no_mask_;
+  }
+  // The plane in the depth camera's (scaled) units: n·X = d·scale.
+  const cv::Vec3d n = pose.r * cv::Vec3d(0.0, 0.0, 1.0);
+  const double d = n.dot(pose.t_m) * depth_scale;
+  occluded_.create(frame.depth.size(), CV_8U);
+  occluded_.setTo(0);
+  int count = 0;
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const auto* z = frame.depth.ptr<std::uint16_t>(v);
+    auto* o = occluded_.ptr<unsigned char>(v);
+    for (int u = box.x; u < box.x + box.width; ++u) {
+      if (z[u] == 0) {
+        continue;  // no measurement: no evidence either way
+      }
+      const double denom = n.dot(frame.camera.ray(u, v));
+      if (std::abs(denom) < 1e-6) {
+        continue;
+      }
+      const double z_plane = d / denom;
+      const double z_m = z[u] * frame.depth_unit_m;
+      if (z_m < z_plane - std::max(0.008, config_.occlusion_margin * z_plane)) {
+        o[u] = 255;
+        ++count;
+      }
+    }
+  }
+  // A few stray pixels are depth noise, not an occluder.
+  if (count < 16) {
+    return no_mask_;
+  }
+  // Grown by half an LK window (17 px), so no point's window reaches onto the occluder.
+  constexpr int kGrow = 9;
+  const cv::Rect grown =
+      cv::Rect(box.x - kGrow, box.y - kGrow, box.width + 2 * kGrow, box.height + 2 * kGrow) & image;
+  cv::dilate(occluded_(grown), occluded_grown_,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * kGrow + 1, 2 * kGrow + 1)));
+  occluded_grown_.copyTo(occluded_(grown));
+  return occluded_;
 }
 
 void PlanarDetector::finish(const FrameView& frame, int template_index, const cv::Matx33d& h,

@@ -20,6 +20,15 @@ void PlanarTracker::reset() {
   has_last_ = false;
   lost_frames_ = 0;
   search_step_ = 0;
+  has_plane_ = false;
+}
+
+void PlanarTracker::remember_plane(const Detection& d) {
+  has_plane_ = d.detected && d.has_pose && d.pose_method == PoseMethod::kDepthPlane;
+  if (has_plane_) {
+    last_pose_ = d.pose;
+    last_scale_ = d.depth_scale;
+  }
 }
 
 Detection PlanarTracker::search(const FrameView& frame) {
@@ -94,10 +103,14 @@ bool PlanarTracker::track(const FrameView& frame, Detection& out) {
     pred *= 1.0 / pred(2, 2);
   }
   HomographyRefiner& refiner = detector_->refiner(template_index_);
-  RefineResult r = refiner.refine(grey_, pred, config_.lk_levels, config_.iterations, false);
+  const cv::Mat& occ =
+      has_plane_ && detector_->config().depth_occlusion_mask
+          ? detector_->occlusion_mask(frame, template_index_, pred, last_pose_, last_scale_)
+          : no_mask_;
+  RefineResult r = refiner.refine(grey_, pred, config_.lk_levels, config_.iterations, false, occ);
   if (!r.ok && has_prev_) {
     // The velocity guess can overshoot when the motion reverses; retry from the last pose.
-    r = refiner.refine(grey_, h_, config_.lk_levels, config_.iterations, false);
+    r = refiner.refine(grey_, h_, config_.lk_levels, config_.iterations, false, occ);
   }
   if (!r.ok || r.confirmed < config_.min_confirmed ||
       r.confirmed < config_.min_confirmed_ratio * r.tried) {
@@ -121,6 +134,7 @@ TrackUpdate PlanarTracker::update(const FrameView& frame) {
       h_prev_ = h_;
       h_ = d.h;
       has_prev_ = true;
+      remember_plane(d);
       u.detection = std::move(d);
       u.state = state_;
       return u;
@@ -142,6 +156,7 @@ TrackUpdate PlanarTracker::update(const FrameView& frame) {
     has_last_ = true;
     lost_frames_ = 0;
     search_step_ = 0;
+    remember_plane(u.detection);
   } else if (state_ != TrackState::kLost) {
     state_ = TrackState::kSearching;
   }

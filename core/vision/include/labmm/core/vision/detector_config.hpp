@@ -48,8 +48,8 @@ struct DetectorConfig {
   // hidden cover). Costs a full-frame detection only on frames that would otherwise be misses.
   bool full_resolution_fallback = true;
   int sift_octave_layers = 3;
-  int max_scene_features = 1500;     // 0: no limit (binary detectors need one)
-  int max_template_features = 0;     // 0: all (a capped template keeps only fine-scale features)
+  int max_scene_features = 1500;  // 0: no limit (binary detectors need one)
+  int max_template_features = 0;  // 0: all (a capped template keeps only fine-scale features)
   // Template features too fine to ever be seen: at the nearest working distance the template is
   // magnified by m = focal · (metric width / pixel width) / distance, and a template feature of
   // size s appears with size m·s. Below min_feature_image_px (≈ SIFT's finest scale in the ½
@@ -57,12 +57,18 @@ struct DetectorConfig {
   // index (83 % of a 752-px painting's features) and only ever yields wrong matches. 0: keep all.
   double min_feature_image_px = 3.0;
   double nearest_distance_m = 0.25;
-  double focal_hint_px = 615.0;  // a D435 colour camera at 640×480
+  double focal_hint_px = 615.0;      // a D435 colour camera at 640×480
   double ransac_threshold_px = 4.0;  // full-resolution pixels
   bool refine = true;                // direct template alignment after the coarse fit
   int refine_iterations = 2;
-  int max_track_points = 160;  // template points used by refinement and tracking
-  int min_depth_samples = 60;  // fewer valid depth pixels: (b) is not used
+  bool trim_residuals = true;  // refit without the refined points beyond 3 robust sigmas
+  // Leave the pixels that the depth puts in front of the cover's plane (a finger, a jaw) out
+  // of the refinement: found from the pose of the first pass (detection) or of the last frame
+  // (tracking). Needs depth.
+  bool depth_occlusion_mask = true;
+  double occlusion_margin = 0.04;  // nearer than the plane by this fraction of Z (≥ 8 mm)
+  int max_track_points = 160;      // template points used by refinement and tracking
+  int min_depth_samples = 60;      // fewer valid depth pixels: (b) is not used
   int flann_checks = 32;
   std::uint64_t seed = 1;  // FLANN index builds and the depth-plane RANSAC
   GateConfig gates;

@@ -34,6 +34,11 @@ class HomographyRefiner {
   // `with_ncc`: also measure the correlation after the last iteration (detection's gate).
   RefineResult refine(const cv::Mat& grey, const cv::Matx33d& h_initial, int lk_levels,
                       int iterations, bool with_ncc = true);
+  // The same, with pixels known not to show the cover (`occluded`: CV_8U, image size, nonzero =
+  // a closer surface, e.g. found in the depth) left out of the contrast match, the points and
+  // the correlation. Points next to an occluder otherwise follow its edge and bend the fit.
+  RefineResult refine(const cv::Mat& grey, const cv::Matx33d& h_initial, int lk_levels,
+                      int iterations, bool with_ncc, const cv::Mat& occluded);
 
   // The confirmed pairs of the last refine() (template pixels, image pixels).
   const std::vector<cv::Point2f>& template_points() const { return inlier_template_; }
@@ -41,7 +46,7 @@ class HomographyRefiner {
 
  private:
   bool iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
-               bool compute_ncc);
+               bool compute_ncc, const cv::Mat& occluded);
 
   const PlanarTemplate* tpl_;
   DetectorConfig config_;
@@ -63,6 +68,7 @@ class HomographyRefiner {
   std::vector<int> cell_owner_;
   std::vector<cv::Point2f> inlier_template_;
   std::vector<cv::Point2f> inlier_image_;
+  std::vector<float> residuals_;
 };
 
 }  // namespace labmm::core::vision

@@ -53,6 +53,13 @@ class PlanarDetector {
   const cv::Mat& grey() const { return grey_; }
   HomographyRefiner& refiner(int i) { return templates_[static_cast<std::size_t>(i)]->refiner; }
 
+  // Pixels near the quadrilateral of `h` that the depth puts in front of the plane of `pose`
+  // (measured with the depth's `depth_scale`) by more than occlusion_margin·Z, grown by half an
+  // LK window: a finger or a jaw over the cover. Empty when there is no depth or nothing is in
+  // front. The buffer is a member, reused frame to frame.
+  const cv::Mat& occlusion_mask(const FrameView& frame, int template_index, const cv::Matx33d& h,
+                                const ObjectPose& pose, double depth_scale);
+
   // Pose, inliers and confidence for a homography already refined on `grey` (also the tracker's).
   void finish(const FrameView& frame, int template_index, const cv::Matx33d& h,
               const std::vector<cv::Point2f>& template_points,
@@ -91,6 +98,9 @@ class PlanarDetector {
   std::vector<cv::Point2f> src_;
   std::vector<cv::Point2f> dst_;
   std::vector<unsigned char> mask_;
+  cv::Mat occluded_;
+  cv::Mat occluded_grown_;
+  cv::Mat no_mask_;
 };
 
 }  // namespace labmm::core::vision

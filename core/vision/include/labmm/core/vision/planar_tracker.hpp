@@ -48,6 +48,7 @@ class PlanarTracker {
  private:
   bool track(const FrameView& frame, Detection& out);
   Detection search(const FrameView& frame);
+  void remember_plane(const Detection& d);
 
   PlanarDetector* detector_;
   TrackerConfig config_;
@@ -59,6 +60,11 @@ class PlanarTracker {
   bool has_last_ = false;  // h_ holds the last tracked pose (the region to search after a loss)
   int lost_frames_ = 0;
   int search_step_ = 0;  // position in the whole-frame / tile cycle
+  // The last depth-plane pose: its plane tells which pixels a closer surface hides next frame.
+  bool has_plane_ = false;
+  ObjectPose last_pose_;
+  double last_scale_ = 1.0;
+  cv::Mat no_mask_;
   cv::Mat grey_;
 };
 
