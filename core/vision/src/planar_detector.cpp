@@ -274,28 +274,35 @@ const cv::Mat& PlanarDetector::occlusion_mask(const FrameView& frame, int templa
   const double d = n.dot(pose.t_m) * depth_scale;
   occluded_.create(frame.depth.size(), CV_8U);
   occluded_.setTo(0);
+  // Every second pixel of every second row, each marking its 2×2 block (the growing below is
+  // far wider): n·ray(u, v) is linear in u, so a row costs a multiply-add per sample.
+  const CameraIntrinsics& k = frame.camera;
+  const double a = n[0] / k.fx_px;
   int count = 0;
-  for (int v = box.y; v < box.y + box.height; ++v) {
+  for (int v = box.y; v < box.y + box.height; v += 2) {
     const auto* z = frame.depth.ptr<std::uint16_t>(v);
-    auto* o = occluded_.ptr<unsigned char>(v);
-    for (int u = box.x; u < box.x + box.width; ++u) {
+    auto* o0 = occluded_.ptr<unsigned char>(v);
+    auto* o1 = occluded_.ptr<unsigned char>(std::min(v + 1, occluded_.rows - 1));
+    const double row = n[1] * (v - k.cy_px) / k.fy_px + n[2] - a * k.cx_px;
+    for (int u = box.x; u < box.x + box.width; u += 2) {
       if (z[u] == 0) {
         continue;  // no measurement: no evidence either way
       }
-      const double denom = n.dot(frame.camera.ray(u, v));
+      const double denom = row + a * u;
       if (std::abs(denom) < 1e-6) {
         continue;
       }
       const double z_plane = d / denom;
       const double z_m = z[u] * frame.depth_unit_m;
       if (z_m < z_plane - std::max(0.008, config_.occlusion_margin * z_plane)) {
-        o[u] = 255;
+        const int u1 = std::min(u + 1, occluded_.cols - 1);
+        o0[u] = o0[u1] = o1[u] = o1[u1] = 255;
         ++count;
       }
     }
   }
-  // A few stray pixels are depth noise, not an occluder.
-  if (count < 16) {
+  // A few stray samples are depth noise, not an occluder.
+  if (count < 8) {
     return no_mask_;
   }
   // Grown by half an LK window (17 px), so no point's window reaches onto the occluder.

@@ -6,7 +6,12 @@
 // sequences), the source's method (SIFT on the full frame + FLANN + RANSAC + 3-point pose, a
 // full detection every frame), and ViSP's planar RGB-D pose fed labmm's corners (a pose peer).
 //
-//   bench_perception [--frames N] [--sequences M] [--seed S]
+//   bench_perception [--frames N] [--sequences M] [--seed S] [--baseline]
+//
+// --baseline also runs, on the same frames, labmm's pipeline as it was before issue 4's second
+// round (unbounded tracker search with the full-resolution retry, every template feature, no
+// depth occlusion mask, no residual trimming) and prints its figures with a `baseline_` prefix
+// and the ratios against it: the A/B comparison, side by side in one process.
 //
 // Figures (RESULT lines, last): see docs/vision.md.
 #include <malloc.h>
@@ -110,6 +115,28 @@ void add_pose_error(const ObjectPose& p, const SceneTruth& truth, std::vector<do
   rot_deg.push_back(rotation_error_deg(p.r, truth.r));
 }
 
+// Counts and pose errors of one detection (the baseline's; labmm's own are scored inline with
+// the three estimators and the ViSP peer).
+void score_frame(Stats& s, const Detection& d, const SceneTruth& truth, const PlanarTemplate* tpl) {
+  s.present += truth.present ? 1 : 0;
+  s.detections += d.detected ? 1 : 0;
+  if (tpl != nullptr && detection_correct(d, truth, *tpl)) {
+    ++s.correct;
+    if (d.has_pose) {
+      add_pose_error(d.pose, truth, s.pos_mm, s.rot_deg);
+    }
+  }
+}
+
+// labmm's pipeline before the second round of issue 4 (the A/B peer of --baseline).
+DetectorConfig baseline_config() {
+  DetectorConfig c;
+  c.min_feature_image_px = 0.0;
+  c.depth_occlusion_mask = false;
+  c.trim_residuals = false;
+  return c;
+}
+
 void print_method(const char* prefix, const Stats& s, bool tracking) {
   const std::vector<double>& upd = tracking ? s.update_ms : s.redetect_ms;
   std::printf("RESULT %spose_update_ms_p50 %.3f ms\n", prefix, percentile(upd, 0.5));
@@ -134,9 +161,12 @@ int main(int argc, char** argv) {
   int frames = 300;
   int sequences = -1;
   std::uint64_t seed = 1;
+  bool baseline = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--frames" || a == "--sequences" || a == "--seed") && i + 1 < argc) {
+    if (a == "--baseline") {
+      baseline = true;
+    } else if ((a == "--frames" || a == "--sequences" || a == "--seed") && i + 1 < argc) {
       const long long v = std::atoll(argv[++i]);
       if (v < 0) {
         std::fprintf(stderr, "bench_perception: %s must be ≥ 0\n", a.c_str());
@@ -150,7 +180,9 @@ int main(int argc, char** argv) {
         seed = static_cast<std::uint64_t>(v);
       }
     } else {
-      std::fprintf(stderr, "usage: bench_perception [--frames N] [--sequences M] [--seed S]\n");
+      std::fprintf(stderr,
+                   "usage: bench_perception [--frames N] [--sequences M] [--seed S] "
+                   "[--baseline]\n");
       return 2;
     }
   }
@@ -174,18 +206,26 @@ int main(int argc, char** argv) {
 
   PlanarDetector labmm_det{DetectorConfig{}};
   PlanarDetector seed_det{source_method_config()};
+  PlanarDetector base_det{baseline_config()};
   for (std::size_t i = 0; i < assets.objects.size(); ++i) {
     const PlanarTemplate t(assets.object_names[i], assets.objects[i].texture,
                            assets.objects[i].width_m, assets.objects[i].height_m);
     labmm_det.add_template(t);
     seed_det.add_template(t);
+    if (baseline) {
+      base_det.add_template(t);
+    }
   }
   PlanarTracker tracker(labmm_det);
+  TrackerConfig base_tracker_config;
+  base_tracker_config.bounded_search = false;
+  PlanarTracker base_tracker(base_det, base_tracker_config);
   RgbdRenderer renderer;
   RenderedFrame rendered;
 
   Stats lab;
   Stats src;
+  Stats base;
   PoseErr visp;
   PoseErr visp_trk;
   PoseErr est_a;
@@ -210,6 +250,12 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     const Detection ds = seed_det.detect(view);
     src.redetect_ms.push_back(ms_since(t0));
+    if (baseline) {
+      t0 = Clock::now();
+      const Detection db = base_det.detect(view);
+      base.redetect_ms.push_back(ms_since(t0));
+      score_frame(base, db, gt, gt.present ? &base_det.template_at(gt.object_index) : nullptr);
+    }
 
     for (auto* pr : {&lab, &src}) {
       pr->present += gt.present ? 1 : 0;
@@ -284,6 +330,7 @@ int main(int argc, char** argv) {
   for (int q = 0; q < sequences; ++q) {
     const std::vector<SampledScene> seq = sampler.sample_sequence(rng);
     tracker.reset();
+    base_tracker.reset();
     int frame_index = -1;
     for (const SampledScene& sc : seq) {
       ++frame_index;
@@ -297,6 +344,20 @@ int main(int argc, char** argv) {
       t0 = Clock::now();
       const Detection ds = seed_det.detect(view);
       src.update_ms.push_back(ms_since(t0));
+      if (baseline) {
+        t0 = Clock::now();
+        const TrackUpdate ub = base_tracker.update(view);
+        base.update_ms.push_back(ms_since(t0));
+        const PlanarTemplate* bt = gt.present ? &base_det.template_at(gt.object_index) : nullptr;
+        score_frame(base, ub.detection, gt, bt);
+        if (gt.present) {
+          ++base.track_frames;
+          if (bt != nullptr && detection_correct(ub.detection, gt, *bt) && ub.detection.has_pose &&
+              cv::norm(ub.detection.pose.t_m - gt.t_m) * 1000.0 <= 6.0) {
+            ++base.track_ok;
+          }
+        }
+      }
 
       const PlanarTemplate* tpl = gt.present ? &labmm_det.template_at(gt.object_index) : nullptr;
       lab.present += gt.present ? 1 : 0;
@@ -368,6 +429,17 @@ int main(int argc, char** argv) {
               percentile(lab.update_ms, 0.5) / percentile(src.update_ms, 0.5));
   std::printf("RESULT redetect_vs_seed_method_ratio %.4f x\n",
               percentile(lab.redetect_ms, 0.5) / percentile(src.redetect_ms, 0.5));
+  if (baseline) {
+    print_method("baseline_", base, true);
+    std::printf("RESULT pose_update_p99_vs_baseline_ratio %.4f x\n",
+                percentile(lab.update_ms, 0.99) / percentile(base.update_ms, 0.99));
+    std::printf("RESULT pose_update_p50_vs_baseline_ratio %.4f x\n",
+                percentile(lab.update_ms, 0.5) / percentile(base.update_ms, 0.5));
+    std::printf("RESULT redetect_vs_baseline_ratio %.4f x\n",
+                percentile(lab.redetect_ms, 0.5) / percentile(base.redetect_ms, 0.5));
+    std::printf("RESULT fps_vs_baseline_ratio %.4f x\n",
+                mean(base.update_ms) / mean(lab.update_ms));
+  }
   std::printf("RESULT three_point_pose_error_mm_mean %.3f mm\n", mean(est_a.pos_mm));
   std::printf("RESULT three_point_rot_error_deg_median %.3f deg\n", percentile(est_a.rot_deg, 0.5));
   std::printf("RESULT depth_plane_pose_error_mm_mean %.3f mm\n", mean(est_b.pos_mm));

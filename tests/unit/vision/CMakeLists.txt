@@ -9,3 +9,8 @@ if(TARGET labmm_camera)
   labmm_add_test(NAME camera_recorded_sequence_test SOURCES recorded_sequence_test.cpp LABELS unit
                  LIBS labmm_camera labmm_vision)
 endif()
+# Issue 4, second round: the depth occlusion mask and the tracker's bounded region search.
+labmm_add_test(NAME vision_occlusion_test SOURCES occlusion_test.cpp LABELS unit LIBS labmm_vision
+               ARGS --cases 4)
+labmm_add_test(NAME vision_region_search_test SOURCES region_search_test.cpp LABELS unit
+               LIBS labmm_vision ARGS --cases 3)
