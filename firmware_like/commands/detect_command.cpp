@@ -181,6 +181,9 @@ nlohmann::json run_detect(const DetectArgs& a, std::string& summary) {
   // One image, no frame budget: detect on the full resolution (the cyclic task uses ½).
   config.detect_scale = 1.0;
   config.max_scene_features = 0;
+  // Nor a known camera and working range: keep every template feature (the pruning assumes a
+  // 640×480 camera at 0.25 m or more; a photo from any camera and distance may need them).
+  config.min_feature_image_px = 0.0;
   config.pose = frame.depth.empty() ? vision::PoseMethod::kIppe : vision::PoseMethod::kAuto;
   vision::PlanarDetector detector(config);
   detector.add_template(vision::PlanarTemplate("template", tpl_img, w_m, h_m));

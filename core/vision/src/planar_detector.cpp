@@ -79,17 +79,17 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
 }
 
 Detection PlanarDetector::detect_region(const FrameView& frame, const cv::Rect& region,
-                                        double scale, int only) {
+                                        double scale, int only, int max_features) {
   make_grey(frame.image);
   const cv::Rect r = region & cv::Rect(0, 0, grey_.cols, grey_.rows);
   if (r.width < 16 || r.height < 16 || !(scale > 0.0)) {
     return Detection{};
   }
-  return detect_at(frame, only, std::min(scale, 1.0), r);
+  return detect_at(frame, only, std::min(scale, 1.0), r, max_features);
 }
 
 Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale,
-                                    const cv::Rect& region) {
+                                    const cv::Rect& region, int max_features) {
   region_origin_ = cv::Point2f(static_cast<float>(region.x), static_cast<float>(region.y));
   const cv::Mat src = grey_(region);
   // The feature budget (max_scene_features is that of a ½-scale frame) follows the square root
@@ -99,6 +99,9 @@ Detection PlanarDetector::detect_at(const FrameView& frame, int only, double sca
     const double pixels = static_cast<double>(region.area()) * scale * scale /
                           (static_cast<double>(grey_.total()) * 0.25);
     budget = static_cast<int>(std::lround(budget * std::clamp(std::sqrt(pixels), 0.25, 2.0)));
+  }
+  if (max_features > 0) {
+    budget = budget > 0 ? std::min(budget, max_features) : max_features;
   }
   if (scale < 1.0) {
     cv::resize(src, small_, cv::Size(), scale, scale, cv::INTER_AREA);

@@ -49,7 +49,7 @@ Detection PlanarTracker::search(const FrameView& frame) {
   // full resolution: an occluded or far object is found where it was).
   const bool recent = has_last_ && template_index_ >= 0 && lost_frames_ <= config_.region_frames;
   if (recent && lost_frames_ % 2 == 0) {
-    return detector_->detect_region(frame, whole, base_scale);
+    return detector_->detect_region(frame, whole, base_scale, -1, config_.search_max_features);
   }
   if (recent) {
     const PlanarTemplate& tpl = detector_->template_at(template_index_);
@@ -71,7 +71,8 @@ Detection PlanarTracker::search(const FrameView& frame) {
                       static_cast<int>(std::ceil(y1 - y0 + 2.0 * m)));
       region &= cv::Rect(0, 0, size.width, size.height);
       if (region.width >= 32 && region.height >= 32) {
-        return detector_->detect_region(frame, region, scale_for(region));
+        return detector_->detect_region(frame, region, scale_for(region), -1,
+                                        config_.search_max_features);
       }
     }
   }
@@ -79,7 +80,7 @@ Detection PlanarTracker::search(const FrameView& frame) {
   const int step = search_step_;
   search_step_ = (search_step_ + 1) % 5;
   if (step == 0 || base_scale >= 1.0) {
-    return detector_->detect_region(frame, whole, base_scale);
+    return detector_->detect_region(frame, whole, base_scale, -1, config_.search_max_features);
   }
   // Tiles of 5/8 of the frame, overlapping by 1/4 of it: an object up to a quarter of the frame
   // wide lies whole inside one of them.
@@ -87,7 +88,7 @@ Detection PlanarTracker::search(const FrameView& frame) {
   const int th = size.height * 5 / 8;
   const int k = step - 1;
   const cv::Rect tile((k % 2) * (size.width - tw), (k / 2) * (size.height - th), tw, th);
-  return detector_->detect_region(frame, tile, scale_for(tile));
+  return detector_->detect_region(frame, tile, scale_for(tile), -1, config_.search_max_features);
 }
 
 bool PlanarTracker::track(const FrameView& frame, Detection& out) {

@@ -45,9 +45,10 @@ class PlanarDetector {
   // search of the tracker (the predicted region after a loss, or one tile of a sliced full-
   // resolution scan). Its cost grows with region area × scale², so a small region can be
   // searched at full resolution for the price of a ½-scale full frame. Image coordinates stay
-  // those of the whole frame.
+  // those of the whole frame. `max_features` > 0 caps the scene features (the strongest kept;
+  // SIFT's descriptors and the matching cost grow with them, so this bounds a cluttered frame).
   Detection detect_region(const FrameView& frame, const cv::Rect& region, double scale,
-                          int only = -1);
+                          int only = -1, int max_features = -1);
 
   // The grey full-resolution image of the last detect() (the tracker reuses it).
   const cv::Mat& grey() const { return grey_; }
@@ -75,7 +76,8 @@ class PlanarDetector {
     HomographyRefiner refiner;
   };
 
-  Detection detect_at(const FrameView& frame, int only, double scale, const cv::Rect& region);
+  Detection detect_at(const FrameView& frame, int only, double scale, const cv::Rect& region,
+                      int max_features = -1);
   Detection detect_one(const FrameView& frame, int index, double scale);
   void make_grey(const cv::Mat& image);
 

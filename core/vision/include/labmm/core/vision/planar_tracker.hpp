@@ -29,6 +29,9 @@ struct TrackerConfig {
   bool bounded_search = true;
   double region_margin = 0.35;  // of the last quadrilateral's size, added on each side
   int region_frames = 30;       // lost frames during which the region takes every other turn
+  // Scene features per search attempt (the strongest): SIFT's descriptors and the matching grow
+  // with them, and a cluttered background otherwise doubles an attempt. ≤ 0: the detector's.
+  int search_max_features = 1500;
 };
 
 struct TrackUpdate {
