@@ -244,18 +244,26 @@ int main(int argc, char** argv) {
     FrameView view{rendered.colour, rendered.depth_mm, 0.001, camera};
     const SceneTruth& gt = sc.truth;
 
+    // The baseline goes first on every other frame: whoever runs first on a fresh frame meets
+    // other caches than whoever runs second, and alternating takes that out of the ratios.
+    auto run_baseline = [&] {
+      const auto tb = Clock::now();
+      const Detection db = base_det.detect(view);
+      base.redetect_ms.push_back(ms_since(tb));
+      score_frame(base, db, gt, gt.present ? &base_det.template_at(gt.object_index) : nullptr);
+    };
+    if (baseline && f % 2 == 1) {
+      run_baseline();
+    }
     auto t0 = Clock::now();
     const Detection d = labmm_det.detect(view);
     lab.redetect_ms.push_back(ms_since(t0));
+    if (baseline && f % 2 == 0) {
+      run_baseline();
+    }
     t0 = Clock::now();
     const Detection ds = seed_det.detect(view);
     src.redetect_ms.push_back(ms_since(t0));
-    if (baseline) {
-      t0 = Clock::now();
-      const Detection db = base_det.detect(view);
-      base.redetect_ms.push_back(ms_since(t0));
-      score_frame(base, db, gt, gt.present ? &base_det.template_at(gt.object_index) : nullptr);
-    }
 
     for (auto* pr : {&lab, &src}) {
       pr->present += gt.present ? 1 : 0;
@@ -337,17 +345,10 @@ int main(int argc, char** argv) {
       renderer.render(sc.scene, rendered);
       FrameView view{rendered.colour, rendered.depth_mm, 0.001, camera};
       const SceneTruth& gt = sc.truth;
-      auto t0 = Clock::now();
-      const TrackUpdate u = tracker.update(view);
-      const double ms = ms_since(t0);
-      lab.update_ms.push_back(ms);
-      t0 = Clock::now();
-      const Detection ds = seed_det.detect(view);
-      src.update_ms.push_back(ms_since(t0));
-      if (baseline) {
-        t0 = Clock::now();
+      auto run_baseline = [&] {
+        const auto tb = Clock::now();
         const TrackUpdate ub = base_tracker.update(view);
-        base.update_ms.push_back(ms_since(t0));
+        base.update_ms.push_back(ms_since(tb));
         const PlanarTemplate* bt = gt.present ? &base_det.template_at(gt.object_index) : nullptr;
         score_frame(base, ub.detection, gt, bt);
         if (gt.present) {
@@ -357,8 +358,20 @@ int main(int argc, char** argv) {
             ++base.track_ok;
           }
         }
+      };
+      if (baseline && frame_index % 2 == 1) {
+        run_baseline();
       }
-
+      auto t0 = Clock::now();
+      const TrackUpdate u = tracker.update(view);
+      const double ms = ms_since(t0);
+      lab.update_ms.push_back(ms);
+      if (baseline && frame_index % 2 == 0) {
+        run_baseline();
+      }
+      t0 = Clock::now();
+      const Detection ds = seed_det.detect(view);
+      src.update_ms.push_back(ms_since(t0));
       const PlanarTemplate* tpl = gt.present ? &labmm_det.template_at(gt.object_index) : nullptr;
       lab.present += gt.present ? 1 : 0;
       src.present += gt.present ? 1 : 0;
