@@ -18,6 +18,24 @@ int PlanarDetector::add_template(const PlanarTemplate& tpl) {
   std::vector<cv::KeyPoint> kp;
   cv::Mat desc;
   extractor_.extract(tpl.grey(), config_.max_template_features, kp, desc);
+  if (config_.min_feature_image_px > 0.0 && config_.nearest_distance_m > 0.0 && !kp.empty()) {
+    const double m_max =
+        config_.focal_hint_px * (tpl.width_m() / tpl.width_px()) / config_.nearest_distance_m;
+    const double min_size = config_.min_feature_image_px / m_max;
+    std::vector<cv::KeyPoint> kept;
+    cv::Mat kept_desc;
+    for (std::size_t i = 0; i < kp.size(); ++i) {
+      if (static_cast<double>(kp[i].size) >= min_size) {
+        kept.push_back(kp[i]);
+        kept_desc.push_back(desc.row(static_cast<int>(i)));
+      }
+    }
+    // A template so small that nothing survives keeps all of its features.
+    if (kept.size() >= 16) {
+      kp = std::move(kept);
+      desc = kept_desc;
+    }
+  }
   auto entry = std::make_unique<TemplateEntry>(tpl, config_);
   entry->keypoints = std::move(kp);
   entry->first_row = all_descriptors_.rows;
@@ -49,9 +67,10 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
   make_grey(frame.image);
   const double s = config_.detect_scale;
   const bool scaled = s > 0.0 && s < 1.0;
-  Detection d = detect_at(frame, only, scaled ? s : 1.0);
+  const cv::Rect whole(0, 0, grey_.cols, grey_.rows);
+  Detection d = detect_at(frame, only, scaled ? s : 1.0, whole);
   if (!d.detected && scaled && config_.full_resolution_fallback) {
-    Detection full = detect_at(frame, only, 1.0);
+    Detection full = detect_at(frame, only, 1.0, whole);
     if (full.detected || static_cast<int>(full.gate) > static_cast<int>(d.gate)) {
       d = std::move(full);
     }
@@ -59,14 +78,36 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
   return d;
 }
 
-Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale) {
+Detection PlanarDetector::detect_region(const FrameView& frame, const cv::Rect& region,
+                                        double scale, int only, int max_features) {
+  make_grey(frame.image);
+  const cv::Rect r = region & cv::Rect(0, 0, grey_.cols, grey_.rows);
+  if (r.width < 16 || r.height < 16 || !(scale > 0.0)) {
+    return Detection{};
+  }
+  return detect_at(frame, only, std::min(scale, 1.0), r, max_features);
+}
+
+Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale,
+                                    const cv::Rect& region, int max_features) {
+  region_origin_ = cv::Point2f(static_cast<float>(region.x), static_cast<float>(region.y));
+  const cv::Mat src = grey_(region);
+  // The feature budget (max_scene_features is that of a ½-scale frame) follows the square root
+  // of the pixels searched: twice it for the full-resolution frame, less for a small region.
+  int budget = config_.max_scene_features;
+  if (budget > 0) {
+    const double pixels = static_cast<double>(region.area()) * scale * scale /
+                          (static_cast<double>(grey_.total()) * 0.25);
+    budget = static_cast<int>(std::lround(budget * std::clamp(std::sqrt(pixels), 0.25, 2.0)));
+  }
+  if (max_features > 0) {
+    budget = budget > 0 ? std::min(budget, max_features) : max_features;
+  }
   if (scale < 1.0) {
-    cv::resize(grey_, small_, cv::Size(), scale, scale, cv::INTER_AREA);
-    extractor_.extract(small_, config_.max_scene_features, scene_keypoints_, scene_descriptors_);
+    cv::resize(src, small_, cv::Size(), scale, scale, cv::INTER_AREA);
+    extractor_.extract(small_, budget, scene_keypoints_, scene_descriptors_);
   } else {
-    // Full resolution has four times the features of the ½ image: allow twice the budget.
-    extractor_.extract(grey_, config_.max_scene_features > 0 ? 2 * config_.max_scene_features : 0,
-                       scene_keypoints_, scene_descriptors_);
+    extractor_.extract(src, budget, scene_keypoints_, scene_descriptors_);
   }
   if (matcher_) {
     matcher_->match(scene_descriptors_, all_matches_);
@@ -111,8 +152,9 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index, double s
   for (const auto& m : matches_) {
     src_.push_back(e.keypoints[static_cast<std::size_t>(m.template_index)].pt);
     const cv::Point2f p = scene_keypoints_[static_cast<std::size_t>(m.scene_index)].pt;
-    dst_.emplace_back(static_cast<float>((static_cast<double>(p.x) + 0.5) / s - 0.5),
-                      static_cast<float>((static_cast<double>(p.y) + 0.5) / s - 0.5));
+    dst_.emplace_back(
+        static_cast<float>((static_cast<double>(p.x) + 0.5) / s - 0.5) + region_origin_.x,
+        static_cast<float>((static_cast<double>(p.y) + 0.5) / s - 0.5) + region_origin_.y);
   }
   const int method = config_.homography == HomographyMethod::kUsac ? cv::USAC_MAGSAC : cv::RANSAC;
   const cv::Mat hm =
@@ -149,7 +191,31 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index, double s
   std::vector<cv::Point2f> tp;
   std::vector<cv::Point2f> ip;
   if (config_.refine) {
-    const RefineResult r = e.refiner.refine(grey_, h, 2, config_.refine_iterations);
+    RefineResult r;
+    if (config_.depth_occlusion_mask && !frame.depth.empty() && config_.refine_iterations >= 2) {
+      // First pass, then the pose it gives tells which pixels a closer surface hides, and the
+      // remaining passes leave those out.
+      r = e.refiner.refine(grey_, h, 2, 1, false);
+      if (r.ok) {
+        PoseInput in;
+        in.tpl = e.tpl.get();
+        in.camera = frame.camera;
+        in.h = r.h;
+        in.template_points = &e.refiner.template_points();
+        in.image_points = &e.refiner.image_points();
+        in.depth = frame.depth;
+        in.depth_unit_m = frame.depth_unit_m;
+        rng_ = SeededRng(config_.seed);
+        ObjectPose p;
+        const DepthPlaneResult pr =
+            estimate_pose_depth_plane(in, rng_, config_.min_depth_samples, p);
+        const cv::Mat& occ =
+            pr.ok ? occlusion_mask(frame, index, r.h, p, pr.depth_scale) : no_mask_;
+        r = e.refiner.refine(grey_, r.h, 1, config_.refine_iterations - 1, true, occ);
+      }
+    } else {
+      r = e.refiner.refine(grey_, h, 2, config_.refine_iterations);
+    }
     if (!r.ok || r.confirmed < config_.gates.min_refined_points ||
         r.confirmed < config_.gates.min_refined_ratio * r.tried) {
       d.gate = GateResult::kRefinementFailed;
@@ -175,6 +241,81 @@ Detection PlanarDetector::detect_one(const FrameView& frame, int index, double s
   }
   finish(frame, index, h, tp, ip, d);
   return d;
+}
+
+const cv::Mat& PlanarDetector::occlusion_mask(const FrameView& frame, int template_index,
+                                              const cv::Matx33d& h, const ObjectPose& pose,
+                                              double depth_scale) {
+  if (frame.depth.empty() || frame.depth.type() != CV_16UC1 || !(depth_scale > 0.0)) {
+    return no_mask_;
+  }
+  const PlanarTemplate& tpl = *templates_[static_cast<std::size_t>(template_index)]->tpl;
+  std::array<cv::Point2d, 4> q{};
+  if (!project_corners(h, tpl.width_px(), tpl.height_px(), q)) {
+    return no_mask_;
+  }
+  double x0 = q[0].x;
+  double x1 = q[0].x;
+  double y0 = q[0].y;
+  double y1 = q[0].y;
+  for (const auto& p : q) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  const cv::Rect image(0, 0, frame.depth.cols, frame.depth.rows);
+  const cv::Rect box =
+      cv::Rect(static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2,
+               static_cast<int>(std::ceil(x1 - x0)) + 5, static_cast<int>(std::ceil(y1 - y0)) + 5) &
+      image;
+  if (box.width <= 0 || box.height <= 0) {
+    return no_mask_;
+  }
+  // The plane in the depth camera's (scaled) units: n·X = d·scale.
+  const cv::Vec3d n = pose.r * cv::Vec3d(0.0, 0.0, 1.0);
+  const double d = n.dot(pose.t_m) * depth_scale;
+  occluded_.create(frame.depth.size(), CV_8U);
+  occluded_.setTo(0);
+  // Every second pixel of every second row, each marking its 2×2 block (the growing below is
+  // far wider): n·ray(u, v) is linear in u, so a row costs a multiply-add per sample.
+  const CameraIntrinsics& k = frame.camera;
+  const double a = n[0] / k.fx_px;
+  int count = 0;
+  for (int v = box.y; v < box.y + box.height; v += 2) {
+    const auto* z = frame.depth.ptr<std::uint16_t>(v);
+    auto* o0 = occluded_.ptr<unsigned char>(v);
+    auto* o1 = occluded_.ptr<unsigned char>(std::min(v + 1, occluded_.rows - 1));
+    const double row = n[1] * (v - k.cy_px) / k.fy_px + n[2] - a * k.cx_px;
+    for (int u = box.x; u < box.x + box.width; u += 2) {
+      if (z[u] == 0) {
+        continue;  // no measurement: no evidence either way
+      }
+      const double denom = row + a * u;
+      if (std::abs(denom) < 1e-6) {
+        continue;
+      }
+      const double z_plane = d / denom;
+      const double z_m = z[u] * frame.depth_unit_m;
+      if (z_m < z_plane - std::max(0.008, config_.occlusion_margin * z_plane)) {
+        const int u1 = std::min(u + 1, occluded_.cols - 1);
+        o0[u] = o0[u1] = o1[u] = o1[u1] = 255;
+        ++count;
+      }
+    }
+  }
+  // A few stray samples are depth noise, not an occluder.
+  if (count < 8) {
+    return no_mask_;
+  }
+  // Grown by half an LK window (17 px), so no point's window reaches onto the occluder.
+  constexpr int kGrow = 9;
+  const cv::Rect grown =
+      cv::Rect(box.x - kGrow, box.y - kGrow, box.width + 2 * kGrow, box.height + 2 * kGrow) & image;
+  cv::dilate(occluded_(grown), occluded_grown_,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * kGrow + 1, 2 * kGrow + 1)));
+  occluded_grown_.copyTo(occluded_(grown));
+  return occluded_;
 }
 
 void PlanarDetector::finish(const FrameView& frame, int template_index, const cv::Matx33d& h,

@@ -1,5 +1,9 @@
 #include "labmm/core/vision/planar_tracker.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 #include <opencv2/imgproc.hpp>
 
 #include "labmm/core/vision/quad_gate.hpp"
@@ -13,6 +17,78 @@ void PlanarTracker::reset() {
   state_ = TrackState::kSearching;
   template_index_ = -1;
   has_prev_ = false;
+  has_last_ = false;
+  lost_frames_ = 0;
+  search_step_ = 0;
+  has_plane_ = false;
+}
+
+void PlanarTracker::remember_plane(const Detection& d) {
+  has_plane_ = d.detected && d.has_pose && d.pose_method == PoseMethod::kDepthPlane;
+  if (has_plane_) {
+    last_pose_ = d.pose;
+    last_scale_ = d.depth_scale;
+  }
+}
+
+Detection PlanarTracker::search(const FrameView& frame) {
+  if (!config_.bounded_search) {
+    return detector_->detect(frame);
+  }
+  const cv::Size size = frame.image.size();
+  const double s0 = detector_->config().detect_scale;
+  const double base_scale = s0 > 0.0 && s0 < 1.0 ? s0 : 1.0;
+  // The pixels one attempt may search: those of the whole frame at the detector's scale.
+  const double budget_px = static_cast<double>(size.area()) * base_scale * base_scale;
+  auto scale_for = [&](const cv::Rect& r) {
+    return std::clamp(std::sqrt(budget_px / std::max(1, r.area())), base_scale, 1.0);
+  };
+  ++lost_frames_;
+  const cv::Rect whole(0, 0, size.width, size.height);
+  // Recently lost: the last region and the whole frame take turns (the region first, at up to
+  // full resolution: an occluded or far object is found where it was).
+  const bool recent = has_last_ && template_index_ >= 0 && lost_frames_ <= config_.region_frames;
+  if (recent && lost_frames_ % 2 == 0) {
+    return detector_->detect_region(frame, whole, base_scale, -1, config_.search_max_features);
+  }
+  if (recent) {
+    const PlanarTemplate& tpl = detector_->template_at(template_index_);
+    std::array<cv::Point2d, 4> q{};
+    if (project_corners(h_, tpl.width_px(), tpl.height_px(), q)) {
+      double x0 = q[0].x;
+      double x1 = q[0].x;
+      double y0 = q[0].y;
+      double y1 = q[0].y;
+      for (const auto& p : q) {
+        x0 = std::min(x0, p.x);
+        x1 = std::max(x1, p.x);
+        y0 = std::min(y0, p.y);
+        y1 = std::max(y1, p.y);
+      }
+      const double m = config_.region_margin * std::max(x1 - x0, y1 - y0) + 16.0;
+      cv::Rect region(static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m)),
+                      static_cast<int>(std::ceil(x1 - x0 + 2.0 * m)),
+                      static_cast<int>(std::ceil(y1 - y0 + 2.0 * m)));
+      region &= cv::Rect(0, 0, size.width, size.height);
+      if (region.width >= 32 && region.height >= 32) {
+        return detector_->detect_region(frame, region, scale_for(region), -1,
+                                        config_.search_max_features);
+      }
+    }
+  }
+  // Nothing to go by: the whole frame at the detector's scale, then its tiles, one per frame.
+  const int step = search_step_;
+  search_step_ = (search_step_ + 1) % 5;
+  if (step == 0 || base_scale >= 1.0) {
+    return detector_->detect_region(frame, whole, base_scale, -1, config_.search_max_features);
+  }
+  // Tiles of 5/8 of the frame, overlapping by 1/4 of it: an object up to a quarter of the frame
+  // wide lies whole inside one of them.
+  const int tw = size.width * 5 / 8;
+  const int th = size.height * 5 / 8;
+  const int k = step - 1;
+  const cv::Rect tile((k % 2) * (size.width - tw), (k / 2) * (size.height - th), tw, th);
+  return detector_->detect_region(frame, tile, scale_for(tile), -1, config_.search_max_features);
 }
 
 bool PlanarTracker::track(const FrameView& frame, Detection& out) {
@@ -28,10 +104,14 @@ bool PlanarTracker::track(const FrameView& frame, Detection& out) {
     pred *= 1.0 / pred(2, 2);
   }
   HomographyRefiner& refiner = detector_->refiner(template_index_);
-  RefineResult r = refiner.refine(grey_, pred, config_.lk_levels, config_.iterations, false);
+  const cv::Mat& occ =
+      has_plane_ && detector_->config().depth_occlusion_mask
+          ? detector_->occlusion_mask(frame, template_index_, pred, last_pose_, last_scale_)
+          : no_mask_;
+  RefineResult r = refiner.refine(grey_, pred, config_.lk_levels, config_.iterations, false, occ);
   if (!r.ok && has_prev_) {
     // The velocity guess can overshoot when the motion reverses; retry from the last pose.
-    r = refiner.refine(grey_, h_, config_.lk_levels, config_.iterations, false);
+    r = refiner.refine(grey_, h_, config_.lk_levels, config_.iterations, false, occ);
   }
   if (!r.ok || r.confirmed < config_.min_confirmed ||
       r.confirmed < config_.min_confirmed_ratio * r.tried) {
@@ -55,6 +135,7 @@ TrackUpdate PlanarTracker::update(const FrameView& frame) {
       h_prev_ = h_;
       h_ = d.h;
       has_prev_ = true;
+      remember_plane(d);
       u.detection = std::move(d);
       u.state = state_;
       return u;
@@ -67,12 +148,16 @@ TrackUpdate PlanarTracker::update(const FrameView& frame) {
     }
   }
   u.redetected = true;
-  u.detection = detector_->detect(frame);
+  u.detection = search(frame);
   if (u.detection.detected) {
     state_ = TrackState::kTracking;
     template_index_ = u.detection.template_index;
     h_ = u.detection.h;
     has_prev_ = false;
+    has_last_ = true;
+    lost_frames_ = 0;
+    search_step_ = 0;
+    remember_plane(u.detection);
   } else if (state_ != TrackState::kLost) {
     state_ = TrackState::kSearching;
   }

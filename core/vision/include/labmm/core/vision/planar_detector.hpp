@@ -40,9 +40,26 @@ class PlanarDetector {
   // The best passing detection over all templates (or `only` when ≥ 0).
   Detection detect(const FrameView& frame, int only = -1);
 
+  // One detection attempt inside `region` of the image (clipped to it), with features found on
+  // that region resized by `scale` (0 < scale ≤ 1), and no full-resolution retry: the bounded
+  // search of the tracker (the predicted region after a loss, or one tile of a sliced full-
+  // resolution scan). Its cost grows with region area × scale², so a small region can be
+  // searched at full resolution for the price of a ½-scale full frame. Image coordinates stay
+  // those of the whole frame. `max_features` > 0 caps the scene features (the strongest kept;
+  // SIFT's descriptors and the matching cost grow with them, so this bounds a cluttered frame).
+  Detection detect_region(const FrameView& frame, const cv::Rect& region, double scale,
+                          int only = -1, int max_features = -1);
+
   // The grey full-resolution image of the last detect() (the tracker reuses it).
   const cv::Mat& grey() const { return grey_; }
   HomographyRefiner& refiner(int i) { return templates_[static_cast<std::size_t>(i)]->refiner; }
+
+  // Pixels near the quadrilateral of `h` that the depth puts in front of the plane of `pose`
+  // (measured with the depth's `depth_scale`) by more than occlusion_margin·Z, grown by half an
+  // LK window: a finger or a jaw over the cover. Empty when there is no depth or nothing is in
+  // front. The buffer is a member, reused frame to frame.
+  const cv::Mat& occlusion_mask(const FrameView& frame, int template_index, const cv::Matx33d& h,
+                                const ObjectPose& pose, double depth_scale);
 
   // Pose, inliers and confidence for a homography already refined on `grey` (also the tracker's).
   void finish(const FrameView& frame, int template_index, const cv::Matx33d& h,
@@ -59,7 +76,8 @@ class PlanarDetector {
     HomographyRefiner refiner;
   };
 
-  Detection detect_at(const FrameView& frame, int only, double scale);
+  Detection detect_at(const FrameView& frame, int only, double scale, const cv::Rect& region,
+                      int max_features = -1);
   Detection detect_one(const FrameView& frame, int index, double scale);
   void make_grey(const cv::Mat& image);
 
@@ -75,12 +93,16 @@ class PlanarDetector {
   SeededRng rng_;
   cv::Mat grey_;
   cv::Mat small_;
+  cv::Point2f region_origin_{0.0F, 0.0F};  // of the region the scene keypoints were found in
   std::vector<cv::KeyPoint> scene_keypoints_;
   cv::Mat scene_descriptors_;
   std::vector<FeatureMatch> matches_;
   std::vector<cv::Point2f> src_;
   std::vector<cv::Point2f> dst_;
   std::vector<unsigned char> mask_;
+  cv::Mat occluded_;
+  cv::Mat occluded_grown_;
+  cv::Mat no_mask_;
 };
 
 }  // namespace labmm::core::vision
