@@ -1,0 +1,25 @@
+#pragma once
+// FNV-1a over the bit patterns of doubles and integers: the world's state hash. Bit patterns,
+// not rounded values, so any difference between two runs shows.
+#include <bit>
+#include <cstdint>
+
+namespace labmm::drivers::sim::world {
+
+class StateHasher {
+ public:
+  void add(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) {
+      h_ ^= (v >> (8 * i)) & 0xFFU;
+      h_ *= 0x100000001B3ULL;
+    }
+  }
+  void add(double v) { add(std::bit_cast<std::uint64_t>(v)); }
+  void add(bool v) { add(static_cast<std::uint64_t>(v ? 1 : 0)); }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xCBF29CE484222325ULL;
+};
+
+}  // namespace labmm::drivers::sim::world
