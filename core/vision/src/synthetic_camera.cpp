@@ -22,6 +22,9 @@ void SyntheticCamera::capture(const cv::Matx33d& world_r_cam, const cv::Vec3d& w
   view_.background_d = world_.background_d - world_.background_normal.dot(world_t_cam);
   view_.noise_seed = world_.noise_seed + sequence_ * 0x9E3779B97F4A7C15ULL;
   renderer_.render(view_, frame_);
+  if (post_) {
+    post_(frame_, view_.noise_seed);
+  }
   stamp_ns_ = stamp_ns;
   ++sequence_;
   fresh_ = true;

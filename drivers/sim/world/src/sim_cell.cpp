@@ -91,7 +91,7 @@ void SimCell::substep(std::int64_t t_ns) {
   a.grip_force_n = gripper::byte_to_force(gripper::HandeConfig{}, hande_.command().force);
   a.fingers_stopped_on_object = hande_.status().obj == 2;
   physics_->advance(t_ns, static_cast<double>(dt_ns_) * 1e-9, a);
-  if (t_ns >= next_frame_ns_) {
+  if (camera_enabled_ && t_ns >= next_frame_ns_) {
     capture(t_ns);
   }
 }

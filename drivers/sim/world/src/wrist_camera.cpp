@@ -90,13 +90,23 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
   scene_.photometric.gain = c.gain;
   scene_.photometric.bias = c.bias;
   scene_.photometric.vignetting = c.vignetting;
-  scene_.photometric.read_noise_dn = c.read_noise_dn;
-  scene_.photometric.shot_noise_gain = c.shot_noise_gain;
-  scene_.depth.noise = c.depth_noise;
-  scene_.depth.subpixel = c.depth_subpixel;
-  scene_.depth.dropout = c.depth_dropout;
+  // The random parts of the sensor models run in FastSensorNoise (the same models, a faster
+  // generator); the renderer keeps the deterministic ones (blur, gain, vignetting, edge band).
+  scene_.photometric.read_noise_dn = 0.0;
+  scene_.photometric.shot_noise_gain = 0.0;
+  scene_.depth.noise = false;
+  scene_.depth.dropout = 0.0;
   scene_.depth.edge_band_px = c.depth_edge_band_px;
-  scene_.depth.scale_bias = c.depth_scale_bias;
+  NoiseLevels noise;
+  noise.read_noise_dn = c.read_noise_dn;
+  noise.shot_noise_gain = c.shot_noise_gain;
+  noise.depth_noise = c.depth_noise;
+  noise.depth_subpixel = c.depth_subpixel;
+  noise.depth_focal_px = scene_.depth.focal_px;
+  noise.depth_baseline_m = scene_.depth.baseline_m;
+  noise.depth_dropout = c.depth_dropout;
+  noise.depth_scale_bias = c.depth_scale_bias;
+  noise_ = std::make_unique<FastSensorNoise>(noise);
   scene_.noise_seed = mix(seed ^ 0xCA3E'7A00'0000'0001ULL);
 
   // Static planes, in a fixed order: table, instruments, distractors.
@@ -153,6 +163,9 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
                  side);
   }
   camera_ = std::make_unique<core::vision::SyntheticCamera>(scene_);
+  camera_->set_post_process([this](core::vision::RenderedFrame& f, std::uint64_t noise_seed) {
+    noise_->apply(f, noise_seed);
+  });
 }
 
 void WristCamera::add_plane(const cv::Mat& texture, double width_m, double height_m,

@@ -4,6 +4,8 @@
 // camera's pose in that world (optical frame: x right, y down, z forward) and the frame's stamp;
 // perception then reads the frame through the same hal interface as a real camera.
 #include <cstdint>
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -26,6 +28,12 @@ class SyntheticCamera : public runtime::RgbdSource {
 
   runtime::FrameStatus try_next(runtime::RgbdFrame& frame) override;
 
+  // Runs on every rendered frame before it is published, with the frame's noise seed: where a
+  // simulation applies its own (faster, equivalent) sensor noise instead of the renderer's.
+  // Unset by default (the renderer's output is published as it is).
+  using PostProcess = std::function<void(RenderedFrame& frame, std::uint64_t noise_seed)>;
+  void set_post_process(PostProcess post) { post_ = std::move(post); }
+
   const RenderedFrame& last() const { return frame_; }
   RenderScene& world() { return world_; }
 
@@ -37,6 +45,7 @@ class SyntheticCamera : public runtime::RgbdSource {
   std::int64_t stamp_ns_ = 0;
   std::uint64_t sequence_ = 0;
   bool fresh_ = false;
+  PostProcess post_;
 };
 
 }  // namespace labmm::core::vision

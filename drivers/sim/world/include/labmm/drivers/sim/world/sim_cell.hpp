@@ -101,6 +101,8 @@ class SimCell {
   std::uint64_t frames_rendered() const { return frames_rendered_; }
   // Steps the world to t_ns without an executive (what the clock's hook does).
   void step_to(std::int64_t t_ns);
+  // Off: no frames are rendered (the physics-only figure of bench_sim).
+  void set_camera_enabled(bool enabled) { camera_enabled_ = enabled; }
 
  private:
   void substep(std::int64_t t_ns);
@@ -129,6 +131,7 @@ class SimCell {
   std::uint64_t next_frame_ = 0;
   std::int64_t next_frame_ns_ = 0;
   std::uint64_t frames_rendered_ = 0;
+  bool camera_enabled_ = true;
 };
 
 }  // namespace labmm::drivers::sim::world

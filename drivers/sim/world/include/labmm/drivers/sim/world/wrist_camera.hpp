@@ -16,6 +16,7 @@
 
 #include "labmm/core/vision/synthetic_camera.hpp"
 #include "labmm/drivers/sim/world/cell_geometry.hpp"
+#include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/drivers/sim/world/scenario.hpp"
 
 namespace labmm::drivers::sim::world {
@@ -69,6 +70,7 @@ class WristCamera {
   std::vector<Attached> attached_;
   std::size_t occluder_plane_ = 0;
   double occluder_width_m_ = 0.0;
+  std::unique_ptr<FastSensorNoise> noise_;
   std::unique_ptr<core::vision::SyntheticCamera> camera_;
   double visible_fraction_ = 0.0;
   bool occluded_by_gripper_ = false;

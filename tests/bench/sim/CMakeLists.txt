@@ -1,0 +1,3 @@
+# bench_sim: the simulation's real-time factor (physics + 30 Hz 640×480 RGB-D rendering with the
+# default camera model, one core), and the physics-only and render-only figures.
+labmm_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS labmm_sim)

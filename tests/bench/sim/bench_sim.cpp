@@ -1,0 +1,119 @@
+// bench_sim: how much faster than real time the simulated cell runs on one core.
+//   physics-only   SimCell's devices + physics, no camera
+//   render-only    the wrist camera's frames (renderer + noise and depth models), per frame
+//   full           devices + physics + 30 Hz 640×480 RGB-D frames = sim_realtime_factor
+// The arm moves (a servoj wave through the real UrDriver) and the base drives, so the physics has
+// work to do; the drivers' own time is excluded (only the clock's sleeps, which step the world,
+// are timed). Usage: bench_sim [--seconds S] [--engine kinematic|bullet]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "labmm/drivers/can_wheels/base_controller.hpp"
+#include "labmm/drivers/sim/world/sim_cell.hpp"
+#include "labmm/drivers/ur/ur_driver.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace sw = labmm::drivers::sim::world;
+
+struct RunFigures {
+  double sim_s = 0.0;
+  double world_wall_s = 0.0;
+  std::uint64_t frames = 0;
+};
+
+RunFigures run(const sw::Scenario& s, double seconds, bool camera) {
+  sw::SimCell cell(s, 7);
+  cell.set_camera_enabled(camera);
+  labmm::drivers::ur::UrDriver ur({}, cell.ur_driver_streams());
+  labmm::drivers::can_wheels::BaseController base(cell.base_can(), cell.base_config());
+  base.start(0);
+  RunFigures f;
+  const std::int64_t frame_ns = 2'000'000;
+  const auto frames = static_cast<std::int64_t>(seconds / 0.002);
+  std::array<double, 6> q0{};
+  bool have_q0 = false;
+  for (std::int64_t k = 0; k < frames; ++k) {
+    const std::int64_t now = cell.clock().now_ns();
+    ur.step(now);
+    if (ur.phase() == labmm::drivers::ur::UrDriverPhase::kControlling) {
+      if (!have_q0) {
+        q0 = ur.state().q_rad;
+        have_q0 = true;
+      }
+      labmm::core::runtime::ArmSetpointMsg sp;
+      sp.stamp_ns = now;
+      sp.mode = labmm::core::runtime::ArmControlMode::kServoj;
+      sp.resume_count = ur.state().resume_count;
+      const double t = static_cast<double>(now) * 1e-9;
+      for (std::size_t i = 0; i < 6; ++i) {
+        sp.q_rad[i] = q0[i] + 0.25 * std::sin(0.4 * t + static_cast<double>(i)) -
+                      0.25 * std::sin(static_cast<double>(i));
+      }
+      ur.set_setpoint(sp);
+    }
+    if (k % 10 == 0) {
+      base.set_command({now, 0.1 * std::sin(0.3 * static_cast<double>(now) * 1e-9), 0.05, 0.05});
+      base.step(now);
+    }
+    const auto t0 = Clock::now();
+    cell.clock().sleep_until_ns(now + frame_ns);
+    f.world_wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  f.sim_s = static_cast<double>(cell.clock().now_ns()) * 1e-9;
+  f.frames = cell.frames_rendered();
+  return f;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 10.0;
+  std::string engine = "kinematic";
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--engine") == 0) engine = argv[i + 1];
+  }
+  cv::setNumThreads(1);  // one core: OpenCV's resize/blur would otherwise fan out
+  sw::Scenario s;
+  s.physics.engine =
+      engine == "bullet" ? sw::PhysicsEngine::kBullet : sw::PhysicsEngine::kKinematic;
+
+  const RunFigures physics = run(s, seconds, false);
+  const RunFigures full = run(s, seconds, true);
+
+  // Render-only: the camera's frames from the start pose, one at a time.
+  std::vector<double> frame_ms;
+  {
+    sw::SimCell cell(s, 7);
+    for (int i = 0; i < 60; ++i) {
+      const auto t0 = Clock::now();
+      cell.step_to(cell.world_ns() + 33'000'000);  // one frame (+ 33 physics sub-steps)
+      frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+  }
+  const double physics_rtf = physics.sim_s / physics.world_wall_s;
+  const double full_rtf = full.sim_s / full.world_wall_s;
+  const double render_ms =
+      median(frame_ms) - 33.0 * 1e3 * physics.world_wall_s / (physics.sim_s * 1e3);
+  std::fprintf(stderr, "engine %s, %.1f s simulated, %llu frames\n", engine.c_str(), full.sim_s,
+               static_cast<unsigned long long>(full.frames));
+  std::printf("RESULT sim_physics_realtime_factor %.1f x\n", physics_rtf);
+  std::printf("RESULT sim_render_ms_per_frame_p50 %.2f ms\n", render_ms);
+  std::printf("RESULT sim_render_only_realtime_factor %.1f x\n", 1000.0 / (30.0 * render_ms));
+  std::printf("RESULT sim_realtime_factor %.1f x\n", full_rtf);
+  return 0;
+}
