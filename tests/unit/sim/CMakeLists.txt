@@ -1,0 +1,11 @@
+# Fast sim logic: the in-memory CAN bus and the scenario files (parser compiled in directly, so
+# the test does not pull in the whole application library). Both also run under the sanitizers.
+labmm_add_test(NAME memory_can_bus_test SOURCES memory_can_bus_test.cpp
+  LABELS unit LIBS labmm_sim SANITIZE)
+labmm_add_test(NAME scenario_file_test
+  SOURCES scenario_file_test.cpp ${PROJECT_SOURCE_DIR}/firmware_like/config/scenario_file.cpp
+  LABELS unit LIBS labmm_sim yaml-cpp SANITIZE)
+if(TARGET scenario_file_test)
+  target_include_directories(scenario_file_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware_like)
+  target_compile_definitions(scenario_file_test PRIVATE LABMM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
