@@ -5,3 +5,8 @@ labmm_add_test(NAME sim_determinism_test SOURCES sim_determinism_test.cpp
 if(TARGET sim_determinism_test)
   target_include_directories(sim_determinism_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/sim)
 endif()
+if(TARGET sim_determinism_test)
+  add_test(NAME sim_determinism_bullet_test COMMAND sim_determinism_test)
+  set_tests_properties(sim_determinism_bullet_test PROPERTIES LABELS determinism TIMEOUT 180
+    ENVIRONMENT LABMM_SIM_ENGINE=bullet)
+endif()

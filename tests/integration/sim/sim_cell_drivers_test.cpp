@@ -10,11 +10,22 @@
 
 namespace {
 
+using labmm::drivers::sim::world::PhysicsEngine;
 using labmm::drivers::sim::world::Scenario;
 using labmm::test::CellRig;
 
-TEST(SimCellDrivers, UrDriverReachesControllingAndMovesAJoint) {
-  CellRig rig(Scenario{});
+// Every test runs on both engines: the kinematic stand-in and the Bullet world.
+class SimCellDrivers : public ::testing::TestWithParam<PhysicsEngine> {
+ protected:
+  Scenario scenario() const {
+    Scenario s;
+    s.physics.engine = GetParam();
+    return s;
+  }
+};
+
+TEST_P(SimCellDrivers, UrDriverReachesControllingAndMovesAJoint) {
+  CellRig rig(scenario());
   ASSERT_TRUE(rig.run_until(
       [&] { return rig.ur.phase() == labmm::drivers::ur::UrDriverPhase::kControlling; }, 3000));
   const auto q0 = rig.cell.truth().arm_q_rad;
@@ -33,8 +44,8 @@ TEST(SimCellDrivers, UrDriverReachesControllingAndMovesAJoint) {
   EXPECT_NEAR(rig.ur.state().q_rad[0], q1[0], 1e-3);
 }
 
-TEST(SimCellDrivers, BaseControllerDrivesTheBase) {
-  CellRig rig(Scenario{});
+TEST_P(SimCellDrivers, BaseControllerDrivesTheBase) {
+  CellRig rig(scenario());
   rig.base.start(rig.cell.clock().now_ns());
   ASSERT_TRUE(rig.run_until(
       [&] { return rig.base.state().mode == labmm::core::runtime::BaseMode::kRunning; }, 2000));
@@ -73,8 +84,8 @@ std::array<double, 6> grasp_q(const Scenario& s, double lift_m) {
   return q;
 }
 
-TEST(SimCellDrivers, HandeClosesOnTheSupportedBookAndTheArmLiftsIt) {
-  Scenario s;
+TEST_P(SimCellDrivers, HandeClosesOnTheSupportedBookAndTheArmLiftsIt) {
+  Scenario s = scenario();
   s.motion.waypoints.clear();  // the book rests
   s.robot.arm_q_rad = grasp_q(s, 0.0);
   CellRig rig(s);
@@ -100,15 +111,17 @@ TEST(SimCellDrivers, HandeClosesOnTheSupportedBookAndTheArmLiftsIt) {
   EXPECT_TRUE(lifted.object_between_fingers);
   EXPECT_TRUE(rig.gripper.status().holding);
 
-  // Opening lets it drop back onto the table.
+  // Put it back down and let go: it rests on the table again.
+  rig.servo_to(grasp_q(s, 0.0), 2.0);
   ASSERT_TRUE(rig.gripper.open(0.05, 60.0));
   ASSERT_TRUE(rig.run_until([&] { return !rig.gripper.busy(); }, 3000));
+  rig.run(250);
   EXPECT_FALSE(rig.cell.truth().object_between_fingers);
-  EXPECT_NEAR(rig.cell.truth().object_lift_m, 0.0, 1e-9);
+  EXPECT_NEAR(rig.cell.truth().object_lift_m, 0.0, 2e-3);
 }
 
-TEST(SimCellDrivers, CameraDeliversFramesAt30HzOfSimTime) {
-  CellRig rig(Scenario{});
+TEST_P(SimCellDrivers, CameraDeliversFramesAt30HzOfSimTime) {
+  CellRig rig(scenario());
   labmm::core::runtime::RgbdFrame f;
   ASSERT_EQ(rig.cell.camera().try_next(f), labmm::core::runtime::FrameStatus::kOk);
   EXPECT_EQ(f.colour.width, 640);
@@ -126,5 +139,11 @@ TEST(SimCellDrivers, CameraDeliversFramesAt30HzOfSimTime) {
   }
   EXPECT_EQ(frames, 30);
 }
+
+INSTANTIATE_TEST_SUITE_P(Engines, SimCellDrivers,
+                         ::testing::Values(PhysicsEngine::kKinematic, PhysicsEngine::kBullet),
+                         [](const ::testing::TestParamInfo<PhysicsEngine>& p) {
+                           return p.param == PhysicsEngine::kBullet ? "bullet" : "kinematic";
+                         });
 
 }  // namespace

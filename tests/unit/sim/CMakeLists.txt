@@ -9,3 +9,5 @@ if(TARGET scenario_file_test)
   target_include_directories(scenario_file_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware_like)
   target_compile_definitions(scenario_file_test PRIVATE LABMM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# The Bullet arm against core/robot's DH model (Release only: Bullet's world is not sanitized).
+labmm_add_test(NAME bullet_arm_test SOURCES bullet_arm_test.cpp LABELS unit LIBS labmm_sim)

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "labmm/drivers/gripper/hande_registers.hpp"
+#include "labmm/drivers/sim/world/bullet_physics.hpp"
 #include "labmm/drivers/sim/world/kinematic_physics.hpp"
 #include "labmm/drivers/sim/world/state_hasher.hpp"
 
@@ -29,8 +30,9 @@ std::unique_ptr<CellPhysics> make_physics(const Scenario& s, const CellGeometry&
                                           const can_wheels::BaseConfig& base) {
   switch (s.physics.engine) {
     case PhysicsEngine::kKinematic:
-    case PhysicsEngine::kBullet:  // the Bullet world lands behind the same seam (milestone 2)
       return std::make_unique<KinematicPhysics>(s, g, base.geometry);
+    case PhysicsEngine::kBullet:
+      return std::make_unique<BulletPhysics>(s, g, base);
   }
   return nullptr;
 }
@@ -90,6 +92,11 @@ void SimCell::substep(std::int64_t t_ns) {
   a.finger_opening_m = hande_.opening_m();
   a.grip_force_n = gripper::byte_to_force(gripper::HandeConfig{}, hande_.command().force);
   a.fingers_stopped_on_object = hande_.status().obj == 2;
+  const bool moving = hande_.status().sta == gripper::kStaActivated && hande_.command().go_to;
+  a.finger_target_m =
+      moving ? gripper::byte_to_opening(gripper::HandeConfig{}, hande_.command().position)
+             : a.finger_opening_m;
+  a.finger_speed_mps = gripper::byte_to_speed(gripper::HandeConfig{}, hande_.command().speed);
   physics_->advance(t_ns, static_cast<double>(dt_ns_) * 1e-9, a);
   if (camera_enabled_ && t_ns >= next_frame_ns_) {
     capture(t_ns);

@@ -22,6 +22,8 @@ struct Actuation {
   core::robot::WheelSpeeds wheel_radps{};  // the drives' speeds (labmm order, + = forward)
   double finger_opening_m = 0.0;           // the Hand-E's commanded opening (its own model)
   double grip_force_n = 0.0;               // the force it closes with
+  double finger_target_m = 0.0;            // the opening it was asked to go to
+  double finger_speed_mps = 0.0;           // at this speed
   bool fingers_stopped_on_object = false;  // gOBJ = 2
 };
 
