@@ -4,12 +4,13 @@
 //   full           devices + physics + 30 Hz 640×480 RGB-D frames = sim_realtime_factor
 // The arm moves (a servoj wave through the real UrDriver) and the base drives, so the physics has
 // work to do; the drivers' own time is excluded (only the clock's sleeps, which step the world,
-// are timed). Usage: bench_sim [--seconds S] [--engine kinematic|bullet]
+// are timed). Usage: bench_sim [--seconds S] [--engine kinematic|bullet] [--physics-only]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,17 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// Thread CPU time: the machine is shared (other builds run beside), and the figure is "on one
+// core", so the time this thread ran is what counts, not the wall time it waited.
+struct Clock {
+  using duration = std::chrono::nanoseconds;
+  using time_point = std::chrono::time_point<Clock, duration>;
+  static time_point now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return time_point(duration(ts.tv_sec * 1'000'000'000LL + ts.tv_nsec));
+  }
+};
 namespace sw = labmm::drivers::sim::world;
 
 struct RunFigures {
@@ -87,12 +98,18 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--engine") == 0) engine = argv[i + 1];
   }
+  const bool physics_only = argc > 1 && std::strcmp(argv[argc - 1], "--physics-only") == 0;
   cv::setNumThreads(1);  // one core: OpenCV's resize/blur would otherwise fan out
   sw::Scenario s;
   s.physics.engine =
       engine == "bullet" ? sw::PhysicsEngine::kBullet : sw::PhysicsEngine::kKinematic;
 
   const RunFigures physics = run(s, seconds, false);
+  if (physics_only) {
+    std::printf("RESULT sim_physics_realtime_factor %.1f x\n",
+                physics.sim_s / physics.world_wall_s);
+    return 0;
+  }
   const RunFigures full = run(s, seconds, true);
 
   // Render-only: the camera's frames from the start pose, one at a time.
