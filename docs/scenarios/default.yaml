@@ -84,12 +84,12 @@ robot:
   mount_x_m: 0.0
   mount_y_m: 0.0
   mount_z_m: 0.45
-  arm_q_rad: [0.0, -1.9, 1.9, -1.571, -1.5708, 0.0]
+  arm_q_rad: [2.7811, -1.4135, 0.5678, -0.9220, -1.4972, -1.9240]
   arm_powered: true
   gripper_opening_m: 0.05
 
 # kinematic (stand-in bodies) or bullet; the lock-step sub-step; solver iterations.
-physics: {engine: kinematic, dt_s: 0.001, solver_iterations: 50, gravity_mps2: 9.81}
+physics: {engine: bullet, dt_s: 0.001, solver_iterations: 50, gravity_mps2: 9.81}
 
 # What a campaign's trial draws (sample_trial): offsets, scales and ranges, each [min, max].
 randomization:

@@ -93,7 +93,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   double seconds = 10.0;
-  std::string engine = "kinematic";
+  std::string engine = "bullet";  // the default scene's engine
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--engine") == 0) engine = argv[i + 1];

@@ -30,7 +30,7 @@ TEST_P(SimCellDrivers, UrDriverReachesControllingAndMovesAJoint) {
       [&] { return rig.ur.phase() == labmm::drivers::ur::UrDriverPhase::kControlling; }, 3000));
   const auto q0 = rig.cell.truth().arm_q_rad;
   for (std::size_t i = 0; i < 6; ++i) {
-    EXPECT_NEAR(q0[i], Scenario{}.robot.arm_q_rad[i], 1e-9);
+    EXPECT_NEAR(q0[i], Scenario{}.robot.arm_q_rad[i], 1e-4);  // Bullet's arm sags by ~1e-6
   }
   auto goal = rig.ur.state().q_rad;
   goal[0] += 0.3;
@@ -38,7 +38,7 @@ TEST_P(SimCellDrivers, UrDriverReachesControllingAndMovesAJoint) {
   const auto q1 = rig.cell.truth().arm_q_rad;
   EXPECT_NEAR(q1[0] - q0[0], 0.3, 2e-3);
   for (std::size_t i = 1; i < 6; ++i) {
-    EXPECT_NEAR(q1[i], q0[i], 1e-6) << "joint " << i;
+    EXPECT_NEAR(q1[i], q0[i], 1e-4) << "joint " << i;
   }
   // What the driver reads back over RTDE is the simulated arm.
   EXPECT_NEAR(rig.ur.state().q_rad[0], q1[0], 1e-3);

@@ -38,8 +38,8 @@ TEST(ScenarioFile, AbsentKeysKeepTheDefaultAndPresentOnesOverride) {
   want.motion.waypoints.clear();
   EXPECT_TRUE(s == want);
   EXPECT_TRUE(parse_scenario_yaml("") == Scenario{});
-  EXPECT_EQ(parse_scenario_yaml("physics: {engine: bullet}").physics.engine,
-            labmm::drivers::sim::world::PhysicsEngine::kBullet);
+  EXPECT_EQ(parse_scenario_yaml("physics: {engine: kinematic}").physics.engine,
+            labmm::drivers::sim::world::PhysicsEngine::kKinematic);
 }
 
 TEST(ScenarioFile, UnknownKeysAreNamed) {

@@ -141,8 +141,8 @@ struct RobotSpec {
   double mount_x_m = 0.0;
   double mount_y_m = 0.0;
   double mount_z_m = 0.45;
-  // Start joints: the camera looks down at the table in front of the robot.
-  std::array<double, 6> arm_q_rad{0.0, -1.9, 1.9, -1.571, -1.5708, 0.0};
+  // Start joints: the camera 0.45 m above the middle of the book's path, looking straight down.
+  std::array<double, 6> arm_q_rad{2.7811, -1.4135, 0.5678, -0.9220, -1.4972, -1.9240};
   bool arm_powered = true;          // the controller starts powered on, brakes released
   double gripper_opening_m = 0.05;  // the Hand-E starts unactivated, as a real one does
   bool operator==(const RobotSpec&) const = default;
@@ -151,7 +151,7 @@ struct RobotSpec {
 enum class PhysicsEngine : std::uint8_t { kKinematic, kBullet };
 
 struct PhysicsSpec {
-  PhysicsEngine engine = PhysicsEngine::kKinematic;
+  PhysicsEngine engine = PhysicsEngine::kBullet;
   double dt_s = 0.001;  // the lock-step sub-step (devices and physics)
   int solver_iterations = 50;
   double gravity_mps2 = 9.81;
