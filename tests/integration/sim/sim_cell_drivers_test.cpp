@@ -120,6 +120,32 @@ TEST_P(SimCellDrivers, HandeClosesOnTheSupportedBookAndTheArmLiftsIt) {
   EXPECT_NEAR(rig.cell.truth().object_lift_m, 0.0, 2e-3);
 }
 
+// Friction holds the book (Bullet multiplies the pads' 1.0 by the book's μ): a 1 kg book of
+// μ 0.1 squeezed with 20 N (2 × 0.1 × 20 = 4 N < 9.8 N) is not lifted with the hand. (Bullet:
+// the pinch cannot carry the book's moment about its edge, so it slides and pivots down.)
+TEST_P(SimCellDrivers, AWeakGripOnASlipperyHeavyBookLosesIt) {
+  Scenario s = scenario();
+  s.motion.waypoints.clear();
+  s.object.mass_kg = 1.0;
+  s.object.friction = 0.1;
+  s.robot.arm_q_rad = grasp_q(s, 0.0);
+  CellRig rig(s);
+  ASSERT_TRUE(rig.run_until(
+      [&] { return rig.ur.phase() == labmm::drivers::ur::UrDriverPhase::kControlling; }, 3000));
+  rig.gripper.activate();
+  ASSERT_TRUE(
+      rig.run_until([&] { return rig.gripper.status().activated && !rig.gripper.busy(); }, 3000));
+  ASSERT_TRUE(rig.gripper.close(0.05, 20.0));
+  ASSERT_TRUE(rig.run_until([&] { return !rig.gripper.busy(); }, 3000));
+  rig.servo_to(grasp_q(s, 0.07), 2.0);
+  rig.run(500);
+  const auto t = rig.cell.truth();
+  EXPECT_LT(t.object_lift_m, 0.05);  // not lifted: a failed grasp by the campaign's measure
+  if (GetParam() == PhysicsEngine::kKinematic) {
+    EXPECT_FALSE(t.object_between_fingers);  // in Bullet it pivots about the lower finger
+  }
+}
+
 TEST_P(SimCellDrivers, CameraDeliversFramesAt30HzOfSimTime) {
   CellRig rig(scenario());
   labmm::core::runtime::RgbdFrame f;
