@@ -109,42 +109,23 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
   noise_ = std::make_unique<FastSensorNoise>(noise);
   scene_.noise_seed = mix(seed ^ 0xCA3E'7A00'0000'0001ULL);
 
-  // Static planes, in a fixed order: table, instruments, distractors.
-  const TableSpec& t = scenario.table;
-  add_plane(grain_texture({150, 170, 185}, 256, 40.0), t.size_x_m, t.size_y_m,
-            frame(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                  Eigen::Vector3d(t.x_m, t.y_m, t.height_m)),
-            10);
-  const cv::Mat instrument_top = grain_texture({215, 215, 210}, 64, 16.0);
-  const cv::Mat instrument_side = grain_texture({165, 160, 160}, 64, 16.0);
-  for (const BoxSpec& b : scenario.instruments) {
-    add_box_faces(b, instrument_top, instrument_side);
-  }
-  int id = 20;
-  for (const DistractorSpec& d : scenario.distractors) {
-    const Eigen::Matrix3d r =
-        Eigen::AngleAxisd(d.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    add_plane(load_texture(d.texture), d.width_m, d.height_m,
-              frame(r.col(0), r.col(1), Eigen::Vector3d(d.x_m, d.y_m, t.height_m + 0.0005)), id++);
-  }
-
-  // The book: its cover, then its four edges (paper-coloured), in the object frame.
   const ObjectSpec& o = scenario.object;
-  template_ = crop_to_aspect(load_texture(o.texture), o.width_m, o.height_m);
-  add_attached(template_, o.width_m, o.height_m, Body::kObject, Eigen::Isometry3d::Identity(),
-               kObjectId);
-  const cv::Mat edge = grain_texture({190, 215, 225}, 32, 4.0);
   const double hw = o.width_m * 0.5;
   const double hh = o.height_m * 0.5;
   const double ht = o.thickness_m * 0.5;
   const Eigen::Vector3d ux = Eigen::Vector3d::UnitX();
   const Eigen::Vector3d uy = Eigen::Vector3d::UnitY();
   const Eigen::Vector3d uz = Eigen::Vector3d::UnitZ();
-  add_attached(edge, o.height_m, o.thickness_m, Body::kObject, frame(uy, uz, {hw, 0.0, -ht}), 4);
-  add_attached(edge, o.height_m, o.thickness_m, Body::kObject, frame(-uy, uz, {-hw, 0.0, -ht}), 4);
-  add_attached(edge, o.width_m, o.thickness_m, Body::kObject, frame(-ux, uz, {0.0, hh, -ht}), 4);
-  add_attached(edge, o.width_m, o.thickness_m, Body::kObject, frame(ux, uz, {0.0, -hh, -ht}), 4);
 
+  // Planes nearest the camera first (fingers, sheet, book, clutter, instruments, table): the
+  // renderer's z-test then rejects hidden pixels of the farther ones before sampling them.
+  // The fingers' faces towards the camera (the camera sits on the flange's +x side).
+  const cv::Mat finger = grain_texture({45, 45, 50}, 16, 8.0);
+  for (int side : {-1, 1}) {
+    add_attached(finger, kFingerThicknessM, kFingerLengthM, Body::kTcp,
+                 frame(-uy, -uz, {kFingerWidthM * 0.5, 0.0, -kFingerLengthM * 0.5}), kFingerId,
+                 side);
+  }
   // The occluding sheet: over the cover's -x side, parallel to it.
   const OccluderSpec& oc = scenario.occluder;
   occluder_width_m_ = oc.fraction * o.width_m + 0.10;
@@ -155,13 +136,35 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
             {-hw + oc.fraction * o.width_m - occluder_width_m_ * 0.5, 0.0, oc.height_above_m}),
       kOccluderId);
 
-  // The fingers' faces towards the camera (the camera sits on the flange's +x side).
-  const cv::Mat finger = grain_texture({45, 45, 50}, 16, 8.0);
-  for (int side : {-1, 1}) {
-    add_attached(finger, kFingerThicknessM, kFingerLengthM, Body::kTcp,
-                 frame(-uy, -uz, {kFingerWidthM * 0.5, 0.0, -kFingerLengthM * 0.5}), kFingerId,
-                 side);
+  // The book: its cover, then its four edges (paper-coloured), in the object frame.
+  template_ = crop_to_aspect(load_texture(o.texture), o.width_m, o.height_m);
+  add_attached(template_, o.width_m, o.height_m, Body::kObject, Eigen::Isometry3d::Identity(),
+               kObjectId);
+  const cv::Mat edge = grain_texture({190, 215, 225}, 32, 4.0);
+  add_attached(edge, o.height_m, o.thickness_m, Body::kObject, frame(uy, uz, {hw, 0.0, -ht}), 4);
+  add_attached(edge, o.height_m, o.thickness_m, Body::kObject, frame(-uy, uz, {-hw, 0.0, -ht}), 4);
+  add_attached(edge, o.width_m, o.thickness_m, Body::kObject, frame(-ux, uz, {0.0, hh, -ht}), 4);
+  add_attached(edge, o.width_m, o.thickness_m, Body::kObject, frame(ux, uz, {0.0, -hh, -ht}), 4);
+
+  // The static planes: distractors on the table, the instruments, the table top.
+  const TableSpec& t = scenario.table;
+  int id = 20;
+  for (const DistractorSpec& d : scenario.distractors) {
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(d.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    add_plane(load_texture(d.texture), d.width_m, d.height_m,
+              frame(r.col(0), r.col(1), Eigen::Vector3d(d.x_m, d.y_m, t.height_m + 0.0005)), id++);
   }
+  const cv::Mat instrument_top = grain_texture({215, 215, 210}, 64, 16.0);
+  const cv::Mat instrument_side = grain_texture({165, 160, 160}, 64, 16.0);
+  for (const BoxSpec& b : scenario.instruments) {
+    add_box_faces(b, instrument_top, instrument_side);
+  }
+  add_plane(grain_texture({150, 170, 185}, 256, 40.0), t.size_x_m, t.size_y_m,
+            frame(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                  Eigen::Vector3d(t.x_m, t.y_m, t.height_m)),
+            10);
+
   camera_ = std::make_unique<core::vision::SyntheticCamera>(scene_);
   camera_->set_post_process([this](core::vision::RenderedFrame& f, std::uint64_t noise_seed) {
     noise_->apply(f, noise_seed);
