@@ -1,0 +1,11 @@
+# The campaign's pure parts: trial seeds and shards, the trial log's reading and repair, the
+# summary's statistics. They link the application library, so they stay out of the sanitizer
+# trees (which build only module libraries).
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME campaign_trial_set_test SOURCES trial_set_test.cpp
+    LABELS unit LIBS labmm_firmware)
+  labmm_add_test(NAME campaign_trial_log_test SOURCES trial_log_test.cpp
+    LABELS unit LIBS labmm_firmware)
+  labmm_add_test(NAME campaign_summary_test SOURCES campaign_summary_test.cpp
+    LABELS unit LIBS labmm_firmware)
+endif()
