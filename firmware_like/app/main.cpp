@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   fw::add_grasp_command(app, exit_code);
   fw::add_plan_command(app, exit_code);
   fw::add_campaign_command(app, exit_code);
+  fw::add_run_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

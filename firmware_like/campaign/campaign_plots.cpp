@@ -104,8 +104,11 @@ bool plot_histogram(const std::string& path, const std::vector<double>& values,
   for (const Marker& m : markers) {
     if (m.value < 0.0 || m.value > x_max) continue;
     cv::line(img, {px(m.value), kTop}, {px(m.value), kTop + ph}, cv::Scalar(40, 40, 220), 2);
-    text(img, m.label, {std::min(px(m.value) + 5, kWidth - 160), label_y}, 0.45,
-         cv::Scalar(40, 40, 220));
+    int baseline = 0;
+    const int w = cv::getTextSize(m.label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline).width;
+    // Right of the line when it fits, else left of it.
+    const int x = px(m.value) + 5 + w < kWidth ? px(m.value) + 5 : px(m.value) - 5 - w;
+    text(img, m.label, {x, label_y}, 0.45, cv::Scalar(40, 40, 220));
     label_y += 18;
   }
   if (beyond > 0) {
@@ -151,11 +154,13 @@ bool write_campaign_plots(const std::string& dir, const CampaignSummary& s) {
   bool ok = plot_histogram(dir + "/pose_error.png", s.pose_errors_mm,
                            "Pose error per true-positive frame", "translation error [mm]", 60, 0.0,
                            {{1.0, "labmm goal 1.0 mm"}, {5.3, "source mean 5.3 mm"}});
-  ok = plot_histogram(dir + "/latency.png", s.latencies_ms, "Pose-update latency per frame",
-                      "latency [ms]", 60, 0.0,
-                      {{5.0, "labmm goal p50 5 ms"},
-                       {s.detection_latency_ms_p50.value_or(-1.0), "labmm p50"}}) &&
-       ok;
+  ok =
+      plot_histogram(dir + "/latency.png", s.latencies_ms, "Pose-update latency per frame",
+                     "latency [ms]", 60, 0.0,
+                     {{5.0, "labmm goal p50 5 ms"},
+                      {s.detection_latency_ms_p50.value_or(-1.0),
+                       "labmm p50 " + number(s.detection_latency_ms_p50.value_or(0.0)) + " ms"}}) &&
+      ok;
   ok = plot_outcomes(dir + "/outcomes.png", s.trial_outcomes) && ok;
   return ok;
 }

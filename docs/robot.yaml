@@ -1,0 +1,51 @@
+# robot.yaml: the robot `labmm run --config robot.yaml` drives (firmware_like/config/robot_config).
+# Every key is checked before anything moves: an unknown or missing key, a bad address, a value
+# out of range, a transform that is not rigid, or a file/device that does not exist is refused
+# with its key path (`robot.arm.host: '300.1.2.3' is not an IPv4 address or host name`), exit 2.
+# `labmm run --config robot.yaml --check` prints the resolved configuration and stops.
+# Relative paths are relative to this file's folder. Poses: 16 numbers, row-major, metres.
+robot:
+  arm:
+    model: ur5e                # ur5e (500 Hz) | ur5 (CB3, 125 Hz)
+    host: 192.168.56.101       # the controller (IPv4 or host name)
+    port_offset: 0             # added to 29999/30001/30002/30004 and to the PC's 50001-50004
+    pc_host: 192.168.56.1      # this PC as the controller reaches it (the program connects back)
+    headless: true             # upload the program over 30001; false: the URCap fetches it (50002)
+    read_timeout_ms: 20        # keepalive of the program's reverse socket [2, 200]
+  base:
+    backend: socketcan         # socketcan | simulated (the simulated Puma drives, in-process)
+    can_interface: can0        # the Ridgeback's drives (Puma protocol), 1-15 characters
+  camera:
+    backend: v4l2              # v4l2 | recorded
+    colour_device: /dev/video0 # v4l2: the colour stream
+    depth_device: /dev/video2  # v4l2: the aligned 16-bit depth stream (optional)
+    # recorded_dir: seq/       # recorded: colour_000000.png, depth_000000.png, ... (drivers/camera)
+    # loop: false
+    fps: 30
+    width_px: 640
+    height_px: 480
+    intrinsics: {fx_px: 615.0, fy_px: 615.0, cx_px: 320.0, cy_px: 240.0}
+  gripper:
+    backend: modbus            # modbus (Robotiq Hand-E, Modbus RTU) | simulated
+    port: /dev/ttyUSB0         # the USB-RS-485 adapter (or the tool-communication pty)
+    baud: 115200               # 9600 | 19200 | 38400 | 57600 | 115200
+    slave_id: 9                # 1-247; the Hand-E's default is 9
+  objects:                     # the planar objects to find; the first is the mission's target
+    - name: book
+      template: templates/book_cover.png   # the cover as the camera sees it, upright
+      width_m: 0.170           # metric size of the template image's full width / height
+      height_m: 0.240
+  hand_eye:                    # camera optical frame (x right, y down, z forward) in the flange
+    flange_T_camera: [1, 0, 0, 0.0,
+                      0, 1, 0, -0.07,
+                      0, 0, 1, 0.035,
+                      0, 0, 0, 1]
+  base_T_arm: [1, 0, 0, 0.28,  # the arm's DH base frame on the Ridgeback's deck
+               0, 1, 0, 0.0,
+               0, 0, 1, 0.42,
+               0, 0, 0, 1]
+  task_table:
+    name: two_core             # the mission's table (ARCHITECTURE.md's rates, two cores)
+    cpus: [2, 3]               # CPU of table core 0 (arm, CAN, wheels, gripper) and core 1
+    fifo_priority: 80          # SCHED_FIFO where permitted (1-98)
+    lock_memory: true          # mlockall where permitted

@@ -1,0 +1,10 @@
+# robot.yaml checking for `labmm run`: every bad configuration is refused with its key path.
+# Links the application library, so it stays out of the sanitizer trees.
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME robot_config_test SOURCES robot_config_test.cpp LABELS unit
+    LIBS labmm_firmware ${OpenCV_LIBS})
+  if(TARGET robot_config_test)
+    target_compile_definitions(robot_config_test PRIVATE
+      LABMM_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
+  endif()
+endif()
