@@ -20,3 +20,6 @@ if(NOT LABMM_SANITIZE AND TARGET labmm)
     PASS_REGULAR_EXPRESSION "\"frames\": 1000"
     FAIL_REGULAR_EXPRESSION "\"deadline_misses\": [1-9]")
 endif()
+# The run hash: order, frames, values, padding, per-topic lanes, complete field lists.
+labmm_add_test(NAME runtime_topic_log_test SOURCES topic_log_test.cpp LABELS unit
+               LIBS labmm_runtime ARGS --cases 300 SANITIZE)

@@ -23,6 +23,7 @@
 #include <type_traits>
 
 #include "labmm/core/runtime/topic.hpp"
+#include "labmm/core/runtime/topic_log.hpp"
 
 namespace labmm::core::runtime {
 
@@ -60,6 +61,7 @@ class Latest : public Topic {
     slot.seq.store(seq + 2, std::memory_order_release);
     written_ = g;
     generation_.store(g, std::memory_order_release);
+    if (log_ != nullptr) log_->record(log_id_, visible_frame, value);  // the run hash
   }
 
   // Publications so far (0: none). Any thread.

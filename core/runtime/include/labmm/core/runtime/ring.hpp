@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "labmm/core/runtime/topic.hpp"
+#include "labmm/core/runtime/topic_log.hpp"
 
 namespace labmm::core::runtime {
 
@@ -42,6 +43,7 @@ class Ring : public Topic {
     }
     slots_[tail & kMask] = value;
     tail_.value.store(tail + 1, std::memory_order_release);
+    if (log_ != nullptr) log_->record(log_id_, 0, value);  // ring items: visible at once
     return true;
   }
 

@@ -5,11 +5,14 @@
 //
 // Claims are made during wiring, on one thread, before the executive starts; they are not
 // thread-safe and are never made inside a cyclic task.
+#include <cstdint>
 #include <string>
 
 #include "labmm/core/runtime/wiring_error.hpp"
 
 namespace labmm::core::runtime {
+
+class TopicLog;
 
 class Topic {
  public:
@@ -26,6 +29,15 @@ class Topic {
   // Records `who` as the only reader (single-consumer topics: Ring). Throws on a second reader.
   void claim_reader(const char* who) { claim(reader_, who, "reader"); }
 
+  // The run-hash log this topic's publications are folded into (TopicLog::attach sets it at
+  // wiring); nullptr: not logged, and publishing costs one branch.
+  TopicLog* log() const { return log_; }
+  std::uint16_t log_id() const { return log_id_; }
+  void set_log(TopicLog* log, std::uint16_t id) {
+    log_ = log;
+    log_id_ = id;
+  }
+
  protected:
   ~Topic() = default;
 
@@ -41,6 +53,10 @@ class Topic {
   const char* name_;
   const char* writer_ = nullptr;
   const char* reader_ = nullptr;
+
+ protected:
+  TopicLog* log_ = nullptr;
+  std::uint16_t log_id_ = 0;
 };
 
 }  // namespace labmm::core::runtime
