@@ -1,0 +1,50 @@
+#pragma once
+// What the mission is told: where the workstation is, how it observes, follows and grasps, and
+// its time limits. Defaults fit the lab scene of planners/collision (table top at z = 0.30 m in
+// the arm's DH base frame, x 0.50..1.20 m) and the default simulated cell.
+#include <array>
+#include <cstdint>
+
+namespace labmm::firmware {
+
+struct MissionOptions {
+  // Base: the workstation pose in the odometry frame (where the base starts is the origin).
+  double workstation_x_m = 0.30;
+  double workstation_y_m = 0.0;
+  double workstation_yaw_rad = 0.0;
+  bool drive_base = true;  // false: the base is already at the workstation
+
+  // Arm: the observation posture looks at this point of the table (DH base frame) from
+  // observe_stand_off_m, elevated by view_elevation_rad on the base side (mission/camera_view.hpp),
+  // on the IK branch nearest to observe_branch_q_rad (elbow up, wrist down).
+  std::array<double, 3> observe_target_m = {0.65, 0.0, 0.33};
+  double observe_stand_off_m = 0.45;
+  double view_elevation_rad = 0.96;  // 55°
+  std::array<double, 6> observe_branch_q_rad = {0.0, -1.571, 1.571, -1.571, -1.571, 0.0};
+  double stand_off_m = 0.35;  // camera-to-object distance while following (same elevation)
+  double follow_speed_mps = 0.15;
+  double approach_speed_mps = 0.05;
+  double joint_speed_rad_s = 0.8;
+
+  // Perception gates.
+  int confirm_frames = 3;          // consecutive detections before tracking
+  double still_speed_mps = 0.004;  // "still": filtered speed below this ...
+  double still_time_s = 0.8;       // ... for this long
+  double moved_speed_mps = 0.02;   // while choosing a grasp: moving again means follow again
+  double lost_time_s = 0.5;        // no detection this long while tracking: lost
+  double lost_timeout_s = 4.0;     // lost this long: the mission ends (lost_object)
+
+  // Grasp.
+  double grasp_depth_m = 0.01;  // TCP beyond the face along the approach
+  double grasp_opening_m = 0.05;
+  double pre_grasp_m = 0.10;
+  double gripper_speed_mps = 0.1;
+  double gripper_force_n = 60.0;
+  double lift_m = 0.08;
+  double hold_s = 2.0;
+
+  double timeout_s = 60.0;  // the whole mission
+  std::uint64_t seed = 1;   // grasp selection and planning
+};
+
+}  // namespace labmm::firmware

@@ -1,0 +1,72 @@
+#pragma once
+// The arm task (500 Hz, core 0): steps the UR driver with the release time, publishes the arm
+// state, and turns the mission's arm command into a servoj setpoint every cycle:
+//   kHold       keep the commanded joints;
+//   kCartesian  move the flange toward a target pose on a straight line (speed and acceleration
+//               limited), each 2 ms step solved by IK on the branch nearest to the previous
+//               setpoint (core/robot IkTracker: a branch flip or a jump is refused, not sent);
+//               a moving target (following) simply keeps updating the goal;
+//   kJointPath  through the planner's waypoints in joint space, all joints arriving together.
+// Every (re)arm of the driver restarts the setpoint from the actual joints (no snap-back).
+// Allocation-free after construction.
+#include <cstdint>
+
+#include "labmm/core/robot/branch_selection.hpp"
+#include "labmm/core/robot/dh_model.hpp"
+#include "labmm/core/robot/inverse_kinematics.hpp"
+#include "labmm/core/runtime/cyclic_task.hpp"
+#include "labmm/core/runtime/latest.hpp"
+#include "labmm/core/runtime/latest_reader.hpp"
+#include "labmm/core/runtime/latest_writer.hpp"
+#include "labmm/core/runtime/messages/arm_msgs.hpp"
+#include "labmm/core/runtime/messages/mission_msgs.hpp"
+#include "labmm/drivers/ur/ur_driver.hpp"
+
+namespace labmm::firmware {
+
+using ArmStateTopic = core::runtime::Latest<core::runtime::ArmStateMsg>;
+using ArmCommandTopic = core::runtime::Latest<core::runtime::ArmCommandMsg>;
+using ArmProgressTopic = core::runtime::Latest<core::runtime::ArmProgressMsg>;
+
+struct ArmTaskLimits {
+  double accel_mps2 = 0.5;          // Cartesian ramp
+  double joint_accel_rad_s2 = 2.0;  // joint-path ramp
+  double ik_max_step_rad = 0.05;    // per 2 ms step: larger means a branch flip or a singularity
+  double reached_m = 2e-4;
+  double reached_rad = 2e-3;
+  double settle_rad = 5e-3;  // actual joints within this of the setpoint
+};
+
+class ArmTask final : public core::runtime::CyclicTask {
+ public:
+  ArmTask(drivers::ur::UrDriver& driver, const core::robot::ArmModel& model,
+          const ArmCommandTopic& arm_command, ArmStateTopic& arm_state,
+          ArmProgressTopic& arm_progress, ArmTaskLimits limits = {});
+
+  void step(const core::runtime::Tick& tick) override;
+
+ private:
+  void start_command(const core::runtime::ArmCommandMsg& cmd);
+  void cartesian_step(double dt_s);
+  void joint_path_step(double dt_s);
+
+  drivers::ur::UrDriver& driver_;
+  const core::robot::ArmModel& model_;
+  core::runtime::LatestReader<core::runtime::ArmCommandMsg> arm_command_;
+  core::runtime::LatestWriter<core::runtime::ArmStateMsg> arm_state_;
+  core::runtime::LatestWriter<core::runtime::ArmProgressMsg> arm_progress_;
+  ArmTaskLimits limits_;
+  core::robot::IkTracker tracker_;
+
+  core::runtime::ArmCommandMsg cmd_{};
+  core::robot::Joints q_cmd_ = core::robot::Joints::Zero();
+  bool have_q_ = false;
+  std::uint32_t resume_count_ = 0;
+  double speed_ = 0.0;  // along the current motion (m/s or rad/s)
+  std::size_t waypoint_ = 0;
+  bool reached_ = false;
+  bool ik_failed_ = false;
+  std::uint32_t ik_failures_ = 0;
+};
+
+}  // namespace labmm::firmware
