@@ -73,8 +73,10 @@ class FieldHasher {
 // True when a message type can be hashed by value: it has a field list, or it has no padding and
 // no floating point (unique object representations).
 template <typename T>
-concept FieldHashable = requires(const T& t, FieldHasher& h) { visit_fields(t, h); } ||
-                        std::has_unique_object_representations_v<T>;
+concept FieldHashable = requires(const T& t, FieldHasher& h) {
+  visit_fields(t, h);
+}
+|| std::has_unique_object_representations_v<T>;
 
 enum class TopicLogMode : std::uint8_t { kOrdered, kPerTopic };
 

@@ -38,13 +38,13 @@ inline constexpr bool is_terminal(MissionState s) {
 // Why a state was entered (one per event).
 enum class MissionReason : std::uint8_t {
   kStart,
-  kArrived,            // the base reached the workstation pose
-  kAtObservation,      // the arm reached the observation posture
-  kObjectSeen,         // a detection with a pose
-  kDetectionConfirmed, // detected in enough consecutive frames
-  kDetectionDropped,   // not confirmed: back to search
-  kObjectStill,        // tracked and still for the still time
-  kObjectMoved,        // moved again before the grasp was planned: follow again
+  kArrived,             // the base reached the workstation pose
+  kAtObservation,       // the arm reached the observation posture
+  kObjectSeen,          // a detection with a pose
+  kDetectionConfirmed,  // detected in enough consecutive frames
+  kDetectionDropped,    // not confirmed: back to search
+  kObjectStill,         // tracked and still for the still time
+  kObjectMoved,         // moved again before the grasp was planned: follow again
   kGraspChosen,
   kNoFeasibleGrasp,
   kPlanSolved,
@@ -54,16 +54,16 @@ enum class MissionReason : std::uint8_t {
   kGripperHolding,
   kGripperEmpty,  // closed on nothing
   kLifted,
-  kHeld,          // held for the hold time
-  kDropped,       // the gripper stopped reporting the object
-  kObjectLost,    // not seen for the loss time while tracking
+  kHeld,        // held for the hold time
+  kDropped,     // the gripper stopped reporting the object
+  kObjectLost,  // not seen for the loss time while tracking
   kReacquired,
   kLostTimeout,
   kProtectiveStop,
   kOperatorAbort,
   kTimeout,
   kRetreated,
-  kArmFault,      // the arm task could not follow (IK unreachable on the way)
+  kArmFault,  // the arm task could not follow (IK unreachable on the way)
 };
 
 struct MissionEventMsg {
@@ -81,8 +81,8 @@ struct MissionStatusMsg {
   std::uint32_t events = 0;
   std::int64_t state_since_ns = 0;
   double object_speed_mps = 0.0;
-  double lift_m = 0.0;   // how far the TCP has risen since the close (arm's own estimate)
-  double held_s = 0.0;   // how long the gripper has reported the object since the lift
+  double lift_m = 0.0;  // how far the TCP has risen since the close (arm's own estimate)
+  double held_s = 0.0;  // how long the gripper has reported the object since the lift
 };
 
 // What the arm task should do with the arm (written by the mission task).
@@ -109,11 +109,11 @@ struct ArmCommandMsg {
 // The arm task's progress on the current command.
 struct ArmProgressMsg {
   std::int64_t stamp_ns = 0;
-  std::uint32_t seq = 0;         // of the command being executed
-  bool controlling = false;      // the driver streams setpoints to the controller
-  bool reached = false;          // the setpoint is at the command's goal
-  bool ik_failed = false;        // the last Cartesian step had no admissible IK solution
-  std::uint32_t ik_failures = 0; // since start
+  std::uint32_t seq = 0;          // of the command being executed
+  bool controlling = false;       // the driver streams setpoints to the controller
+  bool reached = false;           // the setpoint is at the command's goal
+  bool ik_failed = false;         // the last Cartesian step had no admissible IK solution
+  std::uint32_t ik_failures = 0;  // since start
   std::array<double, 6> q_cmd_rad{};
   std::array<double, 16> T_base_flange{};  // FK of the actual joints
 };
