@@ -31,7 +31,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     config::RobotConfig cfg;
     try {
       cfg = config::load_robot_config(opt->config);
-    } catch (const ConfigError& e) {
+    } catch (const config::ConfigError& e) {
       std::fprintf(stderr, "labmm run: %s\n", e.what());
       if (opt->json) {
         std::printf("%s\n",

@@ -17,7 +17,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using labmm::firmware::ConfigError;
+using labmm::firmware::config::ConfigError;
 using namespace labmm::firmware::config;
 
 class RobotConfigTest : public ::testing::Test {
