@@ -49,3 +49,12 @@ robot:
     cpus: [2, 3]               # CPU of table core 0 (arm, CAN, wheels, gripper) and core 1
     fifo_priority: 80          # SCHED_FIFO where permitted (1-98)
     lock_memory: true          # mlockall where permitted
+  mission:                     # optional; absent keys keep the mission's defaults
+    drive_base: true           # drive to the workstation first (false: already there)
+    workstation_x_m: 0.30      # workstation pose in the odometry frame (start = origin)
+    workstation_y_m: 0.0
+    workstation_yaw_rad: 0.0
+    observe_target_m: [0.65, 0.0, 0.33]   # table point the observation posture looks at (DH base)
+    observe_stand_off_m: 0.45  # camera distance at the observation posture
+    stand_off_m: 0.35          # camera distance while following
+    timeout_s: 60              # the whole mission

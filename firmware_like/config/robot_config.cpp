@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -252,7 +253,8 @@ RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir)
 }
 
 RobotGripperConfig parse_gripper(const YAML::Node& n) {
-  const Section s(n, "robot.gripper", {"backend", "port", "baud", "slave_id"});
+  const Section s(n, "robot.gripper",
+                  {"backend", "port", "baud", "slave_id", "simulated_object_width_m"});
   RobotGripperConfig g;
   g.backend = s.one_of("backend", {"modbus", "simulated"}, std::string("modbus"));
   g.baud = s.integer("baud", 1200, 115200, 115200);
@@ -261,6 +263,11 @@ RobotGripperConfig parse_gripper(const YAML::Node& n) {
                       " is not one of 9600, 19200, 38400, 57600, 115200");
   }
   g.slave_id = s.integer("slave_id", 1, 247, 9);  // Modbus unicast addresses
+  if (g.backend == "simulated") {
+    g.simulated_object_width_m = s.number("simulated_object_width_m", 0.0, 0.05, 0.0);
+  } else if (s.has("simulated_object_width_m")) {
+    throw ConfigError(s.at("simulated_object_width_m") + ": only with backend: simulated");
+  }
   if (g.backend == "modbus") {
     g.port = s.text("port");
     require_char_device(s, "port", g.port);
@@ -311,6 +318,34 @@ RobotTaskTableConfig parse_task_table(const YAML::Node& n) {
   return t;
 }
 
+RobotMissionConfig parse_mission(const YAML::Node& n) {
+  RobotMissionConfig m;
+  if (!n) return m;
+  const Section s(n, "robot.mission",
+                  {"drive_base", "workstation_x_m", "workstation_y_m", "workstation_yaw_rad",
+                   "observe_target_m", "observe_stand_off_m", "stand_off_m", "timeout_s"});
+  m.drive_base = s.boolean("drive_base", m.drive_base);
+  m.workstation_x_m = s.number("workstation_x_m", -20.0, 20.0, m.workstation_x_m);
+  m.workstation_y_m = s.number("workstation_y_m", -20.0, 20.0, m.workstation_y_m);
+  m.workstation_yaw_rad =
+      s.number("workstation_yaw_rad", -std::numbers::pi, std::numbers::pi, m.workstation_yaw_rad);
+  if (s.has("observe_target_m")) {
+    const YAML::Node t = s.node("observe_target_m");
+    if (!t.IsSequence() || t.size() != 3) {
+      throw ConfigError(s.at("observe_target_m") + ": must be 3 numbers (DH base frame, m)");
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      m.observe_target_m[i] = Section::number_of(
+          t[i], s.at("observe_target_m") + "[" + std::to_string(i) + "]", -1.5, 1.5);
+    }
+  }
+  // The UR5e reaches 0.85 m; the camera needs some distance to focus and to see the object.
+  m.observe_stand_off_m = s.number("observe_stand_off_m", 0.15, 0.8, m.observe_stand_off_m);
+  m.stand_off_m = s.number("stand_off_m", 0.15, 0.8, m.stand_off_m);
+  m.timeout_s = s.number("timeout_s", 1.0, 3600.0, m.timeout_s);
+  return m;
+}
+
 }  // namespace
 
 bool is_host_address(const std::string& v) {
@@ -349,9 +384,9 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& base_
     const std::string key = kv.first.as<std::string>();
     if (key != "robot") throw ConfigError(key + ": unknown key (the document is `robot: {...}`)");
   }
-  const Section root(
-      doc["robot"], "robot",
-      {"arm", "base", "camera", "gripper", "objects", "hand_eye", "base_T_arm", "task_table"});
+  const Section root(doc["robot"], "robot",
+                     {"arm", "base", "camera", "gripper", "objects", "hand_eye", "base_T_arm",
+                      "task_table", "mission"});
   RobotConfig c;
   c.arm = parse_arm(root.required("arm"));
   c.base = parse_base(root.required("base"));
@@ -362,6 +397,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& base_
   c.flange_T_camera = pose_of(he.required("flange_T_camera"), he.at("flange_T_camera"));
   c.base_T_arm = pose_of(root.required("base_T_arm"), root.at("base_T_arm"));
   c.task_table = parse_task_table(root.node("task_table"));
+  c.mission = parse_mission(root.node("mission"));
   return c;
 }
 
@@ -414,7 +450,8 @@ nlohmann::json RobotConfig::to_json() const {
            {{"backend", gripper.backend},
             {"port", gripper.port},
             {"baud", gripper.baud},
-            {"slave_id", gripper.slave_id}}},
+            {"slave_id", gripper.slave_id},
+            {"simulated_object_width_m", gripper.simulated_object_width_m}}},
           {"objects", objs},
           {"hand_eye", {{"flange_T_camera", pose(flange_T_camera)}}},
           {"base_T_arm", pose(base_T_arm)},
@@ -422,7 +459,16 @@ nlohmann::json RobotConfig::to_json() const {
            {{"name", task_table.name},
             {"cpus", task_table.cpus},
             {"fifo_priority", task_table.fifo_priority},
-            {"lock_memory", task_table.lock_memory}}}};
+            {"lock_memory", task_table.lock_memory}}},
+          {"mission",
+           {{"drive_base", mission.drive_base},
+            {"workstation_x_m", mission.workstation_x_m},
+            {"workstation_y_m", mission.workstation_y_m},
+            {"workstation_yaw_rad", mission.workstation_yaw_rad},
+            {"observe_target_m", mission.observe_target_m},
+            {"observe_stand_off_m", mission.observe_stand_off_m},
+            {"stand_off_m", mission.stand_off_m},
+            {"timeout_s", mission.timeout_s}}}};
 }
 
 }  // namespace labmm::firmware::config

@@ -4,6 +4,7 @@
 // and missing keys, addresses, ranges, rigid transforms, and that the files and devices named
 // exist. Each error is a ConfigError whose message starts with the key path (`robot.arm.host:
 // '300.1.2.3' is not an IPv4 address or host name`).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,18 @@ struct RobotGripperConfig {
   std::string port;                // modbus: the serial device
   int baud = 115200;
   int slave_id = 9;
+  double simulated_object_width_m = 0.0;  // simulated: an object between the fingers (0: none)
+};
+
+// Where the workstation is and how the arm observes and follows (a subset of MissionOptions;
+// absent keys keep the mission's defaults).
+struct RobotMissionConfig {
+  bool drive_base = true;
+  double workstation_x_m = 0.30, workstation_y_m = 0.0, workstation_yaw_rad = 0.0;
+  std::array<double, 3> observe_target_m = {0.65, 0.0, 0.33};
+  double observe_stand_off_m = 0.45;
+  double stand_off_m = 0.35;
+  double timeout_s = 60.0;
 };
 
 struct RobotObjectConfig {
@@ -70,6 +83,7 @@ struct RobotConfig {
   Eigen::Isometry3d flange_T_camera = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d base_T_arm = Eigen::Isometry3d::Identity();
   RobotTaskTableConfig task_table;
+  RobotMissionConfig mission;
 
   nlohmann::json to_json() const;  // the resolved configuration (`labmm run --check`)
 };

@@ -150,6 +150,19 @@ TEST_F(RobotConfigTest, OutOfRangeValuesAreNamedWithTheRange) {
   expect_refused(with("port_offset: 1800", "port_offset: lots"), "robot.arm.port_offset",
                  "integer");
   expect_refused(with("cpus: \\[0, 1\\]", "cpus: [0]"), "robot.task_table.cpus");
+  expect_refused(good() + "  mission: {stand_off_m: 2.0}\n", "robot.mission.stand_off_m",
+                 "outside [0.15, 0.8]");
+  expect_refused(good() + "  mission: {observe_target_m: [0.6, 0.0]}\n",
+                 "robot.mission.observe_target_m", "3 numbers");
+  expect_refused(with("slave_id: 9", "slave_id: 9, simulated_object_width_m: 0.2"),
+                 "robot.gripper.simulated_object_width_m", "outside");
+}
+
+TEST_F(RobotConfigTest, TheMissionSectionOverridesOnlyWhatItNames) {
+  const RobotConfig c = parse(good() + "  mission: {drive_base: false, stand_off_m: 0.45}\n");
+  EXPECT_FALSE(c.mission.drive_base);
+  EXPECT_DOUBLE_EQ(c.mission.stand_off_m, 0.45);
+  EXPECT_DOUBLE_EQ(c.mission.observe_stand_off_m, RobotMissionConfig{}.observe_stand_off_m);
 }
 
 TEST_F(RobotConfigTest, TransformsMustBeRigid) {

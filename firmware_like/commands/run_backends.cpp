@@ -1,0 +1,214 @@
+#include "commands/run_backends.hpp"
+
+#include <chrono>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "commands/threaded_rgbd_source.hpp"
+#include "labmm/drivers/camera/capture_source.hpp"
+#include "labmm/drivers/camera/recorded_sequence_source.hpp"
+#include "labmm/drivers/gripper/hande_config.hpp"
+#include "labmm/drivers/gripper/modbus_rtu_port.hpp"
+#include "labmm/drivers/linux/monotonic_clock.hpp"
+#include "labmm/drivers/linux/pty_pair.hpp"
+#include "labmm/drivers/linux/socketcan_port.hpp"
+#include "labmm/drivers/linux/socketpair_can_port.hpp"
+#include "labmm/drivers/linux/tcp_client_stream.hpp"
+#include "labmm/drivers/linux/tcp_server_stream.hpp"
+#include "labmm/drivers/sim/hande/hande_server_thread.hpp"
+#include "labmm/drivers/sim/puma/sim_puma_bus.hpp"
+
+namespace labmm::firmware {
+
+namespace rt = core::runtime;
+namespace lx = drivers::linux;
+
+namespace {
+
+// CaptureSource delivers a frame only after a (blocking) grab(): this adapter grabs in
+// try_next(), which ThreadedRgbdSource calls from its own thread.
+class GrabbingCapture final : public rt::RgbdSource {
+ public:
+  explicit GrabbingCapture(std::unique_ptr<drivers::camera::CaptureSource> c)
+      : capture_(std::move(c)) {}
+  rt::FrameStatus try_next(rt::RgbdFrame& frame) override {
+    if (!capture_->grab(0)) return rt::FrameStatus::kError;
+    return capture_->try_next(frame);
+  }
+
+ private:
+  std::unique_ptr<drivers::camera::CaptureSource> capture_;
+};
+
+}  // namespace
+
+RunBackends::RunBackends(const config::RobotConfig& config, const rt::Clock& clock)
+    : config_(config) {
+  const config::RobotObjectConfig& target = config.objects.front();
+  object_template_ = cv::imread(target.template_path, cv::IMREAD_COLOR);
+  if (object_template_.empty()) {
+    throw DeviceError("robot.objects[0].template: cannot read '" + target.template_path + "'");
+  }
+  open_arm(config.arm);
+  open_base(config.base);
+  open_gripper(config.gripper);
+  open_camera(config.camera, clock);
+}
+
+RunBackends::~RunBackends() {
+  stop_ = true;
+  if (sim_base_thread_.joinable()) sim_base_thread_.join();
+}
+
+void RunBackends::open_arm(const config::RobotArmConfig& arm) {
+  const auto port = [&](int p) { return static_cast<std::uint16_t>(p + arm.port_offset); };
+  rtde_ = std::make_unique<lx::TcpClientStream>(arm.host, port(30004));
+  primary_ = std::make_unique<lx::TcpClientStream>(arm.host, port(30001));
+  dashboard_ = std::make_unique<lx::TcpClientStream>(arm.host, port(29999));
+  // The PC's servers listen on every interface: pc_host is where the controller connects to,
+  // which behind NAT or on a multi-homed PC is not necessarily a local address.
+  reverse_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50001));
+  trajectory_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50003));
+  script_command_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50004));
+  if (!arm.headless) {
+    script_sender_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50002));
+  }
+  ur_config_.script.pc_host = arm.pc_host;
+  ur_config_.script.reverse_port = port(50001);
+  ur_config_.script.trajectory_port = port(50003);
+  ur_config_.script.script_command_port = port(50004);
+  ur_config_.script.steptime_s = arm.model == "ur5" ? 0.008 : 0.002;
+  ur_config_.headless = arm.headless;
+  ur_config_.read_timeout_ms = arm.read_timeout_ms;
+  for (lx::TcpServerStream* s :
+       {reverse_.get(), trajectory_.get(), script_command_.get(), script_sender_.get()}) {
+    if (s == nullptr) continue;
+    const rt::OpenStatus st = s->open_step();  // binds and listens now, so a taken port fails here
+    if (st == rt::OpenStatus::kError || st == rt::OpenStatus::kUnreachable) {
+      throw DeviceError("robot.arm.port_offset: cannot listen on port " +
+                        std::to_string(s->port()) + " (errno " + std::to_string(s->last_errno()) +
+                        ")");
+    }
+  }
+}
+
+void RunBackends::open_base(const config::RobotBaseConfig& base) {
+  base_config_.interface.fill('\0');
+  base.can_interface.copy(base_config_.interface.data(), base_config_.interface.size() - 1);
+  if (base.backend == "socketcan") {
+    lx::CanPortOptions o;
+    o.set_interface(base.can_interface.c_str());
+    socketcan_ = std::make_unique<lx::SocketCanPort>(o);
+    if (!socketcan_->open()) {
+      throw DeviceError("robot.base.can_interface: cannot open '" + base.can_interface +
+                        "' (errno " + std::to_string(socketcan_->last_errno()) + ")");
+    }
+    return;
+  }
+  host_can_ = std::make_unique<lx::SocketpairCanPort>();
+  drive_can_ = std::make_unique<lx::SocketpairCanPort>();
+  if (!lx::SocketpairCanPort::connect(*host_can_, *drive_can_)) {
+    throw DeviceError("robot.base.backend: cannot create the simulated CAN bus");
+  }
+  sim_bus_ = std::make_unique<drivers::sim::puma::SimPumaBus>(*drive_can_, base_config_);
+  // The simulated drives on their own thread at 1 kHz of wall time; they share nothing with
+  // the executive but the socketpair, which is what a real bus would be.
+  sim_base_thread_ = std::thread([this] {
+    lx::MonotonicClock clock;
+    std::int64_t t = clock.now_ns();
+    while (!stop_) {
+      sim_bus_->step(clock.now_ns());
+      t += 1'000'000;
+      clock.sleep_until_ns(t);
+    }
+  });
+}
+
+void RunBackends::open_gripper(const config::RobotGripperConfig& g) {
+  drivers::gripper::HandeConfig hc;
+  hc.device = g.port;
+  hc.baud = g.baud;
+  hc.slave_id = static_cast<std::uint8_t>(g.slave_id);
+  if (g.backend == "simulated") {
+    std::string error;
+    pty_ = lx::PtyPair::open(error);
+    if (!pty_) throw DeviceError("robot.gripper.backend: simulated Hand-E: " + error);
+    sim_hande_ = std::make_unique<drivers::sim::HandeServerThread>(
+        *pty_, drivers::sim::SimulatedHandeConfig{}, hc.slave_id);
+    hc.device = pty_->slave_path();
+    const double width_m = g.simulated_object_width_m;
+    sim_hande_->with(
+        [&](drivers::sim::SimulatedHande& h, auto&, auto&) { h.set_object_width_m(width_m); });
+  }
+  std::string error;
+  gripper_ = drivers::gripper::ModbusRtuPort::open(hc, error);
+  if (!gripper_) throw DeviceError("robot.gripper.port: " + error);
+}
+
+void RunBackends::open_camera(const config::RobotCameraConfig& c, const rt::Clock& clock) {
+  const rt::PinholeIntrinsics k{c.fx_px, c.fy_px, c.cx_px, c.cy_px};
+  const auto period_ns = static_cast<std::int64_t>(1e9 / c.fps);
+  std::unique_ptr<rt::RgbdSource> inner;
+  if (c.backend == "recorded") {
+    drivers::camera::RecordedSequenceConfig rc;
+    rc.folder = c.recorded_dir;
+    rc.period_ns = period_ns;
+    rc.intrinsics = k;
+    rc.loop = c.loop;
+    inner = std::make_unique<drivers::camera::RecordedSequenceSource>(rc);
+  } else {
+    drivers::camera::CaptureConfig cc;
+    cc.path = c.colour_device;
+    cc.width_px = c.width_px;
+    cc.height_px = c.height_px;
+    cc.fps = c.fps;
+    cc.intrinsics = k;
+    auto capture = std::make_unique<drivers::camera::CaptureSource>(cc);
+    if (!capture->open()) {
+      throw DeviceError("robot.camera.colour_device: cannot open '" + c.colour_device + "'");
+    }
+    inner = std::make_unique<GrabbingCapture>(std::move(capture));
+  }
+  camera_ = std::make_unique<ThreadedRgbdSource>(std::move(inner), clock, period_ns, c.width_px,
+                                                 c.height_px);
+}
+
+std::optional<RunBackends::SimulatedGripperView> RunBackends::simulated_gripper() {
+  if (!sim_hande_) return std::nullopt;
+  SimulatedGripperView v;
+  sim_hande_->with([&](drivers::sim::SimulatedHande& h, auto&, auto&) {
+    v.activate = h.command().activate;
+    v.go_to = h.command().go_to;
+    v.position = h.command().position;
+    v.opening_m = h.opening_m();
+  });
+  return v;
+}
+
+MissionBackends RunBackends::mission_backends() {
+  core::vision::CameraIntrinsics k;
+  k.fx_px = config_.camera.fx_px;
+  k.fy_px = config_.camera.fy_px;
+  k.cx_px = config_.camera.cx_px;
+  k.cy_px = config_.camera.cy_px;
+  k.width_px = config_.camera.width_px;
+  k.height_px = config_.camera.height_px;
+  rt::CanPort& can =
+      socketcan_ ? static_cast<rt::CanPort&>(*socketcan_) : static_cast<rt::CanPort&>(*host_can_);
+  return MissionBackends{
+      can,
+      base_config_,
+      drivers::ur::UrDriverStreams{*rtde_, *primary_, *dashboard_, *reverse_, *trajectory_,
+                                   *script_command_, script_sender_.get()},
+      ur_config_,
+      *gripper_,
+      *camera_,
+      k,
+      object_template_,
+      config_.objects.front().width_m,
+      config_.objects.front().height_m,
+      config_.flange_T_camera,
+      config_.base_T_arm};
+}
+
+}  // namespace labmm::firmware
