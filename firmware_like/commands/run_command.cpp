@@ -133,6 +133,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     bool abort_sent = false;
     bool terminal = false;
     double abort_at_s = 0.0;
+    double next_progress_s = 1.0;
     for (;;) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       const double t_s =
@@ -142,6 +143,15 @@ void add_run_command(CLI::App& app, int& exit_code) {
         std::fprintf(stderr, "labmm run: %7.2f s  %s (%s)\n", t_s, mission::to_string(status.state),
                      mission::to_string(status.reason));
         last_state = status.state;
+      }
+      if (t_s >= next_progress_s) {  // a heartbeat while a state lasts
+        rt::ArmStateMsg arm;
+        arm_reader.read(arm);
+        std::fprintf(stderr,
+                     "labmm run: %7.2f s  %s: object %.1f mm/s, arm q0..2 %.3f %.3f %.3f rad\n",
+                     t_s, mission::to_string(status.state), 1e3 * status.object_speed_mps,
+                     arm.q_rad[0], arm.q_rad[1], arm.q_rad[2]);
+        next_progress_s = t_s + 1.0;
       }
       if (status.state == rt::MissionState::kClose && !close.seen) {
         rt::ArmStateMsg arm;
