@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   fw::add_detect_command(app, exit_code);
   fw::add_grasp_command(app, exit_code);
   fw::add_plan_command(app, exit_code);
+  fw::add_sim_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

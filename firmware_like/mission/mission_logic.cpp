@@ -212,7 +212,16 @@ void MissionLogic::request(rt::PlanningKind kind, const MissionInputs& in) {
   planning_.seq = seq;
   planning_.stamp_ns = in.now_ns;
   planning_.kind = kind;
-  planning_.T_base_object = object_.T_base_object;
+  // The edge grasp takes the object's -y edge: if its +y edge is the one facing the arm, the
+  // same grasp applies to the object turned by π about its normal (a rectangle's symmetry).
+  robot::Pose T = from_row_major(object_.T_base_object);
+  const Eigen::Vector3d to_base(-T.translation().x(), -T.translation().y(), 0.0);
+  if (T.linear().col(1).dot(to_base) > 0.0) {
+    T.linear() =
+        T.linear() *
+        Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  planning_.T_base_object = to_row_major(T);
   planning_.q_start_rad = in.arm.q_rad;
 }
 

@@ -8,16 +8,21 @@
 namespace labmm::firmware {
 
 struct MissionOptions {
-  // Base: the workstation pose in the odometry frame (where the base starts is the origin).
-  double workstation_x_m = 0.30;
+  // Base: the workstation pose in the odometry frame (where the base starts is the origin; the
+  // lab scene below assumes the base stands at the workstation).
+  double workstation_x_m = 0.0;
   double workstation_y_m = 0.0;
   double workstation_yaw_rad = 0.0;
   bool drive_base = true;  // false: the base is already at the workstation
+  // The workstation in the frame of planners/collision's lab scene (whose origin is the base
+  // pose the scene was drawn for): the planning scene is moved into the arm's DH frame there.
+  double scene_base_x_m = 0.0;
+  double scene_base_y_m = 0.0;
 
   // Arm: the observation posture looks at this point of the table (DH base frame) from
   // observe_stand_off_m, elevated by view_elevation_rad on the base side (mission/camera_view.hpp),
   // on the IK branch nearest to observe_branch_q_rad (elbow up, wrist down).
-  std::array<double, 3> observe_target_m = {0.65, 0.0, 0.33};
+  std::array<double, 3> observe_target_m = {0.55, -0.03, 0.33};  // (scene base at the origin)
   double observe_stand_off_m = 0.45;
   double view_elevation_rad = 0.96;  // 55°
   std::array<double, 6> observe_branch_q_rad = {0.0, -1.571, 1.571, -1.571, -1.571, 0.0};
@@ -34,8 +39,17 @@ struct MissionOptions {
   double lost_time_s = 0.5;        // no detection this long while tracking: lost
   double lost_timeout_s = 4.0;     // lost this long: the mission ends (lost_object)
 
-  // Grasp.
-  double grasp_depth_m = 0.01;  // TCP beyond the face along the approach
+  // Grasp: an edge grasp. The book lies on the table with its near edge over the table's front
+  // edge; the fingers come in horizontally from the robot's side (approach along the object's
+  // +y, into its -y edge) and close across its thickness. The TCP sits grasp_edge_depth_m inside
+  // the edge, at half the thickness below the cover.
+  double object_thickness_m = 0.03;
+  double grasp_edge_depth_m = 0.03;
+  double grasp_yaw_half_range_rad = 0.3;  // about the cover's normal
+  // A tilted approach moves the closing line's mid-point off the book's mid-plane (by
+  // ~depth·tilt); the coupled fingers must meet the book centred, so the approach stays level.
+  double grasp_tilt_tolerance_rad = 0.01;
+  double grasp_offset_range_m = 0.005;  // along the approach, ±
   double grasp_opening_m = 0.05;
   double pre_grasp_m = 0.10;
   double gripper_speed_mps = 0.1;

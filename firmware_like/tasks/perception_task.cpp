@@ -13,13 +13,30 @@ namespace vision = core::vision;
 
 PerceptionTask::PerceptionTask(rt::RgbdSource& camera, const robot::ArmModel& model,
                                PerceptionSetup setup, rt::Latest<rt::ArmStateMsg>& arm_state,
+                               const rt::Latest<rt::MissionStatusMsg>& mission_status,
                                ObjectPoseTopic& object_pose, ObjectInBaseTopic& object_in_base)
     : camera_(camera),
       model_(model),
       setup_(std::move(setup)),
       arm_state_(arm_state),
+      mission_status_(mission_status),
       object_pose_(object_pose, "perception"),
       object_in_base_(object_in_base, "perception") {}
+
+bool PerceptionTask::wanted(rt::MissionState s) {
+  switch (s) {
+    case rt::MissionState::kNavigate:
+    case rt::MissionState::kSearch:
+    case rt::MissionState::kDetect:
+    case rt::MissionState::kTrack:
+    case rt::MissionState::kChooseGrasp:
+    case rt::MissionState::kPlan:
+    case rt::MissionState::kLost:
+      return true;
+    default:
+      return false;
+  }
+}
 
 void PerceptionTask::init() {
   // The template's features and FLANN index are built here, once (FLANN draws from
@@ -38,6 +55,11 @@ void PerceptionTask::init() {
 void PerceptionTask::step(const rt::Tick& tick) {
   rt::RgbdFrame frame;
   if (camera_.try_next(frame) != rt::FrameStatus::kOk || frame.colour.data == nullptr) return;
+  rt::MissionStatusMsg mission;
+  if (mission_status_.read(tick, mission) && !wanted(mission.state)) {
+    have_previous_ = false;
+    return;
+  }
   ++frames_;
   const std::int64_t t0 = setup_.stopwatch != nullptr ? setup_.stopwatch->now_ns() : 0;
 

@@ -6,9 +6,10 @@
 //
 // Wall-time latency of each pose update is measured with an injected stopwatch (a hal Clock) and
 // kept beside the topics, never on them: the topics (and so the run hash) hold only
-// deterministic values. OpenCV allocates inside detection and tracking; this task is the one
-// cyclic task that is not allocation-free (docs/mission.md says why it is acceptable here: it
-// runs alone on its core's lowest-latency-critical slot and its buffers stabilise).
+// deterministic values. Perception works only while the mission needs it (wanted()). OpenCV
+// allocates inside detection and tracking; this task is the one cyclic task that is not
+// allocation-free (docs/mission.md says why it is acceptable here: it runs alone on its core's
+// lowest-latency-critical slot and its buffers stabilise).
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -51,7 +52,12 @@ class PerceptionTask final : public core::runtime::CyclicTask {
   PerceptionTask(core::runtime::RgbdSource& camera, const core::robot::ArmModel& model,
                  PerceptionSetup setup,
                  core::runtime::Latest<core::runtime::ArmStateMsg>& arm_state,
+                 const core::runtime::Latest<core::runtime::MissionStatusMsg>& mission_status,
                  ObjectPoseTopic& object_pose, ObjectInBaseTopic& object_in_base);
+
+  // Frames are processed while the mission looks for or follows the object; from the approach
+  // on (the gripper fills the view, the grasp is committed) they are taken and dropped.
+  static bool wanted(core::runtime::MissionState s);
 
   void init() override;
   void step(const core::runtime::Tick& tick) override;
@@ -65,6 +71,7 @@ class PerceptionTask final : public core::runtime::CyclicTask {
   const core::robot::ArmModel& model_;
   PerceptionSetup setup_;
   core::runtime::LatestReader<core::runtime::ArmStateMsg> arm_state_;
+  core::runtime::LatestReader<core::runtime::MissionStatusMsg> mission_status_;
   core::runtime::LatestWriter<core::runtime::ObjectPoseMsg> object_pose_;
   core::runtime::LatestWriter<core::runtime::ObjectInBaseMsg> object_in_base_;
   std::unique_ptr<core::vision::PlanarTemplate> template_;

@@ -60,6 +60,10 @@ PlanningTask::PlanningTask(const robot::ArmModel& model, PlanningSetup setup,
       grasp_result_(grasp_result, "planning"),
       plan_result_(plan_result, "planning") {
   clearance_ = std::make_unique<grasp::TableClearance>(model_, setup_.frames);
+  if (!setup_.clearance_boxes.empty()) {
+    clearance_->clear_boxes();
+    for (const grasp::ClearanceBox& b : setup_.clearance_boxes) clearance_->add_box(b);
+  }
   grasp::SelectorConfig cfg;
   cfg.seed = setup_.seed;
   selector_ = std::make_unique<grasp::GraspSelector>(model_, setup_.frames, clearance_.get(), cfg);

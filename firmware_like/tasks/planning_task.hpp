@@ -13,6 +13,7 @@
 // perception that does (docs/mission.md).
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "labmm/core/robot/dh_model.hpp"
 #include "labmm/core/robot/frames.hpp"
@@ -24,10 +25,10 @@
 #include "labmm/core/runtime/messages/mission_msgs.hpp"
 #include "labmm/planners/collision/scene.hpp"
 #include "labmm/planners/grasp/grasp_family.hpp"
+#include "labmm/planners/grasp/table_clearance.hpp"
 
 namespace labmm::planners::grasp {
 class GraspSelector;
-class TableClearance;
 }  // namespace labmm::planners::grasp
 namespace labmm::planners::motion {
 class MotionPlanner;
@@ -41,9 +42,10 @@ using GraspResultTopic = core::runtime::Latest<core::runtime::GraspResultMsg>;
 using PlanResultTopic = core::runtime::Latest<core::runtime::PlanResultMsg>;
 
 struct PlanningSetup {
-  core::robot::ArmFrames frames;        // TCP and camera on the flange
-  planners::collision::Scene scene;     // the FCL scene (DH base frame)
-  planners::grasp::GraspFamily family;  // the object's grasp
+  core::robot::ArmFrames frames;                               // TCP and camera on the flange
+  planners::collision::Scene scene;                            // the FCL scene (DH base frame)
+  planners::grasp::GraspFamily family;                         // the object's grasp
+  std::vector<planners::grasp::ClearanceBox> clearance_boxes;  // empty: TableClearance default
   int grasp_evaluations_per_step = 40;
   std::uint64_t expansions_per_step = 64;
   std::uint64_t max_expansions = 20000;

@@ -46,6 +46,27 @@ robot::Joints solve_observe(const robot::ArmModel& model, const robot::ArmFrames
   return nb.q;
 }
 
+// The canonical edge grasp (mission_options.hpp): tool z (approach) along the object's +y, tool
+// y (closing) along its normal, so the fingers close across the thickness.
+planners::grasp::GraspFamily edge_grasp(const MissionOptions& o, double object_height_m) {
+  planners::grasp::GraspFamily f;
+  robot::Pose T = robot::Pose::Identity();
+  T.linear().col(0) = Eigen::Vector3d(-1.0, 0.0, 0.0);
+  T.linear().col(1) = Eigen::Vector3d(0.0, 0.0, 1.0);
+  T.linear().col(2) = Eigen::Vector3d(0.0, 1.0, 0.0);
+  T.translation() = Eigen::Vector3d(0.0, -0.5 * object_height_m + o.grasp_edge_depth_m,
+                                    -0.5 * o.object_thickness_m);
+  f.T_object_tcp = T;
+  f.opening_m = o.grasp_opening_m;
+  f.stand_off_m = o.pre_grasp_m;
+  f.yaw_period_rad = 2.0 * 3.14159265358979323846;
+  f.yaw_half_range_rad = o.grasp_yaw_half_range_rad;
+  f.offset_min_m = -o.grasp_offset_range_m;
+  f.offset_max_m = o.grasp_offset_range_m;
+  f.tilt_tolerance_rad = o.grasp_tilt_tolerance_rad;
+  return f;
+}
+
 }  // namespace
 
 MissionSystem::MissionSystem(MissionBackends b, MissionOptions options, rt::TopicLogMode log_mode)
@@ -85,14 +106,26 @@ MissionSystem::MissionSystem(MissionBackends b, MissionOptions options, rt::Topi
   ps.flange_T_camera = b.flange_T_camera;
   ps.seed = options_.seed;
   ps.stopwatch = b.latency_clock;
-  perception_task_ = std::make_unique<PerceptionTask>(b.camera, model_, ps, arm_state_,
-                                                      object_pose_, object_in_base_);
+  perception_task_ = std::make_unique<PerceptionTask>(
+      b.camera, model_, ps, arm_state_, mission_status_, object_pose_, object_in_base_);
 
   PlanningSetup pl;
   pl.frames = frames_;
+  // The lab scene, moved so that the base stands at the workstation (the robot's own body and
+  // the floor stay with the robot).
   pl.scene = planners::collision::default_lab_scene();
-  pl.family = planners::grasp::define_grasp(options_.grasp_depth_m, options_.grasp_opening_m,
-                                            options_.pre_grasp_m);
+  const Eigen::Vector3d shift(-options_.scene_base_x_m, -options_.scene_base_y_m, 0.0);
+  for (auto& o : pl.scene.objects) {
+    if (o.name != "ridgeback" && o.name != "floor") o.pose.pretranslate(shift);
+  }
+  planners::grasp::ClearanceBox table{Eigen::Vector3d(0.50, -0.70, 0.26),
+                                      Eigen::Vector3d(1.20, 0.50, 0.30), false};
+  table.min_m += shift;
+  table.max_m += shift;
+  pl.clearance_boxes = {table,
+                        planners::grasp::ClearanceBox{Eigen::Vector3d(-0.48, -0.395, -0.45),
+                                                      Eigen::Vector3d(0.48, 0.395, -0.01), true}};
+  pl.family = edge_grasp(options_, b.object_height_m);
   pl.seed = options_.seed;
   planning_task_ = std::make_unique<PlanningTask>(model_, pl, planning_request_, grasp_choice_,
                                                   grasp_result_, plan_result_);

@@ -26,6 +26,7 @@
 #include "labmm/core/runtime/hal/rgbd_source.hpp"
 #include "labmm/core/runtime/latest.hpp"
 #include "labmm/core/runtime/latest_writer.hpp"
+#include "labmm/core/runtime/messages/gripper_msgs.hpp"
 #include "labmm/core/runtime/messages/mission_msgs.hpp"
 #include "labmm/core/runtime/messages/perception_msgs.hpp"
 #include "labmm/core/runtime/task_table.hpp"
@@ -115,6 +116,9 @@ class MissionSystem {
   }
   const core::runtime::Latest<core::runtime::ArmStateMsg>& arm_state_topic() const {
     return arm_state_;
+  }
+  const core::runtime::Latest<core::runtime::GripperStatusMsg>& gripper_status_topic() const {
+    return gripper_status_;
   }
   std::uint64_t perception_frames() const;
   const std::vector<double>& perception_latencies_ms() const;
