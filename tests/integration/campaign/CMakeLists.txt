@@ -12,3 +12,13 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
       "LABMM_BIN=$<TARGET_FILE:labmm>;FAKE_CHILD=$<TARGET_FILE:fake_sim_child>")
   endif()
 endif()
+# The real child: a two-trial campaign of `labmm sim` (about 40 s of CPU per trial).
+if(TARGET labmm AND NOT LABMM_SANITIZE)
+  labmm_add_test(NAME campaign_sim_test SOURCES campaign_sim_test.cpp LABELS integration
+    TIMEOUT 900 LIBS nlohmann_json::nlohmann_json)
+  if(TARGET campaign_sim_test)
+    target_include_directories(campaign_sim_test PRIVATE ${CMAKE_SOURCE_DIR}/firmware_like)
+    add_dependencies(campaign_sim_test labmm)
+    set_tests_properties(campaign_sim_test PROPERTIES ENVIRONMENT "LABMM_BIN=$<TARGET_FILE:labmm>")
+  endif()
+endif()
