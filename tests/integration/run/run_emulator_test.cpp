@@ -38,12 +38,15 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr double kTableZ = 0.30;     // table top in the arm's DH base frame
 constexpr double kThickness = 0.03;  // the book
 // The book's x axis along -y of the base: the follow view (x axis hint: the object's x) is then
 // the observation view (hint -y), so the recording stays consistent while the mission follows.
 constexpr double kBookYaw = -1.5707963267948966;
-const Eigen::Vector3d kBookFace(0.65, 0.0, kTableZ + kThickness);  // = the observe target
+// The book's face centre is the mission's observation target (DH base frame), on the table.
+const labmm::firmware::MissionOptions kMission;
+const Eigen::Vector3d kBookFace(kMission.observe_target_m[0], kMission.observe_target_m[1],
+                                kMission.observe_target_m[2]);
+const double kTableZ = kBookFace.z() - kThickness;
 constexpr int kPortOffset = 2650;  // beside the other loopback tests (ur: 1700)
 
 std::string slurp(const fs::path& p) {
