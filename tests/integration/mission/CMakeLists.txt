@@ -1,5 +1,6 @@
-# The mission end to end on a cell of main's simulated devices (virtual time).
-if(TARGET labmm_firmware AND TARGET labmm_linux)
-  labmm_add_test(NAME mission_cell_test SOURCES mission_cell_test.cpp LABELS integration
-                 LIBS labmm_firmware labmm_linux TIMEOUT 300)
+# The mission end to end in the simulation (SimCell), in virtual time. CI runs the default scene
+# (about 23 s simulated); a soak passes --cases N for N-1 randomised trials more.
+if(TARGET labmm_firmware AND TARGET labmm_sim)
+  labmm_add_test(NAME mission_sim_test SOURCES mission_sim_test.cpp LABELS integration
+                 LIBS labmm_firmware ARGS --cases 1 TIMEOUT 600)
 endif()

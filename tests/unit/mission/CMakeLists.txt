@@ -1,0 +1,5 @@
+# The mission's state machine with fake inputs, and the allocation proof of its cyclic tasks.
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME mission_logic_test SOURCES mission_logic_test.cpp LABELS unit
+                 LIBS labmm_firmware)
+endif()
