@@ -31,7 +31,7 @@ using ArmProgressTopic = core::runtime::Latest<core::runtime::ArmProgressMsg>;
 struct ArmTaskLimits {
   double accel_mps2 = 0.5;          // Cartesian ramp
   double joint_accel_rad_s2 = 2.0;  // joint-path ramp
-  double ik_max_step_rad = 0.05;    // per 2 ms step: larger means a branch flip or a singularity
+  double ik_max_step_rad = 0.006;   // per 2 ms step (3 rad/s): more is a flip or a singularity
   double reached_m = 2e-4;
   double reached_rad = 2e-3;
   double settle_rad = 5e-3;  // actual joints within this of the setpoint
