@@ -9,3 +9,13 @@ if(TARGET labmm_firmware AND TARGET labmm_sim)
   labmm_add_test(NAME mission_no_alloc_test SOURCES mission_no_alloc_test.cpp LABELS integration
                  LIBS labmm_firmware labmm_test_counting_allocator TIMEOUT 300)
 endif()
+# The command line: a bad scenario exits 2 naming the key; --json prints one document with the
+# run hash (1 s simulated). The product binary is not built in the sanitizer trees.
+if(TARGET labmm AND NOT LABMM_SANITIZE)
+  add_test(NAME mission_sim_cli_bad_scenario COMMAND sh -c
+    "out=$($<TARGET_FILE:labmm> sim --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_scenario.yaml 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'scenario.objekt: unknown key'")
+  set_tests_properties(mission_sim_cli_bad_scenario PROPERTIES LABELS integration TIMEOUT 60)
+  add_test(NAME mission_sim_cli_json COMMAND labmm sim --duration 1 --json)
+  set_tests_properties(mission_sim_cli_json PROPERTIES LABELS integration TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\"hash\":\"[0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f]\",\"held_s\"")
+endif()
