@@ -44,10 +44,12 @@ struct MissionOptions {
   // +y, into its -y edge) and close across its thickness. The TCP sits grasp_edge_depth_m inside
   // the edge, at half the thickness below the cover.
   double object_thickness_m = 0.03;
+  // A yaw off square to the edge swings the gripper body's corner (3.5 cm from the axis) toward
+  // the edge; ±0.1 rad keeps that under 4 mm.
   // 2 cm: deep enough for the closing line (12 mm behind the tips) to meet the book, and the
   // gripper body 2.5 cm clear of its edge (3 cm touched it in the Bullet world: protective stop).
   double grasp_edge_depth_m = 0.02;
-  double grasp_yaw_half_range_rad = 0.3;  // about the cover's normal
+  double grasp_yaw_half_range_rad = 0.1;  // about the normal: square to the edge (see below)
   // A tilted approach moves the closing line's mid-point off the book's mid-plane (by
   // ~depth·tilt); the coupled fingers must meet the book centred, so the approach stays level.
   double grasp_tilt_tolerance_rad = 0.01;
