@@ -5,7 +5,8 @@
 //   frame      a camera frame the perception task processed;
 //   positive   the object's visible fraction ≥ 0.5 in that frame (truth at its capture);
 //   tracking   frames processed while the mission tracks/follows (track, choose_grasp, plan),
-//              before the gripper occludes the object; ok = pose error ≤ 6 mm;
+//              before the gripper occludes the object (and with the object positive: one that
+//              left the view is not a tracking frame); ok = pose error ≤ 6 mm;
 //   pose error translation error of the object frame in the camera frame, per true positive;
 //   grasp      success = the object lifted ≥ 5 cm and held so for ≥ 2 s with the gripper
 //              reporting an object (held_s is the longest such stretch).
