@@ -9,7 +9,7 @@
 #include "labmm/planners/collision/collision_world.hpp"
 #include "labmm/planners/collision/robot_link_frames.hpp"
 #include "labmm/planners/grasp/grasp_selector.hpp"
-#include "labmm/planners/grasp/table_clearance.hpp"
+#include "labmm/planners/grasp/scene_clearance.hpp"
 #include "labmm/planners/motion/checker_state_validator.hpp"
 #include "labmm/planners/motion/motion_planner.hpp"
 #include "mission/pose_codec.hpp"
@@ -25,12 +25,17 @@ namespace grasp = planners::grasp;
 struct PlanningTask::Planning {
   Planning(const robot::ArmModel& model, const PlanningSetup& setup)
       : world(setup.scene),
-        capsules(col::ArmCapsuleModel::for_arm(model)),
+        capsules(col::ArmCapsuleModel::for_arm(model, tool(setup))),
         frames(model),
         checker(world, capsules, frames),
         limits(mo::ur_planning_limits()),
         states(checker, limits),
         planner(states, limits, config(model, setup)) {}
+  static col::ToolGeometry tool(const PlanningSetup& s) {
+    col::ToolGeometry t;
+    t.hand_yaw_rad = s.hand_yaw_rad;
+    return t;
+  }
   static mo::MotionPlannerConfig config(const robot::ArmModel& model, const PlanningSetup& s) {
     mo::MotionPlannerConfig c;
     c.seed = s.seed;
@@ -59,15 +64,14 @@ PlanningTask::PlanningTask(const robot::ArmModel& model, PlanningSetup setup,
       grasp_choice_(grasp_choice, "planning"),
       grasp_result_(grasp_result, "planning"),
       plan_result_(plan_result, "planning") {
-  clearance_ = std::make_unique<grasp::TableClearance>(model_, setup_.frames);
-  if (!setup_.clearance_boxes.empty()) {
-    clearance_->clear_boxes();
-    for (const grasp::ClearanceBox& b : setup_.clearance_boxes) clearance_->add_box(b);
-  }
+  planning_ = std::make_unique<Planning>(model_, setup_);
+  // The grasp is held to the same scene and arm model the planner plans in (issue #9), with the
+  // fingers allowed down to the object's support.
+  clearance_ =
+      std::make_unique<grasp::SceneClearance>(setup_.scene, planning_->capsules, planning_->frames);
   grasp::SelectorConfig cfg;
   cfg.seed = setup_.seed;
   selector_ = std::make_unique<grasp::GraspSelector>(model_, setup_.frames, clearance_.get(), cfg);
-  planning_ = std::make_unique<Planning>(model_, setup_);
   planning_->goals.reserve(64);
 }
 

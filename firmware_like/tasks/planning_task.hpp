@@ -25,10 +25,10 @@
 #include "labmm/core/runtime/messages/mission_msgs.hpp"
 #include "labmm/planners/collision/scene.hpp"
 #include "labmm/planners/grasp/grasp_family.hpp"
-#include "labmm/planners/grasp/table_clearance.hpp"
 
 namespace labmm::planners::grasp {
 class GraspSelector;
+class SceneClearance;
 }  // namespace labmm::planners::grasp
 namespace labmm::planners::motion {
 class MotionPlanner;
@@ -42,10 +42,10 @@ using GraspResultTopic = core::runtime::Latest<core::runtime::GraspResultMsg>;
 using PlanResultTopic = core::runtime::Latest<core::runtime::PlanResultMsg>;
 
 struct PlanningSetup {
-  core::robot::ArmFrames frames;                               // TCP and camera on the flange
-  planners::collision::Scene scene;                            // the FCL scene (DH base frame)
-  planners::grasp::GraspFamily family;                         // the object's grasp
-  std::vector<planners::grasp::ClearanceBox> clearance_boxes;  // empty: TableClearance default
+  core::robot::ArmFrames frames;        // TCP and camera on the flange
+  planners::collision::Scene scene;     // the FCL scene (DH base frame)
+  planners::grasp::GraspFamily family;  // the object's grasp
+  double hand_yaw_rad = 0.0;            // the hand's mount on the flange (collision::ToolGeometry)
   int grasp_evaluations_per_step = 40;
   std::uint64_t expansions_per_step = 64;
   std::uint64_t max_expansions = 20000;
@@ -72,9 +72,9 @@ class PlanningTask final : public core::runtime::CyclicTask {
   core::runtime::LatestWriter<core::runtime::GraspChoiceMsg> grasp_choice_;
   core::runtime::LatestWriter<core::runtime::GraspResultMsg> grasp_result_;
   core::runtime::LatestWriter<core::runtime::PlanResultMsg> plan_result_;
-  std::unique_ptr<planners::grasp::TableClearance> clearance_;
+  std::unique_ptr<Planning> planning_;  // first: the clearance uses its arm model and frames
+  std::unique_ptr<planners::grasp::SceneClearance> clearance_;
   std::unique_ptr<planners::grasp::GraspSelector> selector_;
-  std::unique_ptr<Planning> planning_;
 
   core::runtime::PlanningRequestMsg request_{};
   bool busy_ = false;

@@ -1,5 +1,6 @@
 #include "wiring/mission_system.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "labmm/core/robot/branch_selection.hpp"
@@ -118,13 +119,10 @@ MissionSystem::MissionSystem(MissionBackends b, MissionOptions options, rt::Topi
   for (auto& o : pl.scene.objects) {
     if (o.name != "ridgeback" && o.name != "floor") o.pose.pretranslate(shift);
   }
-  planners::grasp::ClearanceBox table{Eigen::Vector3d(0.50, -0.70, 0.26),
-                                      Eigen::Vector3d(1.20, 0.50, 0.30), false};
-  table.min_m += shift;
-  table.max_m += shift;
-  pl.clearance_boxes = {table,
-                        planners::grasp::ClearanceBox{Eigen::Vector3d(-0.48, -0.395, -0.45),
-                                                      Eigen::Vector3d(0.48, 0.395, -0.01), true}};
+  // The collision model's hand is turned to where the hand-eye calibration puts the camera (its
+  // capsule sits on the flange's +y at hand_yaw 0).
+  const Eigen::Vector3d cam = b.flange_T_camera.translation();
+  pl.hand_yaw_rad = std::atan2(cam.y(), cam.x()) - 0.5 * 3.14159265358979323846;
   pl.family = edge_grasp(options_, b.object_height_m);
   pl.seed = options_.seed;
   planning_task_ = std::make_unique<PlanningTask>(model_, pl, planning_request_, grasp_choice_,

@@ -323,6 +323,18 @@ void UrDriver::control_step(std::int64_t now_ns) {
       if (std::abs(cmd_q_[i] - target) < 1e-12) {
         cmd_q_[i] = target;
       }
+      // Never lead the measured joint by more than the servo can follow: a target that ran
+      // ahead during a stall (ours or the controller's) would arrive as one over-speed step.
+      const double lead = config_.max_servo_lead_rad;
+      if (lead > 0.0 && have_q_) {
+        const double q = state_.q_rad[i];
+        const double bounded = std::clamp(cmd_q_[i], q - lead, q + lead);
+        if (bounded != cmd_q_[i]) {
+          cmd_q_[i] = bounded;
+          limited = true;
+          limited_joint = static_cast<std::int32_t>(i);
+        }
+      }
     }
     m.mode = control::ControlMode::kServoj;
     m.values = cmd_q_;

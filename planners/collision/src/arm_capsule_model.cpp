@@ -1,6 +1,8 @@
 #include "labmm/planners/collision/arm_capsule_model.hpp"
 
 #include <cstdlib>
+
+#include <Eigen/Geometry>
 #include <stdexcept>
 
 #include "labmm/core/robot/link_geometry.hpp"
@@ -43,11 +45,15 @@ ArmCapsuleModel ArmCapsuleModel::for_arm(const core::robot::ArmModel& arm,
   // Hand-E on the flange (frame 6): body about 0.11 m long, fingers to about 0.16 m.
   c.push_back({"gripper", 6, 7, V(0, 0, 0.015), V(0, 0, 0.105), g.tool_radius_m, true});
   const double finger_x = 0.5 * tool.gripper_opening_m + 0.009;
-  c.push_back({"finger_left", 6, 7, V(finger_x, 0, 0.115), V(finger_x, 0, 0.155), 0.009, true});
-  c.push_back({"finger_right", 6, 7, V(-finger_x, 0, 0.115), V(-finger_x, 0, 0.155), 0.009, true});
+  const Eigen::Matrix3d hand = Eigen::AngleAxisd(tool.hand_yaw_rad, V::UnitZ()).toRotationMatrix();
+  c.push_back({"finger_left", 6, 7, hand * V(finger_x, 0, 0.115), hand * V(finger_x, 0, 0.155),
+               0.009, true});
+  c.push_back({"finger_right", 6, 7, hand * V(-finger_x, 0, 0.115), hand * V(-finger_x, 0, 0.155),
+               0.009, true});
   if (tool.camera) {
     // RealSense D435-class body (90 × 25 × 25 mm) on the gripper, offset along the flange's y.
-    c.push_back({"camera", 6, 7, V(-0.035, 0.075, 0.05), V(0.035, 0.075, 0.05), 0.016, true});
+    c.push_back(
+        {"camera", 6, 7, hand * V(-0.035, 0.075, 0.05), hand * V(0.035, 0.075, 0.05), 0.016, true});
   }
   if (tool.holding) {
     c.push_back({"held_object", 6, 7, tool.held_a_flange_m, tool.held_b_flange_m,

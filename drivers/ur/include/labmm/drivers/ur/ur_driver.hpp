@@ -32,6 +32,10 @@ struct UrDriverConfig {
   std::int32_t read_timeout_ms = 20;  // the program's read timeout: the keepalive
   double max_joint_speed_rad_s = 3.14159265358979;
   double max_joint_accel_rad_s2 = 40.0;
+  // How far a servoj target may lead the measured joint position. The controller's servo turns
+  // the lead into speed (stiffly: a few ms time constant), so a lead built up while the PC or the
+  // controller stalled would come out as an over-speed and a protective stop. 0 disables.
+  double max_servo_lead_rad = 0.012;
   std::int64_t backoff_min_ns = 50'000'000;
   std::int64_t backoff_max_ns =
       400'000'000;  // bounded: reconnect well within 1 s of the robot's return

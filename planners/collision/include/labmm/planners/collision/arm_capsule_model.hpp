@@ -33,6 +33,10 @@ struct ToolGeometry {
   Eigen::Vector3d held_a_flange_m = Eigen::Vector3d(0.0, 0.0, 0.14);
   Eigen::Vector3d held_b_flange_m = Eigen::Vector3d(0.0, 0.0, 0.18);
   double held_radius_m = 0.03;
+  // How the hand (fingers and camera) is turned about the flange's z axis on this robot. At 0
+  // the fingers move along the flange's x and the camera sits on its +y; a mount turned a quarter
+  // turn (the simulated cell's: camera on +x, fingers along y) is -π/2.
+  double hand_yaw_rad = 0.0;
 };
 
 class ArmCapsuleModel {
