@@ -11,3 +11,6 @@ if(TARGET scenario_file_test)
 endif()
 # The Bullet arm against core/robot's DH model (Release only: Bullet's world is not sanitized).
 labmm_add_test(NAME bullet_arm_test SOURCES bullet_arm_test.cpp LABELS unit LIBS labmm_sim)
+# The wrist camera's fast renderer against core/vision's reference renderer (~1 s).
+labmm_add_test(NAME fast_plane_renderer_test SOURCES fast_plane_renderer_test.cpp
+  LABELS unit LIBS labmm_sim)

@@ -165,7 +165,7 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
                   Eigen::Vector3d(t.x_m, t.y_m, t.height_m)),
             10);
 
-  camera_ = std::make_unique<core::vision::SyntheticCamera>(scene_);
+  camera_ = std::make_unique<SimRgbdCamera>(scene_);
   camera_->set_post_process([this](core::vision::RenderedFrame& f, std::uint64_t noise_seed) {
     noise_->apply(f, noise_seed);
   });

@@ -5,7 +5,7 @@
 //   base_can()          the host end of an in-memory CAN bus; SimPumaBus's four drives on the other
 //   ur_driver_streams() the driver's ends of the in-memory links to the UrEmulator
 //   gripper_port()      SimRegisterPort (real RTU frames) to the SimulatedHande
-//   camera()            SyntheticCamera (core/vision's renderer) at the wrist, 30 Hz of sim time
+//   camera()            SimRgbdCamera (FastPlaneRenderer) at the wrist, 30 Hz of sim time
 // and steps them in lock-step with the physics from clock()'s step hook: every sub-step (1 ms by
 // default) runs, in this order, the drives, the UR controller, the Hand-E, the physics, and the
 // camera when a frame is due. Ground truth (truth()) is for scoring only, never the controller.
@@ -97,7 +97,7 @@ class SimCell {
   SimulatedHande& hande() { return hande_; }
   MemoryLink& ur_link() { return link_; }
   const CellGeometry& geometry() const { return geometry_; }
-  const core::vision::SyntheticCamera& synthetic_camera() const { return camera_.source(); }
+  const SimRgbdCamera& synthetic_camera() const { return camera_.source(); }
   std::uint64_t frames_rendered() const { return frames_rendered_; }
   // Steps the world to t_ns without an executive (what the clock's hook does).
   void step_to(std::int64_t t_ns);

@@ -1,6 +1,6 @@
 #pragma once
-// The cell's wrist RGB-D camera: core/vision's SyntheticCamera over the cell's textured planes
-// (the table top, the instruments' faces, distractor photos, the book's cover and edges, an
+// The cell's wrist RGB-D camera: a SimRgbdCamera (FastPlaneRenderer) over the cell's textured
+// planes (the table top, the instruments' faces, distractor photos, the book's cover and edges, an
 // occluding sheet, the Hand-E's fingers), re-posed before every frame, plus the ground truth of
 // each frame (how much of the cover is visible, whether the fingers hide part of it).
 //
@@ -14,10 +14,11 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "labmm/core/vision/synthetic_camera.hpp"
+#include "labmm/core/vision/render_scene.hpp"
 #include "labmm/drivers/sim/world/cell_geometry.hpp"
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/drivers/sim/world/scenario.hpp"
+#include "labmm/drivers/sim/world/sim_rgbd_camera.hpp"
 
 namespace labmm::drivers::sim::world {
 
@@ -39,8 +40,8 @@ class WristCamera {
   };
   void capture(const Pose& pose, std::int64_t stamp_ns);
 
-  core::vision::SyntheticCamera& source() { return *camera_; }
-  const core::vision::SyntheticCamera& source() const { return *camera_; }
+  SimRgbdCamera& source() { return *camera_; }
+  const SimRgbdCamera& source() const { return *camera_; }
   const core::vision::CameraIntrinsics& intrinsics() const { return intrinsics_; }
   const cv::Mat& template_image() const { return template_; }
   // Of the last frame.
@@ -71,7 +72,7 @@ class WristCamera {
   std::size_t occluder_plane_ = 0;
   double occluder_width_m_ = 0.0;
   std::unique_ptr<FastSensorNoise> noise_;
-  std::unique_ptr<core::vision::SyntheticCamera> camera_;
+  std::unique_ptr<SimRgbdCamera> camera_;
   double visible_fraction_ = 0.0;
   bool occluded_by_gripper_ = false;
 };
