@@ -16,7 +16,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "labmm/core/vision/rgbd_renderer.hpp"
 #include "labmm/drivers/can_wheels/base_controller.hpp"
+#include "labmm/drivers/sim/world/fast_plane_renderer.hpp"
 #include "labmm/drivers/sim/world/sim_cell.hpp"
 #include "labmm/drivers/ur/ur_driver.hpp"
 
@@ -114,12 +116,28 @@ int main(int argc, char** argv) {
 
   // Render-only: the camera's frames from the start pose, one at a time.
   std::vector<double> frame_ms;
+  // The renderer alone on the last view, side by side with core/vision's RgbdRenderer (the
+  // camera's renderer before FastPlaneRenderer), interleaved so the machine's load hits both.
+  std::vector<double> fast_ms;
+  std::vector<double> reference_ms;
   {
     sw::SimCell cell(s, 7);
     for (int i = 0; i < 60; ++i) {
       const auto t0 = Clock::now();
       cell.step_to(cell.world_ns() + 33'000'000);  // one frame (+ 33 physics sub-steps)
       frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    const labmm::core::vision::RenderScene& view = cell.synthetic_camera().view();
+    sw::FastPlaneRenderer fast;
+    labmm::core::vision::RgbdRenderer reference;
+    labmm::core::vision::RenderedFrame out;
+    for (int i = 0; i < 31; ++i) {
+      auto t0 = Clock::now();
+      fast.render(view, out);
+      fast_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      t0 = Clock::now();
+      reference.render(view, out);
+      reference_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
   }
   const double physics_rtf = physics.sim_s / physics.world_wall_s;
@@ -131,6 +149,9 @@ int main(int argc, char** argv) {
   std::printf("RESULT sim_physics_realtime_factor %.1f x\n", physics_rtf);
   std::printf("RESULT sim_render_ms_per_frame_p50 %.2f ms\n", render_ms);
   std::printf("RESULT sim_render_only_realtime_factor %.1f x\n", 1000.0 / (30.0 * render_ms));
+  std::printf("RESULT sim_reference_renderer_ms_p50 %.2f ms\n", median(reference_ms));
+  std::printf("RESULT sim_fast_renderer_ms_p50 %.2f ms\n", median(fast_ms));
+  std::printf("RESULT sim_fast_renderer_speedup %.1f x\n", median(reference_ms) / median(fast_ms));
   std::printf("RESULT sim_realtime_factor %.1f x\n", full_rtf);
   return 0;
 }

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -16,30 +18,100 @@ namespace {
 constexpr double kFarM = 20.0;  // RgbdRenderer's: no surface → 20 m
 
 // Bilinear sample of an 8-bit texture at (x, y), pixel centres at integers, as RgbdRenderer's
-// (clamped to the texture), rounded to 8 bits.
-inline void sample(const cv::Mat& tex, double x, double y, unsigned char* out) {
-  const int w = tex.cols;
-  const int h = tex.rows;
-  x = std::clamp(x, 0.0, w - 1.0);
-  y = std::clamp(y, 0.0, h - 1.0);
-  const int x0 = std::min(static_cast<int>(x), std::max(0, w - 2));
-  const int y0 = std::min(static_cast<int>(y), std::max(0, h - 2));
-  const int x1 = std::min(x0 + 1, w - 1);
-  const int y1 = std::min(y0 + 1, h - 1);
-  const auto fx = static_cast<float>(x - x0);
-  const auto fy = static_cast<float>(y - y0);
-  const int ch = tex.channels();
-  const unsigned char* r0 = tex.ptr<unsigned char>(y0);
-  const unsigned char* r1 = tex.ptr<unsigned char>(y1);
-  for (int k = 0; k < 3; ++k) {
-    const int c = ch == 3 ? k : 0;
-    const auto a = static_cast<float>(r0[x0 * ch + c]);
-    const auto b = static_cast<float>(r0[x1 * ch + c]);
-    const auto cc = static_cast<float>(r1[x0 * ch + c]);
-    const auto d = static_cast<float>(r1[x1 * ch + c]);
-    const float top = a + fx * (b - a);
-    const float bot = cc + fx * (d - cc);
-    out[k] = static_cast<unsigned char>(top + fy * (bot - top) + 0.5F);
+// (clamped to the texture), rounded to 8 bits. The texture's layout is read once per plane.
+struct Texture {
+  const unsigned char* data;
+  std::size_t step;
+  int ch;
+  double xmax;  // w − 1
+  double ymax;
+  int x0max;  // max(0, w − 2)
+  int y0max;
+  int w1;  // w − 1
+  int h1;
+
+  explicit Texture(const cv::Mat& t)
+      : data(t.data),
+        step(t.step),
+        ch(t.channels()),
+        xmax(t.cols - 1.0),
+        ymax(t.rows - 1.0),
+        x0max(std::max(0, t.cols - 2)),
+        y0max(std::max(0, t.rows - 2)),
+        w1(t.cols - 1),
+        h1(t.rows - 1) {}
+
+  void sample(double x, double y, unsigned char* out) const {
+    x = std::clamp(x, 0.0, xmax);
+    y = std::clamp(y, 0.0, ymax);
+    const int x0 = std::min(static_cast<int>(x), x0max);
+    const int y0 = std::min(static_cast<int>(y), y0max);
+    const int x1 = std::min(x0 + 1, w1);
+    const int y1 = std::min(y0 + 1, h1);
+    // 8-bit fixed-point weights (as OpenCV's own bilinear warps use 5 bits): the result is
+    // within 1 DN of the float interpolation.
+    const int fx = static_cast<int>((x - x0) * 256.0 + 0.5);
+    const int fy = static_cast<int>((y - y0) * 256.0 + 0.5);
+    const int w00 = (256 - fx) * (256 - fy);
+    const int w01 = fx * (256 - fy);
+    const int w10 = (256 - fx) * fy;
+    const int w11 = fx * fy;
+    const unsigned char* r0 = data + static_cast<std::size_t>(y0) * step;
+    const unsigned char* r1 = data + static_cast<std::size_t>(y1) * step;
+    if (ch == 3) {
+      const unsigned char* a = r0 + 3 * x0;
+      const unsigned char* b = r0 + 3 * x1;
+      const unsigned char* c = r1 + 3 * x0;
+      const unsigned char* d = r1 + 3 * x1;
+      for (int k = 0; k < 3; ++k) {
+        out[k] = static_cast<unsigned char>(
+            (a[k] * w00 + b[k] * w01 + c[k] * w10 + d[k] * w11 + 32768) >> 16);
+      }
+      return;
+    }
+    const auto g = static_cast<unsigned char>(
+        (r0[x0] * w00 + r0[x1] * w01 + r1[x0] * w10 + r1[x1] * w11 + 32768) >> 16);
+    out[0] = g;
+    out[1] = g;
+    out[2] = g;
+  }
+};
+
+// RgbdRenderer's deterministic depth model (apply_depth_model without noise or dropout): no
+// measurement beside a depth edge (the shadow band left of a nearer surface) or outside
+// 0.1..10 m; otherwise the true depth rounded to the millimetre.
+void depth_to_mm(int edge_band_px, const cv::Mat& depth_true_m, cv::Mat& depth_mm,
+                 std::vector<unsigned char>& invalid) {
+  const int w = depth_true_m.cols;
+  const int h = depth_true_m.rows;
+  depth_mm.create(h, w, CV_16UC1);
+  invalid.resize(static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    const auto* zr = depth_true_m.ptr<float>(y);
+    auto* out = depth_mm.ptr<std::uint16_t>(y);
+    std::fill(invalid.begin(), invalid.end(), 0);
+    if (edge_band_px > 0) {
+      for (int x = 0; x + 1 < w; ++x) {
+        const float z0 = zr[x];
+        const float z1 = zr[x + 1];
+        const float jump = std::max(0.01F, 0.03F * std::min(z0, z1));
+        if (std::abs(z0 - z1) > jump) {
+          invalid[static_cast<std::size_t>(x)] = 1;
+          invalid[static_cast<std::size_t>(x + 1)] = 1;
+          if (z1 < z0) {
+            for (int k = 1; k < edge_band_px && x - k >= 0; ++k) {
+              invalid[static_cast<std::size_t>(x - k)] = 1;
+            }
+          }
+        }
+      }
+    }
+    for (int x = 0; x < w; ++x) {
+      const double z = zr[x];
+      out[x] = (invalid[static_cast<std::size_t>(x)] != 0 || !(z > 0.1) || z > 10.0)
+                   ? std::uint16_t{0}
+                   : static_cast<std::uint16_t>(z * 1000.0 + 0.5);  // z > 0: lround's result
+    }
   }
 }
 
@@ -88,45 +160,71 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     const cv::Vec3d a = (kinv.t() * n) * (1.0 / c);  // 1/Z = a·[u v 1]
     const double tw = p.texture.cols;
     const double th = p.texture.rows;
-    const std::array<cv::Vec3d, 4> tc = {cv::Vec3d{-0.5, -0.5, 1}, cv::Vec3d{tw - 0.5, -0.5, 1},
-                                         cv::Vec3d{tw - 0.5, th - 0.5, 1},
-                                         cv::Vec3d{-0.5, th - 0.5, 1}};
+    // The image bounding box of the plane's rectangle clipped to z ≥ 1 mm (RgbdRenderer scans
+    // the whole image when a corner is behind the camera; most of the cell's planes are, for a
+    // camera among them, so clipping is most of the speed-up).
     double x0 = 1e18;
     double y0 = 1e18;
     double x1 = -1e18;
     double y1 = -1e18;
-    bool behind = false;
-    for (const auto& q : tc) {
-      const cv::Vec3d pi = hp * q;
-      if (pi[2] <= 1e-9) {
-        behind = true;
-        break;
+    {
+      const double hx = p.width_m * 0.5;
+      const double hy = p.height_m * 0.5;
+      std::array<cv::Vec3d, 4> q;
+      const std::array<double, 4> sx = {-hx, hx, hx, -hx};
+      const std::array<double, 4> sy = {-hy, -hy, hy, hy};
+      for (std::size_t i = 0; i < 4; ++i) {
+        q[i] = p.r * cv::Vec3d(sx[i], sy[i], 0.0) + p.t_m;
       }
-      x0 = std::min(x0, pi[0] / pi[2]);
-      y0 = std::min(y0, pi[1] / pi[2]);
-      x1 = std::max(x1, pi[0] / pi[2]);
-      y1 = std::max(y1, pi[1] / pi[2]);
+      constexpr double kNearM = 1e-3;
+      auto add = [&](const cv::Vec3d& x) {
+        const double px = k(0, 0) * x[0] / x[2] + k(0, 2);
+        const double py = k(1, 1) * x[1] / x[2] + k(1, 2);
+        x0 = std::min(x0, px);
+        y0 = std::min(y0, py);
+        x1 = std::max(x1, px);
+        y1 = std::max(y1, py);
+      };
+      for (std::size_t i = 0; i < 4; ++i) {
+        const cv::Vec3d& e0 = q[i];
+        const cv::Vec3d& e1 = q[(i + 1) % 4];
+        if (e0[2] >= kNearM) {
+          add(e0);
+        }
+        if ((e0[2] >= kNearM) != (e1[2] >= kNearM)) {
+          const double f = (kNearM - e0[2]) / (e1[2] - e0[2]);
+          add(e0 + (e1 - e0) * f);
+        }
+      }
     }
-    if (behind) {
-      x0 = 0;
-      y0 = 0;
-      x1 = w - 1;
-      y1 = h - 1;
+    if (!(x1 >= x0) || !(y1 >= y0)) {
+      continue;  // wholly behind the camera
     }
-    const int u0 = std::max(0, static_cast<int>(std::floor(std::max(x0, -1.0))));
-    const int v0 = std::max(0, static_cast<int>(std::floor(std::max(y0, -1.0))));
-    const int u1 = std::min(w - 1, static_cast<int>(std::ceil(std::min(x1, w + 1.0))));
-    const int v1 = std::min(h - 1, static_cast<int>(std::ceil(std::min(y1, h + 1.0))));
+    // One pixel of margin: the texture's outer half-pixels and rounding.
+    x0 -= 1.0;
+    y0 -= 1.0;
+    x1 += 1.0;
+    y1 += 1.0;
+    const int u0 = static_cast<int>(std::floor(std::clamp(x0, -1.0, w + 1.0)));
+    const int v0 = static_cast<int>(std::floor(std::clamp(y0, -1.0, h + 1.0)));
+    const int u1 = static_cast<int>(std::ceil(std::clamp(x1, -1.0, w + 1.0)));
+    const int v1 = static_cast<int>(std::ceil(std::clamp(y1, -1.0, h + 1.0)));
+    if (u1 < 0 || v1 < 0 || u0 > w - 1 || v0 > h - 1) {
+      continue;
+    }
     const auto id = static_cast<std::uint16_t>(p.id);
-    for (int v = v0; v <= v1; ++v) {
+    const Texture tex(p.texture);
+    const int ua = std::max(u0, 0);
+    const int ub = std::min(u1, w - 1);
+    for (int v = std::max(v0, 0); v <= std::min(v1, h - 1); ++v) {
       auto* drow = inv_depth_.ptr<float>(v);
       auto* crow = out.colour.ptr<unsigned char>(v);
       auto* irow = out.id.ptr<std::uint16_t>(v);
-      double iz = a[0] * u0 + a[1] * v + a[2];
-      double nx = hinv(0, 0) * u0 + hinv(0, 1) * v + hinv(0, 2);
-      double ny = hinv(1, 0) * u0 + hinv(1, 1) * v + hinv(1, 2);
-      double nw = hinv(2, 0) * u0 + hinv(2, 1) * v + hinv(2, 2);
-      for (int u = u0; u <= u1;
+      double iz = a[0] * ua + a[1] * v + a[2];
+      double nx = hinv(0, 0) * ua + hinv(0, 1) * v + hinv(0, 2);
+      double ny = hinv(1, 0) * ua + hinv(1, 1) * v + hinv(1, 2);
+      double nw = hinv(2, 0) * ua + hinv(2, 1) * v + hinv(2, 2);
+      for (int u = ua; u <= ub;
            ++u, iz += a[0], nx += hinv(0, 0), ny += hinv(1, 0), nw += hinv(2, 0)) {
         // Nearer than the buffer (larger 1/Z) and in front of the camera.
         if (!(iz > 0.0) || iz <= static_cast<double>(drow[u])) {
@@ -139,7 +237,7 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
           continue;
         }
         drow[u] = static_cast<float>(iz);
-        sample(p.texture, tx, ty, crow + 3 * u);
+        tex.sample(tx, ty, crow + 3 * u);
         irow[u] = id;
       }
     }
@@ -156,10 +254,7 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
   photometric(scene.photometric, out.colour);
   // The deterministic half of the depth model (its edge band, the range); the random half runs
   // in FastSensorNoise.
-  core::vision::DepthModel depth = scene.depth;
-  depth.noise = false;
-  depth.dropout = 0.0;
-  core::vision::apply_depth_model(depth, 0, out.depth_true_m, out.depth_mm);
+  depth_to_mm(scene.depth.edge_band_px, out.depth_true_m, out.depth_mm, invalid_);
 }
 
 void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, cv::Mat& colour) {

@@ -26,7 +26,8 @@ class FastPlaneRenderer {
 
   cv::Mat inv_depth_;  // CV_32FC1 1/Z of the nearest surface so far
   cv::Mat blurred_;
-  std::vector<float> vignette_;  // gain × (1 − v·r²) per pixel
+  std::vector<unsigned char> invalid_;  // a row's edge band
+  std::vector<float> vignette_;         // gain × (1 − v·r²) per pixel
   double vignette_v_ = -1.0;
   double vignette_gain_ = -1.0;
   int vignette_w_ = 0;
