@@ -129,6 +129,7 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
   out.id.create(h, w, CV_16UC1);
   out.id.setTo(0);
   inv_depth_.create(h, w, CV_32FC1);
+  mask_.create(h, w, CV_8UC1);
 
   // Background n·X = d: 1/Z = (n·K⁻¹[u v 1]) / d, affine in (u, v); beyond 20 m (or behind)
   // it reads 20 m, as RgbdRenderer's.
@@ -213,13 +214,21 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
       continue;
     }
     const auto id = static_cast<std::uint16_t>(p.id);
-    const Texture tex(p.texture);
     const int ua = std::max(u0, 0);
     const int ub = std::min(u1, w - 1);
-    for (int v = std::max(v0, 0); v <= std::min(v1, h - 1); ++v) {
+    const int va = std::max(v0, 0);
+    const int vb = std::min(v1, h - 1);
+    // Pass 1: depth, id and a mask of the pixels this plane wins (no texture reads).
+    cv::Mat mask = mask_(cv::Rect(ua, va, ub - ua + 1, vb - va + 1));
+    mask.setTo(0);
+    int wu0 = w;
+    int wu1 = -1;
+    int wv0 = h;
+    int wv1 = -1;
+    for (int v = va; v <= vb; ++v) {
       auto* drow = inv_depth_.ptr<float>(v);
-      auto* crow = out.colour.ptr<unsigned char>(v);
       auto* irow = out.id.ptr<std::uint16_t>(v);
+      auto* mrow = mask_.ptr<unsigned char>(v);
       double iz = a[0] * ua + a[1] * v + a[2];
       double nx = hinv(0, 0) * ua + hinv(0, 1) * v + hinv(0, 2);
       double ny = hinv(1, 0) * ua + hinv(1, 1) * v + hinv(1, 2);
@@ -237,10 +246,27 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
           continue;
         }
         drow[u] = static_cast<float>(iz);
-        tex.sample(tx, ty, crow + 3 * u);
         irow[u] = id;
+        mrow[u] = 255;
+        wu0 = std::min(wu0, u);
+        wu1 = std::max(wu1, u);
+        wv0 = std::min(wv0, v);
+        wv1 = std::max(wv1, v);
       }
     }
+    if (wu1 < 0) {
+      continue;
+    }
+    // Pass 2: the texture warped by OpenCV's vectorised bilinear warp over the won pixels' box,
+    // copied through the mask. The inverse map sends the box's pixel (x, y) to the texture.
+    const cv::Rect box(wu0, wv0, wu1 - wu0 + 1, wv1 - wv0 + 1);
+    const cv::Matx33d shift(1.0, 0.0, wu0, 0.0, 1.0, wv0, 0.0, 0.0, 1.0);
+    cv::warpPerspective(p.texture, warped_, cv::Mat(hinv * shift), box.size(),
+                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+    if (warped_.channels() == 1) {
+      cv::cvtColor(warped_, warped_, cv::COLOR_GRAY2BGR);
+    }
+    warped_.copyTo(out.colour(box), mask_(box));
   }
 
   out.depth_true_m.create(h, w, CV_32FC1);

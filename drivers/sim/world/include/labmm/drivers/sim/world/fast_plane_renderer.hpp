@@ -24,7 +24,10 @@ class FastPlaneRenderer {
  private:
   void photometric(const core::vision::PhotometricModel& m, cv::Mat& colour);
 
-  cv::Mat inv_depth_;  // CV_32FC1 1/Z of the nearest surface so far
+  cv::Mat inv_depth_;
+  cv::Mat mask_;  // CV_8UC1 pixels won by the plane being drawn
+  cv::Mat
+      warped_;  // its texture warped over their box  // CV_32FC1 1/Z of the nearest surface so far
   cv::Mat blurred_;
   std::vector<unsigned char> invalid_;  // a row's edge band
   std::vector<float> vignette_;         // gain × (1 − v·r²) per pixel
