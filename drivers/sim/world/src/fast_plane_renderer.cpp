@@ -269,14 +269,7 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     warped_.copyTo(out.colour(box), mask_(box));
   }
 
-  out.depth_true_m.create(h, w, CV_32FC1);
-  for (int v = 0; v < h; ++v) {
-    const auto* src = inv_depth_.ptr<float>(v);
-    auto* dst = out.depth_true_m.ptr<float>(v);
-    for (int u = 0; u < w; ++u) {
-      dst[u] = 1.0F / src[u];
-    }
-  }
+  cv::divide(1.0, inv_depth_, out.depth_true_m, CV_32F);  // vectorised 1/(1/Z)
   photometric(scene.photometric, out.colour);
   // The deterministic half of the depth model (its edge band, the range); the random half runs
   // in FastSensorNoise.
@@ -292,15 +285,16 @@ void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, cv:
   const int h = colour.rows;
   if (vignette_w_ != w || vignette_h_ != h || vignette_v_ != m.vignetting ||
       vignette_gain_ != m.gain) {
-    vignette_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    vignette_.create(h, w, CV_32FC3);
     const double cx = (w - 1) * 0.5;
     const double cy = (h - 1) * 0.5;
     const double r2max = cx * cx + cy * cy;
     for (int y = 0; y < h; ++y) {
+      auto* row = vignette_.ptr<cv::Vec3f>(y);
       for (int x = 0; x < w; ++x) {
         const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / r2max;
-        vignette_[static_cast<std::size_t>(y) * w + x] =
-            static_cast<float>((1.0 - m.vignetting * r2) * m.gain);
+        const auto f = static_cast<float>((1.0 - m.vignetting * r2) * m.gain);
+        row[x] = {f, f, f};
       }
     }
     vignette_w_ = w;
@@ -308,17 +302,10 @@ void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, cv:
     vignette_v_ = m.vignetting;
     vignette_gain_ = m.gain;
   }
-  const auto bias = static_cast<float>(m.bias) + 0.5F;  // + 0.5: round to nearest
-  for (int y = 0; y < h; ++y) {
-    auto* row = colour.ptr<unsigned char>(y);
-    const float* f = vignette_.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      for (int c = 0; c < 3; ++c) {
-        const float v = static_cast<float>(row[3 * x + c]) * f[x] + bias;
-        row[3 * x + c] = static_cast<unsigned char>(std::clamp(v, 0.0F, 255.0F));
-      }
-    }
-  }
+  // colour × gain × (1 − v·r²) + bias, saturated and rounded by convertTo (vectorised).
+  colour.convertTo(scratch_, CV_32FC3);
+  cv::multiply(scratch_, vignette_, scratch_);
+  scratch_.convertTo(colour, CV_8UC3, 1.0, m.bias);
 }
 
 }  // namespace labmm::drivers::sim::world

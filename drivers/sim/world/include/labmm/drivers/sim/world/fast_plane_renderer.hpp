@@ -30,7 +30,8 @@ class FastPlaneRenderer {
       warped_;  // its texture warped over their box  // CV_32FC1 1/Z of the nearest surface so far
   cv::Mat blurred_;
   std::vector<unsigned char> invalid_;  // a row's edge band
-  std::vector<float> vignette_;         // gain × (1 − v·r²) per pixel
+  cv::Mat vignette_;                    // CV_32FC3 gain × (1 − v·r²) per pixel
+  cv::Mat scratch_;                     // CV_32FC3
   double vignette_v_ = -1.0;
   double vignette_gain_ = -1.0;
   int vignette_w_ = 0;
