@@ -218,6 +218,8 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     const int ub = std::min(u1, w - 1);
     const int va = std::max(v0, 0);
     const int vb = std::min(v1, h - 1);
+    const double proj = hinv(2, 0) * a[0] + hinv(2, 1) * a[1] + hinv(2, 2) * a[2];
+    const double sg = proj >= 0.0 ? 1.0 : -1.0;  // w = k·(1/Z): the sign of k
     // Pass 1: depth, id and a mask of the pixels this plane wins (no texture reads).
     cv::Mat mask = mask_(cv::Rect(ua, va, ub - ua + 1, vb - va + 1));
     mask.setTo(0);
@@ -229,27 +231,52 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
       auto* drow = inv_depth_.ptr<float>(v);
       auto* irow = out.id.ptr<std::uint16_t>(v);
       auto* mrow = mask_.ptr<unsigned char>(v);
-      double iz = a[0] * ua + a[1] * v + a[2];
-      double nx = hinv(0, 0) * ua + hinv(0, 1) * v + hinv(0, 2);
-      double ny = hinv(1, 0) * ua + hinv(1, 1) * v + hinv(1, 2);
-      double nw = hinv(2, 0) * ua + hinv(2, 1) * v + hinv(2, 2);
-      for (int u = ua; u <= ub;
-           ++u, iz += a[0], nx += hinv(0, 0), ny += hinv(1, 0), nw += hinv(2, 0)) {
-        // Nearer than the buffer (larger 1/Z) and in front of the camera.
-        if (!(iz > 0.0) || iz <= static_cast<double>(drow[u])) {
-          continue;
+      // The pixels of this row inside the texture's rectangle and in front of the camera form
+      // one interval: with the homogeneous w made positive (its sign is 1/Z's, constant), every
+      // condition tx ≥ −0.5, tx < tw − 0.5, … is affine in u. Inside it only the z-test is left.
+      const double nx0 = hinv(0, 1) * v + hinv(0, 2);
+      const double ny0 = hinv(1, 1) * v + hinv(1, 2);
+      const double nw0 = sg * (hinv(2, 1) * v + hinv(2, 2));
+      const double dx = hinv(0, 0) * sg;
+      const double dy = hinv(1, 0) * sg;
+      const double dw = hinv(2, 0) * sg;
+      const double px = nx0 * sg;
+      const double py = ny0 * sg;
+      double lo = ua;
+      double hi = ub;
+      auto keep = [&](double p0, double q) {  // p0 + q·u ≥ 0
+        if (q > 0.0) {
+          lo = std::max(lo, -p0 / q);
+        } else if (q < 0.0) {
+          hi = std::min(hi, -p0 / q);
+        } else if (p0 < 0.0) {
+          hi = lo - 1.0;
         }
-        const double rw = 1.0 / nw;
-        const double tx = nx * rw;
-        const double ty = ny * rw;
-        if (tx < -0.5 || ty < -0.5 || tx >= tw - 0.5 || ty >= th - 0.5) {
-          continue;
+      };
+      keep(nw0, dw);
+      keep(a[1] * v + a[2], a[0]);
+      keep(px + 0.5 * nw0, dx + 0.5 * dw);
+      keep(py + 0.5 * nw0, dy + 0.5 * dw);
+      keep((tw - 0.5) * nw0 - px, (tw - 0.5) * dw - dx);
+      keep((th - 0.5) * nw0 - py, (th - 0.5) * dw - dy);
+      if (!(hi >= lo)) {
+        continue;
+      }
+      const int us = static_cast<int>(std::ceil(lo));
+      const int ue = static_cast<int>(std::floor(hi));
+      double iz = a[0] * us + a[1] * v + a[2];
+      bool won = false;
+      for (int u = us; u <= ue; ++u, iz += a[0]) {
+        if (iz > static_cast<double>(drow[u])) {  // nearer than the buffer (larger 1/Z)
+          drow[u] = static_cast<float>(iz);
+          irow[u] = id;
+          mrow[u] = 255;
+          wu0 = std::min(wu0, u);
+          wu1 = std::max(wu1, u);
+          won = true;
         }
-        drow[u] = static_cast<float>(iz);
-        irow[u] = id;
-        mrow[u] = 255;
-        wu0 = std::min(wu0, u);
-        wu1 = std::max(wu1, u);
+      }
+      if (won) {
         wv0 = std::min(wv0, v);
         wv1 = std::max(wv1, v);
       }
