@@ -104,6 +104,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
     mo.workstation_y_m = cfg.mission.workstation_y_m;
     mo.workstation_yaw_rad = cfg.mission.workstation_yaw_rad;
     mo.observe_target_m = cfg.mission.observe_target_m;
+    mo.scene_base_x_m = cfg.mission.scene_base_x_m;
+    mo.scene_base_y_m = cfg.mission.scene_base_y_m;
     mo.observe_stand_off_m = cfg.mission.observe_stand_off_m;
     mo.stand_off_m = cfg.mission.stand_off_m;
     mo.timeout_s = cfg.mission.timeout_s;

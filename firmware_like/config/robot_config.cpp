@@ -323,7 +323,10 @@ RobotMissionConfig parse_mission(const YAML::Node& n) {
   if (!n) return m;
   const Section s(n, "robot.mission",
                   {"drive_base", "workstation_x_m", "workstation_y_m", "workstation_yaw_rad",
-                   "observe_target_m", "observe_stand_off_m", "stand_off_m", "timeout_s"});
+                   "observe_target_m", "observe_stand_off_m", "stand_off_m", "timeout_s",
+                   "scene_base_x_m", "scene_base_y_m"});
+  m.scene_base_x_m = s.number("scene_base_x_m", -5.0, 5.0, m.scene_base_x_m);
+  m.scene_base_y_m = s.number("scene_base_y_m", -5.0, 5.0, m.scene_base_y_m);
   m.drive_base = s.boolean("drive_base", m.drive_base);
   m.workstation_x_m = s.number("workstation_x_m", -20.0, 20.0, m.workstation_x_m);
   m.workstation_y_m = s.number("workstation_y_m", -20.0, 20.0, m.workstation_y_m);

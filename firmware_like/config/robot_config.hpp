@@ -55,6 +55,9 @@ struct RobotMissionConfig {
   bool drive_base = true;
   double workstation_x_m = 0.30, workstation_y_m = 0.0, workstation_yaw_rad = 0.0;
   std::array<double, 3> observe_target_m = {0.65, 0.0, 0.33};
+  // Where the base stands in the planning scene's frame (planners/collision's lab scene draws
+  // the base at its origin; the workstation may be elsewhere).
+  double scene_base_x_m = 0.0, scene_base_y_m = 0.0;
   double observe_stand_off_m = 0.45;
   double stand_off_m = 0.35;
   double timeout_s = 60.0;

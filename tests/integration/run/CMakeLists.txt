@@ -8,11 +8,5 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
   if(TARGET run_emulator_test)
     add_dependencies(run_emulator_test labmm)
     set_tests_properties(run_emulator_test PROPERTIES ENVIRONMENT "LABMM_BIN=$<TARGET_FILE:labmm>")
-    # Disabled (ctest lists it as "Disabled"; run build/bin/run_emulator_test by hand) until the arm's wall-clock streaming survives a stall: today the emulator
-    # raises a protective stop while the arm moves to the observation posture (a servoj target
-    # more than ~0.015 rad ahead of the joint = over 1.05 x the speed limit with its 4.5 ms time
-    # constant), even on a quiet machine. Navigate -> search (-> detect -> track, when the
-    # stop does not come first) work over real TCP. docs/campaign.md has the details.
-    set_tests_properties(run_emulator_test PROPERTIES DISABLED TRUE)
   endif()
 endif()

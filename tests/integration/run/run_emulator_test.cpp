@@ -42,10 +42,12 @@ constexpr double kThickness = 0.03;  // the book
 // The book's x axis along -y of the base: the follow view (x axis hint: the object's x) is then
 // the observation view (hint -y), so the recording stays consistent while the mission follows.
 constexpr double kBookYaw = -1.5707963267948966;
-// The book's face centre is the mission's observation target (DH base frame), on the table.
-const labmm::firmware::MissionOptions kMission;
-const Eigen::Vector3d kBookFace(kMission.observe_target_m[0], kMission.observe_target_m[1],
-                                kMission.observe_target_m[2]);
+// The cell of the simulation's default scene: the base stands 15 cm behind the lab scene's
+// origin (a horizontal edge grasp from the origin would fold the arm into itself), the book on
+// the table with its near edge over the table's front edge. Its face centre (DH base frame) is
+// the mission's observation target.
+constexpr double kSceneBaseXM = -0.15;
+const Eigen::Vector3d kBookFace(0.675, -0.03, 0.33);
 const double kTableZ = kBookFace.z() - kThickness;
 constexpr int kPortOffset = 2650;  // beside the other loopback tests (ur: 1700)
 
@@ -166,16 +168,18 @@ TEST(RunCommand, GraspsOnTheStandaloneEmulatorOverLoopback) {
   // The recorded view is the one from the observation posture; following at the same stand-off
   // keeps the camera there, so the recording stays consistent with the arm until the grasp.
   const labmm::firmware::MissionOptions mo;
-  const Eigen::Vector3d target(mo.observe_target_m[0], mo.observe_target_m[1],
-                               mo.observe_target_m[2]);
-  ASSERT_LT((target - kBookFace).norm(), 1e-9);
+  const Eigen::Vector3d target = kBookFace;
   const labmm::core::robot::Pose cam = labmm::firmware::mission::look_at_camera(
       target, mo.observe_stand_off_m, mo.view_elevation_rad, -Eigen::Vector3d::UnitY());
   // 8 s of bare table (30 fps), then the book for the rest of 120 s.
   const auto object = record_sequence(dir / "seq", cam, 240, 12, 3600);
   ASSERT_TRUE(cv::imwrite((dir / "cover.png").string(), object.texture));
 
-  const labmm::core::robot::ArmFrames frames;
+  // The camera on the flange's +x, as in the simulated cell: the Hand-E's fingers travel across
+  // the camera's side (along the flange's y), which is how the mission's edge grasp closes
+  // (planners/collision turns its hand model the same way, from this calibration).
+  labmm::core::robot::ArmFrames frames;
+  frames.T_flange_camera = labmm::core::robot::Pose(Eigen::Translation3d(0.075, 0.0, 0.04));
   std::ofstream(dir / "robot.yaml")
       << "robot:\n"
       << "  arm: {model: ur5e, host: 127.0.0.1, port_offset: " << kPortOffset
@@ -190,7 +194,9 @@ TEST(RunCommand, GraspsOnTheStandaloneEmulatorOverLoopback) {
       << "  base_T_arm: " << matrix(labmm::core::robot::Pose(Eigen::Translation3d(0, 0, 0.45)))
       << "\n"
       << "  task_table: {name: two_core, cpus: [0, 1]}\n"
-      << "  mission: {stand_off_m: " << mo.observe_stand_off_m << ", timeout_s: 90}\n";
+      << "  mission: {stand_off_m: " << mo.observe_stand_off_m << ", timeout_s: 90"
+      << ", scene_base_x_m: " << kSceneBaseXM << ", observe_target_m: [" << kBookFace.x() << ", "
+      << kBookFace.y() << ", " << kBookFace.z() << "]}\n";
 
   const pid_t emu =
       spawn({bin, "ur-emulator", "--port-offset", std::to_string(kPortOffset), "--running"},

@@ -163,6 +163,7 @@ TEST(UrDriverEmulator, ProtectiveStopIsReportedAndResumeStartsFromActualJoints) 
   labmm::drivers::ur::UrDriverConfig cfg;
   cfg.max_joint_speed_rad_s = 10.0;  // let an over-speed setpoint through to the controller
   cfg.max_joint_accel_rad_s2 = 1e6;
+  cfg.max_servo_lead_rad = 0.0;  // and do not bound its lead over the measured joints
   SimRig rig(true, cfg);
   ASSERT_TRUE(rig.run_until([&] { return rig.driver->state().control_connected; }, 2000));
   auto sp = wave(rig, rig.driver->state().q_rad, 0.0);
@@ -195,6 +196,30 @@ TEST(UrDriverEmulator, ProtectiveStopIsReportedAndResumeStartsFromActualJoints) 
   }
   EXPECT_GT(std::abs(rig.emulator->model().q()[0] - stale.q_rad[0]), 0.05);  // no snap-back
   EXPECT_EQ(rig.emulator->model().safety_mode(), ArmSafetyMode::kNormal);
+}
+
+// The same over-speed setpoints with the servo lead bounded (the default): the driver never lets
+// the target run more than max_servo_lead_rad ahead of the measured joint, so the controller sees
+// at most its own top speed, raises no protective stop, and the joint still moves.
+TEST(UrDriverEmulator, BoundedServoLeadKeepsAnOverSpeedTargetFromStoppingTheArm) {
+  labmm::drivers::ur::UrDriverConfig cfg;
+  cfg.max_joint_speed_rad_s = 10.0;
+  cfg.max_joint_accel_rad_s2 = 1e6;
+  SimRig rig(true, cfg);
+  ASSERT_TRUE(rig.run_until([&] { return rig.driver->state().control_connected; }, 2000));
+  auto sp = wave(rig, rig.driver->state().q_rad, 0.0);
+  const double q0 = rig.driver->state().q_rad[0];
+  for (int k = 0; k < 50; ++k) {
+    sp.q_rad[0] += 0.012;  // 6 rad/s asked
+    rig.driver->set_setpoint(sp);
+    rig.frame();
+    const double lead = rig.emulator->model().target_q()[0] - rig.emulator->model().q()[0];
+    EXPECT_LE(std::abs(lead), cfg.max_servo_lead_rad + 0.02) << "frame " << k;
+  }
+  EXPECT_EQ(rig.emulator->model().safety_mode(), ArmSafetyMode::kNormal);
+  EXPECT_EQ(rig.emulator->model().protective_stops(), 0u);
+  EXPECT_GT(rig.driver->state().q_rad[0] - q0, 0.1);  // it moved, at the speed it can
+  EXPECT_GT(rig.driver->limited_setpoints(), 0u);
 }
 
 TEST(UrDriverEmulator, RtdeInputInUseIsAClearError) {
