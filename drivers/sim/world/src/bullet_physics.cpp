@@ -311,6 +311,10 @@ struct BulletPhysics::Impl {
         robot.get(), kArmLinks, robot.get(), kArmLinks + 1, btVector3(0, 0, 0), btVector3(0, 0, 0),
         btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
     gear->setGearRatio(kGearRatio);
+    // Couple positions, not only velocities: without a position term the two fingers drift apart
+    // (one held at its open limit, the other sinking closed while the wrist turns), and the
+    // "open" hand reaches the book with one finger across its edge.
+    gear->setErp(0.2);
     gear->setMaxAppliedImpulse(1e3);
     world->addMultiBodyConstraint(gear.get());
     constraints.push_back(std::move(gear));
