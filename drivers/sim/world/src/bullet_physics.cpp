@@ -565,6 +565,10 @@ Eigen::Isometry3d BulletPhysics::bullet_world_T_flange() const {
   return impl_->world_T_flange();
 }
 
+double BulletPhysics::finger_position_m(int finger) const {
+  return impl_->robot->getJointPos(kArmLinks + finger);
+}
+
 bool BulletPhysics::finger_touches_object(int finger) const {
   return impl_->touches(impl_->finger_colliders[static_cast<std::size_t>(finger)]);
 }

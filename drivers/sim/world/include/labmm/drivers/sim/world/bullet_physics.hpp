@@ -44,6 +44,8 @@ class BulletPhysics final : public CellPhysics {
 
   // For tests: the flange as Bullet's multibody has it (checks the DH construction).
   Eigen::Isometry3d bullet_world_T_flange() const;
+  // Each finger's travel from closed (m): the coupling keeps them equal.
+  double finger_position_m(int finger) const;
   // Each finger touches the book (contact points in Bullet's manifolds).
   bool finger_touches_object(int finger) const;
 
