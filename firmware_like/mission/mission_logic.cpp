@@ -119,24 +119,9 @@ const char* to_string(MissionReason r) {
 }
 
 const char* outcome_of(MissionState s) {
-  switch (s) {
-    case MissionState::kSucceeded:
-      return "success";
-    case MissionState::kLostObject:
-      return "lost_object";
-    case MissionState::kUnreachable:
-      return "unreachable";
-    case MissionState::kPlanningFailed:
-      return "planning_failed";
-    case MissionState::kProtectiveStop:
-      return "protective_stop";
-    case MissionState::kAborted:
-      return "aborted";
-    case MissionState::kTimeout:
-      return "timeout";
-    default:
-      return "running";
-  }
+  // A terminal state's name is its outcome, except that success is called so.
+  if (s == MissionState::kSucceeded) return "success";
+  return core::runtime::is_terminal(s) ? to_string(s) : "running";
 }
 
 MissionLogic::MissionLogic(const robot::ArmModel& model, const robot::ArmFrames& frames,
