@@ -4,7 +4,8 @@
 //   full           devices + physics + 30 Hz 640×480 RGB-D frames = sim_realtime_factor
 // The arm moves (a servoj wave through the real UrDriver) and the base drives, so the physics has
 // work to do; the drivers' own time is excluded (only the clock's sleeps, which step the world,
-// are timed). Usage: bench_sim [--seconds S] [--engine kinematic|bullet] [--physics-only]
+// are timed). Every frame is read (try_next), so every frame is rendered. Usage: bench_sim
+// [--seconds S] [--engine kinematic|bullet] [--physics-only]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -79,10 +80,13 @@ RunFigures run(const sw::Scenario& s, double seconds, bool camera) {
     }
     const auto t0 = Clock::now();
     cell.clock().sleep_until_ns(now + frame_ns);
+    // Every frame is read (the camera renders on demand: an unread frame would cost nothing).
+    labmm::core::runtime::RgbdFrame image;
+    (void)cell.camera().try_next(image);
     f.world_wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
   }
   f.sim_s = static_cast<double>(cell.clock().now_ns()) * 1e-9;
-  f.frames = cell.frames_rendered();
+  f.frames = cell.camera_renders();
   return f;
 }
 
@@ -125,6 +129,8 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 60; ++i) {
       const auto t0 = Clock::now();
       cell.step_to(cell.world_ns() + 33'000'000);  // one frame (+ 33 physics sub-steps)
+      labmm::core::runtime::RgbdFrame image;
+      (void)cell.camera().try_next(image);
       frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
     const labmm::core::vision::RenderScene& view = cell.synthetic_camera().view();

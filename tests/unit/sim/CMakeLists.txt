@@ -14,3 +14,7 @@ labmm_add_test(NAME bullet_arm_test SOURCES bullet_arm_test.cpp LABELS unit LIBS
 # The wrist camera's fast renderer against core/vision's reference renderer (~1 s).
 labmm_add_test(NAME fast_plane_renderer_test SOURCES fast_plane_renderer_test.cpp
   LABELS unit LIBS labmm_sim)
+# Render on demand: late reads are bit-identical, unread frames cost nothing, the geometric
+# ground truth equals the rendered ids (~1 s).
+labmm_add_test(NAME render_on_demand_test SOURCES render_on_demand_test.cpp
+  LABELS unit LIBS labmm_sim)

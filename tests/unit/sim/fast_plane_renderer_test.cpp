@@ -105,7 +105,7 @@ void expect_close(sw::WristCamera& cam, const char* what) {
   v::RgbdRenderer reference;
   v::RenderedFrame ref;
   reference.render(cam.source().view(), ref);
-  const Diff d = compare(cam.source().last(), ref);
+  const Diff d = compare(cam.source().render_latest(), ref);
   std::printf("%s: depth %.4f mm, ids %.4f, valid %.4f, colour %.2f DN\n", what, d.max_depth_mm,
               d.id_mismatch, d.depth_valid_mismatch, d.colour_mad_dn);
   EXPECT_LE(d.max_depth_mm, 0.5) << what;
@@ -123,7 +123,7 @@ TEST(FastPlaneRenderer, MatchesTheReferenceRendererFromTheDefaultView) {
   cam.capture(default_pose(s), 0);
   // The view sees the book, the table and the fingers (a test that looks at nothing proves
   // nothing).
-  const cv::Mat& id = cam.source().last().id;
+  const cv::Mat& id = cam.source().render_latest().id;
   EXPECT_GT(cv::countNonZero(id == sw::WristCamera::kObjectId), 5000);
   EXPECT_GT(cv::countNonZero(id == 10), 5000);
   expect_close(cam, "default view");

@@ -9,7 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "labmm/core/vision/rgbd_renderer.hpp"
+#include "plane_raster.hpp"
 
 namespace labmm::drivers::sim::world {
 
@@ -148,122 +148,28 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
   }
 
   for (const auto& p : scene.planes) {
-    if (p.texture.empty() || !(p.width_m > 0.0) || !(p.height_m > 0.0)) {
-      continue;
-    }
-    const cv::Matx33d hp = core::vision::RgbdRenderer::plane_homography(k, p);
-    const cv::Matx33d hinv = hp.inv();
-    const cv::Vec3d n(p.r(0, 2), p.r(1, 2), p.r(2, 2));
-    const double c = n.dot(p.t_m);
-    if (std::abs(c) < 1e-12) {
-      continue;  // seen edge-on through the optical centre
-    }
-    const cv::Vec3d a = (kinv.t() * n) * (1.0 / c);  // 1/Z = a·[u v 1]
-    const double tw = p.texture.cols;
-    const double th = p.texture.rows;
-    // The image bounding box of the plane's rectangle clipped to z ≥ 1 mm (RgbdRenderer scans
-    // the whole image when a corner is behind the camera; most of the cell's planes are, for a
-    // camera among them, so clipping is most of the speed-up).
-    double x0 = 1e18;
-    double y0 = 1e18;
-    double x1 = -1e18;
-    double y1 = -1e18;
-    {
-      const double hx = p.width_m * 0.5;
-      const double hy = p.height_m * 0.5;
-      std::array<cv::Vec3d, 4> q;
-      const std::array<double, 4> sx = {-hx, hx, hx, -hx};
-      const std::array<double, 4> sy = {-hy, -hy, hy, hy};
-      for (std::size_t i = 0; i < 4; ++i) {
-        q[i] = p.r * cv::Vec3d(sx[i], sy[i], 0.0) + p.t_m;
-      }
-      constexpr double kNearM = 1e-3;
-      auto add = [&](const cv::Vec3d& x) {
-        const double px = k(0, 0) * x[0] / x[2] + k(0, 2);
-        const double py = k(1, 1) * x[1] / x[2] + k(1, 2);
-        x0 = std::min(x0, px);
-        y0 = std::min(y0, py);
-        x1 = std::max(x1, px);
-        y1 = std::max(y1, py);
-      };
-      for (std::size_t i = 0; i < 4; ++i) {
-        const cv::Vec3d& e0 = q[i];
-        const cv::Vec3d& e1 = q[(i + 1) % 4];
-        if (e0[2] >= kNearM) {
-          add(e0);
-        }
-        if ((e0[2] >= kNearM) != (e1[2] >= kNearM)) {
-          const double f = (kNearM - e0[2]) / (e1[2] - e0[2]);
-          add(e0 + (e1 - e0) * f);
-        }
-      }
-    }
-    if (!(x1 >= x0) || !(y1 >= y0)) {
-      continue;  // wholly behind the camera
-    }
-    // One pixel of margin: the texture's outer half-pixels and rounding.
-    x0 -= 1.0;
-    y0 -= 1.0;
-    x1 += 1.0;
-    y1 += 1.0;
-    const int u0 = static_cast<int>(std::floor(std::clamp(x0, -1.0, w + 1.0)));
-    const int v0 = static_cast<int>(std::floor(std::clamp(y0, -1.0, h + 1.0)));
-    const int u1 = static_cast<int>(std::ceil(std::clamp(x1, -1.0, w + 1.0)));
-    const int v1 = static_cast<int>(std::ceil(std::clamp(y1, -1.0, h + 1.0)));
-    if (u1 < 0 || v1 < 0 || u0 > w - 1 || v0 > h - 1) {
+    PlaneRaster r;
+    if (!r.setup(k, kinv, p, w, h)) {
       continue;
     }
     const auto id = static_cast<std::uint16_t>(p.id);
-    const int ua = std::max(u0, 0);
-    const int ub = std::min(u1, w - 1);
-    const int va = std::max(v0, 0);
-    const int vb = std::min(v1, h - 1);
-    const double proj = hinv(2, 0) * a[0] + hinv(2, 1) * a[1] + hinv(2, 2) * a[2];
-    const double sg = proj >= 0.0 ? 1.0 : -1.0;  // w = k·(1/Z): the sign of k
+    const cv::Vec3d& a = r.a;
     // Pass 1: depth, id and a mask of the pixels this plane wins (no texture reads).
-    cv::Mat mask = mask_(cv::Rect(ua, va, ub - ua + 1, vb - va + 1));
+    cv::Mat mask = mask_(cv::Rect(r.ua, r.va, r.ub - r.ua + 1, r.vb - r.va + 1));
     mask.setTo(0);
     int wu0 = w;
     int wu1 = -1;
     int wv0 = h;
     int wv1 = -1;
-    for (int v = va; v <= vb; ++v) {
+    for (int v = r.va; v <= r.vb; ++v) {
+      int us = 0;
+      int ue = -1;
+      if (!r.row(v, us, ue)) {
+        continue;
+      }
       auto* drow = inv_depth_.ptr<float>(v);
       auto* irow = out.id.ptr<std::uint16_t>(v);
       auto* mrow = mask_.ptr<unsigned char>(v);
-      // The pixels of this row inside the texture's rectangle and in front of the camera form
-      // one interval: with the homogeneous w made positive (its sign is 1/Z's, constant), every
-      // condition tx ≥ −0.5, tx < tw − 0.5, … is affine in u. Inside it only the z-test is left.
-      const double nx0 = hinv(0, 1) * v + hinv(0, 2);
-      const double ny0 = hinv(1, 1) * v + hinv(1, 2);
-      const double nw0 = sg * (hinv(2, 1) * v + hinv(2, 2));
-      const double dx = hinv(0, 0) * sg;
-      const double dy = hinv(1, 0) * sg;
-      const double dw = hinv(2, 0) * sg;
-      const double px = nx0 * sg;
-      const double py = ny0 * sg;
-      double lo = ua;
-      double hi = ub;
-      auto keep = [&](double p0, double q) {  // p0 + q·u ≥ 0
-        if (q > 0.0) {
-          lo = std::max(lo, -p0 / q);
-        } else if (q < 0.0) {
-          hi = std::min(hi, -p0 / q);
-        } else if (p0 < 0.0) {
-          hi = lo - 1.0;
-        }
-      };
-      keep(nw0, dw);
-      keep(a[1] * v + a[2], a[0]);
-      keep(px + 0.5 * nw0, dx + 0.5 * dw);
-      keep(py + 0.5 * nw0, dy + 0.5 * dw);
-      keep((tw - 0.5) * nw0 - px, (tw - 0.5) * dw - dx);
-      keep((th - 0.5) * nw0 - py, (th - 0.5) * dw - dy);
-      if (!(hi >= lo)) {
-        continue;
-      }
-      const int us = static_cast<int>(std::ceil(lo));
-      const int ue = static_cast<int>(std::floor(hi));
       double iz = a[0] * us + a[1] * v + a[2];
       bool won = false;
       for (int u = us; u <= ue; ++u, iz += a[0]) {
@@ -288,7 +194,7 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     // copied through the mask. The inverse map sends the box's pixel (x, y) to the texture.
     const cv::Rect box(wu0, wv0, wu1 - wu0 + 1, wv1 - wv0 + 1);
     const cv::Matx33d shift(1.0, 0.0, wu0, 0.0, 1.0, wv0, 0.0, 0.0, 1.0);
-    cv::warpPerspective(p.texture, warped_, cv::Mat(hinv * shift), box.size(),
+    cv::warpPerspective(p.texture, warped_, cv::Mat(r.hinv * shift), box.size(),
                         cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
     if (warped_.channels() == 1) {
       cv::cvtColor(warped_, warped_, cv::COLOR_GRAY2BGR);

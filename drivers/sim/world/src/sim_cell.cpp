@@ -154,13 +154,9 @@ std::uint64_t SimCell::state_hash() const {
     h.add(puma_->drive(i).motor_rev());
   }
   h.add(static_cast<std::uint64_t>(frames_rendered_));
-  // The camera's newest frame (colour and depth), so the noise seeds show in the hash too.
-  const core::vision::RenderedFrame& f = camera_.source().last();
-  for (const cv::Mat* m : {&f.colour, &f.depth_mm}) {
-    for (int y = 0; y < m->rows; ++y) {
-      h.add_bytes(m->ptr<std::uint8_t>(y), static_cast<std::size_t>(m->cols) * m->elemSize());
-    }
-  }
+  // What the camera's newest capture recorded (view poses, stamp, noise seed): its frame's
+  // pixels are a function of it, and hashing it renders nothing.
+  h.add(camera_.source().capture_hash());
   return h.value();
 }
 

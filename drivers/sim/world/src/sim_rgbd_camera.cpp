@@ -1,5 +1,7 @@
 #include "labmm/drivers/sim/world/sim_rgbd_camera.hpp"
 
+#include "labmm/drivers/sim/world/state_hasher.hpp"
+
 namespace labmm::drivers::sim::world {
 
 SimRgbdCamera::SimRgbdCamera(core::vision::RenderScene world_scene)
@@ -27,13 +29,44 @@ void SimRgbdCamera::capture(const cv::Matx33d& world_r_cam, const cv::Vec3d& wor
   view_.background_normal = cam_r_world * world_.background_normal;
   view_.background_d = world_.background_d - world_.background_normal.dot(world_t_cam);
   view_.noise_seed = world_.noise_seed + sequence_ * 0x9E3779B97F4A7C15ULL;
-  renderer_.render(view_, frame_);
-  if (post_) {
-    post_(frame_, view_.noise_seed);
-  }
   stamp_ns_ = stamp_ns;
   ++sequence_;
   fresh_ = true;
+  rendered_ = false;
+}
+
+const core::vision::RenderedFrame& SimRgbdCamera::render_latest() {
+  if (!rendered_ && sequence_ > 0) {
+    renderer_.render(view_, frame_);
+    if (post_) {
+      post_(frame_, view_.noise_seed);
+    }
+    rendered_ = true;
+    ++renders_;
+  }
+  return frame_;
+}
+
+std::uint64_t SimRgbdCamera::capture_hash() const {
+  StateHasher h;
+  h.add(static_cast<std::uint64_t>(stamp_ns_));
+  h.add(sequence_);
+  h.add(view_.noise_seed);
+  for (const core::vision::TexturedPlane& p : view_.planes) {
+    for (int i = 0; i < 9; ++i) {
+      h.add(p.r.val[i]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      h.add(p.t_m[i]);
+    }
+    h.add(p.width_m);
+    h.add(p.height_m);
+  }
+  for (int i = 0; i < 3; ++i) {
+    h.add(view_.background_normal[i]);
+  }
+  h.add(view_.background_d);
+  return h.value();
 }
 
 core::runtime::FrameStatus SimRgbdCamera::try_next(core::runtime::RgbdFrame& frame) {
@@ -41,6 +74,7 @@ core::runtime::FrameStatus SimRgbdCamera::try_next(core::runtime::RgbdFrame& fra
     return core::runtime::FrameStatus::kNoFrame;
   }
   fresh_ = false;
+  render_latest();
   frame.stamp_ns = stamp_ns_;
   frame.sequence = sequence_;
   frame.colour = {frame_.colour.data, frame_.colour.cols, frame_.colour.rows, 3,

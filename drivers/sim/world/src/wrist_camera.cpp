@@ -138,6 +138,7 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
 
   // The book: its cover, then its four edges (paper-coloured), in the object frame.
   template_ = crop_to_aspect(load_texture(o.texture), o.width_m, o.height_m);
+  cover_plane_ = scene_.planes.size();
   add_attached(template_, o.width_m, o.height_m, Body::kObject, Eigen::Isometry3d::Identity(),
                kObjectId);
   const cv::Mat edge = grain_texture({190, 215, 225}, 32, 4.0);
@@ -226,7 +227,6 @@ void WristCamera::capture(const Pose& pose, std::int64_t stamp_ns) {
 }
 
 void WristCamera::update_truth(const Pose& pose) {
-  const cv::Mat& id = camera_->last().id;
   const Eigen::Isometry3d cam_T_obj = pose.world_T_camera.inverse() * pose.world_T_object;
   // The cover's full projected area (shoelace), whatever hides it or lies outside the image.
   double area = 0.0;
@@ -250,31 +250,11 @@ void WristCamera::update_truth(const Pose& pose) {
     }
     area = std::abs(area) * 0.5;
   }
-  // Visible cover pixels; and whether a finger pixel lies in front of the cover.
-  const Eigen::Vector3d n = cam_T_obj.linear().col(2);
-  const Eigen::Vector3d t = cam_T_obj.translation();
-  const double nt = n.dot(t);
-  const Eigen::Vector3d half = geometry_.object_half_extents();
-  std::int64_t visible = 0;
-  bool occluded = false;
-  for (int v = 0; v < id.rows; ++v) {
-    const auto* row = id.ptr<std::uint16_t>(v);
-    for (int u = 0; u < id.cols; ++u) {
-      if (row[u] == kObjectId) {
-        ++visible;
-      } else if (row[u] == kFingerId && !occluded) {
-        const Eigen::Vector3d ray((u - intrinsics_.cx_px) / intrinsics_.fx_px,
-                                  (v - intrinsics_.cy_px) / intrinsics_.fy_px, 1.0);
-        const double den = n.dot(ray);
-        if (std::abs(den) > 1e-12 && nt / den > 0.0) {
-          const Eigen::Vector3d local = cam_T_obj.linear().transpose() * (ray * (nt / den) - t);
-          occluded = std::abs(local.x()) <= half.x() && std::abs(local.y()) <= half.y();
-        }
-      }
-    }
-  }
-  visible_fraction_ = area > 0.0 ? std::min(1.0, static_cast<double>(visible) / area) : 0.0;
-  occluded_by_gripper_ = occluded;
+  // The cover pixels the frame would show, and whether a finger hides some of the cover, from
+  // the capture's view alone (the frame itself renders only if someone reads it).
+  const Visibility seen = truth_.measure(camera_->view(), cover_plane_, kFingerId);
+  visible_fraction_ = area > 0.0 ? std::min(1.0, static_cast<double>(seen.target_px) / area) : 0.0;
+  occluded_by_gripper_ = seen.hidden_by_id;
 }
 
 }  // namespace labmm::drivers::sim::world

@@ -98,7 +98,11 @@ class SimCell {
   MemoryLink& ur_link() { return link_; }
   const CellGeometry& geometry() const { return geometry_; }
   const SimRgbdCamera& synthetic_camera() const { return camera_.source(); }
+  // Frames due so far (captured: their ground truth is known). The name predates render on
+  // demand: a frame's pixels are rendered only when camera().try_next() reads it
+  // (camera_renders() counts those).
   std::uint64_t frames_rendered() const { return frames_rendered_; }
+  std::uint64_t camera_renders() const { return camera_.source().renders(); }
   // Steps the world to t_ns without an executive (what the clock's hook does).
   void step_to(std::int64_t t_ns);
   // Off: no frames are rendered (the physics-only figure of bench_sim).

@@ -19,6 +19,7 @@
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/drivers/sim/world/scenario.hpp"
 #include "labmm/drivers/sim/world/sim_rgbd_camera.hpp"
+#include "labmm/drivers/sim/world/visibility_truth.hpp"
 
 namespace labmm::drivers::sim::world {
 
@@ -44,7 +45,7 @@ class WristCamera {
   const SimRgbdCamera& source() const { return *camera_; }
   const core::vision::CameraIntrinsics& intrinsics() const { return intrinsics_; }
   const cv::Mat& template_image() const { return template_; }
-  // Of the last frame.
+  // Of the last capture, from its geometry (VisibilityTruth), whether or not it is rendered.
   double visible_fraction() const { return visible_fraction_; }
   bool occluded_by_gripper() const { return occluded_by_gripper_; }
 
@@ -70,9 +71,11 @@ class WristCamera {
   core::vision::RenderScene scene_;
   std::vector<Attached> attached_;
   std::size_t occluder_plane_ = 0;
+  std::size_t cover_plane_ = 0;
   double occluder_width_m_ = 0.0;
   std::unique_ptr<FastSensorNoise> noise_;
   std::unique_ptr<SimRgbdCamera> camera_;
+  VisibilityTruth truth_;
   double visible_fraction_ = 0.0;
   bool occluded_by_gripper_ = false;
 };
