@@ -7,6 +7,7 @@
 // are timed). Every frame is read (try_next), so every frame is rendered. Usage: bench_sim
 // [--seconds S] [--engine kinematic|bullet] [--physics-only]
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "labmm/core/vision/rgbd_renderer.hpp"
 #include "labmm/drivers/can_wheels/base_controller.hpp"
 #include "labmm/drivers/sim/world/fast_plane_renderer.hpp"
+#include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/drivers/sim/world/sim_cell.hpp"
 #include "labmm/drivers/ur/ur_driver.hpp"
 
@@ -90,6 +92,89 @@ RunFigures run(const sw::Scenario& s, double seconds, bool camera) {
   return f;
 }
 
+// The camera's sensor pass before this session, for the side-by-side figure: the renderer's three
+// float passes for gain and vignetting, then FastSensorNoise's serial SplitMix64 generator (a
+// 4096-entry quantile table, five 12-bit draws per 64-bit word). Same models, same work.
+class SerialNoise {
+ public:
+  explicit SerialNoise(const sw::NoiseLevels& n) : n_(n) {
+    for (std::size_t v = 0; v < sigma_.size(); ++v) {
+      sigma_[v] = static_cast<float>(std::sqrt(n.read_noise_dn * n.read_noise_dn +
+                                               n.shot_noise_gain * static_cast<double>(v)));
+    }
+  }
+  void apply(labmm::core::vision::RenderedFrame& f, std::uint64_t seed) {
+    const int w = f.colour.cols;
+    const int h = f.colour.rows;
+    if (vignette_.empty()) {
+      vignette_.create(h, w, CV_32FC3);
+      const double cx = (w - 1) * 0.5;
+      const double cy = (h - 1) * 0.5;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (cx * cx + cy * cy);
+          const auto v = static_cast<float>((1.0 - n_.vignetting * r2) * n_.gain);
+          vignette_.at<cv::Vec3f>(y, x) = {v, v, v};
+        }
+      }
+    }
+    f.colour.convertTo(scratch_, CV_32FC3);
+    cv::multiply(scratch_, vignette_, scratch_);
+    scratch_.convertTo(f.colour, CV_8UC3, 1.0, n_.bias);
+    state_ = seed;
+    left_ = 0;
+    for (int y = 0; y < h; ++y) {
+      auto* row = f.colour.ptr<std::uint8_t>(y);
+      for (int i = 0; i < w * 3; ++i) {
+        const float v = static_cast<float>(row[i]) + sigma_[row[i]] * normal();
+        row[i] = static_cast<std::uint8_t>(std::clamp(v, 0.0F, 255.0F) + 0.5F);
+      }
+    }
+    state_ = seed ^ 0xA5A5A5A5ULL;
+    left_ = 0;
+    const double k = n_.depth_subpixel / (n_.depth_focal_px * n_.depth_baseline_m);
+    for (int y = 0; y < h; ++y) {
+      const auto* zr = f.depth_true_m.ptr<float>(y);
+      auto* out = f.depth_mm.ptr<std::uint16_t>(y);
+      for (int x = 0; x < w; ++x) {
+        if (out[x] == 0) {
+          continue;
+        }
+        double z = static_cast<double>(zr[x]) * (1.0 + n_.depth_scale_bias);
+        z += z * z * k * static_cast<double>(normal());
+        const bool dropped = static_cast<double>(next() >> 40U) * 0x1.0p-24 < n_.depth_dropout;
+        out[x] = (dropped || !(z > 0.1) || z > 10.0) ? std::uint16_t{0}
+                                                     : static_cast<std::uint16_t>(z * 1000.0 + 0.5);
+      }
+    }
+  }
+
+ private:
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31U);
+  }
+  float normal() {
+    if (left_ == 0) {
+      word_ = next();
+      left_ = 5;
+    }
+    const auto i = static_cast<std::size_t>(word_ & 0xFFFU);
+    word_ >>= 12U;
+    --left_;
+    return sw::normal_quantiles()[i];
+  }
+  sw::NoiseLevels n_;
+  std::array<float, 256> sigma_{};
+  cv::Mat vignette_;
+  cv::Mat scratch_;
+  std::uint64_t state_ = 0;
+  std::uint64_t word_ = 0;
+  int left_ = 0;
+};
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -124,6 +209,10 @@ int main(int argc, char** argv) {
   // camera's renderer before FastPlaneRenderer), interleaved so the machine's load hits both.
   std::vector<double> fast_ms;
   std::vector<double> reference_ms;
+  // The sensor pass (gain, vignetting, bias, colour and depth noise) on the same frame, side by
+  // side with the serial generator it replaced.
+  std::vector<double> noise_ms;
+  std::vector<double> serial_noise_ms;
   {
     sw::SimCell cell(s, 7);
     for (int i = 0; i < 60; ++i) {
@@ -145,6 +234,36 @@ int main(int argc, char** argv) {
       reference.render(view, out);
       reference_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
+    sw::NoiseLevels n;
+    n.gain = s.camera.gain;
+    n.bias = s.camera.bias;
+    n.vignetting = s.camera.vignetting;
+    n.read_noise_dn = s.camera.read_noise_dn;
+    n.shot_noise_gain = s.camera.shot_noise_gain;
+    n.depth_noise = s.camera.depth_noise;
+    n.depth_subpixel = s.camera.depth_subpixel;
+    n.depth_dropout = s.camera.depth_dropout;
+    n.depth_scale_bias = s.camera.depth_scale_bias;
+    sw::FastSensorNoise counter(n);
+    SerialNoise serial(n);
+    fast.set_gain_in_post_process(true);
+    fast.render(view, out);
+    const labmm::core::vision::RenderedFrame clean = out;
+    labmm::core::vision::RenderedFrame work;
+    for (int i = 0; i < 31; ++i) {
+      clean.colour.copyTo(work.colour);
+      clean.depth_mm.copyTo(work.depth_mm);
+      work.depth_true_m = clean.depth_true_m;
+      auto t0 = Clock::now();
+      counter.apply(work, static_cast<std::uint64_t>(i));
+      noise_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      clean.colour.copyTo(work.colour);
+      clean.depth_mm.copyTo(work.depth_mm);
+      t0 = Clock::now();
+      serial.apply(work, static_cast<std::uint64_t>(i));
+      serial_noise_ms.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
   }
   const double physics_rtf = physics.sim_s / physics.world_wall_s;
   const double full_rtf = full.sim_s / full.world_wall_s;
@@ -158,6 +277,9 @@ int main(int argc, char** argv) {
   std::printf("RESULT sim_reference_renderer_ms_p50 %.2f ms\n", median(reference_ms));
   std::printf("RESULT sim_fast_renderer_ms_p50 %.2f ms\n", median(fast_ms));
   std::printf("RESULT sim_fast_renderer_speedup %.1f x\n", median(reference_ms) / median(fast_ms));
+  std::printf("RESULT sim_serial_noise_ms_p50 %.2f ms\n", median(serial_noise_ms));
+  std::printf("RESULT sim_noise_ms_p50 %.2f ms\n", median(noise_ms));
+  std::printf("RESULT sim_noise_speedup %.1f x\n", median(serial_noise_ms) / median(noise_ms));
   std::printf("RESULT sim_realtime_factor %.1f x\n", full_rtf);
   return 0;
 }

@@ -18,3 +18,6 @@ labmm_add_test(NAME fast_plane_renderer_test SOURCES fast_plane_renderer_test.cp
 # ground truth equals the rendered ids (~1 s).
 labmm_add_test(NAME render_on_demand_test SOURCES render_on_demand_test.cpp
   LABELS unit LIBS labmm_sim)
+# FastSensorNoise's statistics against its models (flat frames, < 1 s).
+labmm_add_test(NAME fast_sensor_noise_test SOURCES fast_sensor_noise_test.cpp
+  LABELS unit LIBS labmm_sim)

@@ -214,6 +214,9 @@ void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, cv:
     cv::GaussianBlur(colour, blurred_, cv::Size(0, 0), m.blur_sigma_px);
     std::swap(blurred_, colour);
   }
+  if (gain_in_post_) {
+    return;
+  }
   const int w = colour.cols;
   const int h = colour.rows;
   if (vignette_w_ != w || vignette_h_ != h || vignette_v_ != m.vignetting ||

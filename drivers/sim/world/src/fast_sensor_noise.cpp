@@ -7,34 +7,71 @@ namespace labmm::drivers::sim::world {
 
 namespace {
 
-class Bits {
- public:
-  explicit Bits(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  // A standard normal deviate from 12 bits (five per 64-bit draw).
-  float normal() {
-    if (left_ == 0) {
-      word_ = next();
-      left_ = 5;
-    }
-    const auto i = static_cast<std::size_t>(word_ & 0xFFFU);
-    word_ >>= 12U;
-    --left_;
-    return normal_quantiles()[i];
-  }
-  // Uniform in [0, 1) from 24 bits.
-  double uniform() { return static_cast<double>(next() >> 40U) * 0x1.0p-24; }
+// SplitMix64's finaliser: derives the frame's two 32-bit keys from its 64-bit seed.
+std::uint64_t mix64(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31U);
+}
 
- private:
-  std::uint64_t state_;
-  std::uint64_t word_ = 0;
-  int left_ = 0;
-};
+// Two rounds of a 32-bit integer hash (xorshift-multiply, "lowbias32"'s constants) over the
+// value's index, keyed before each round: 32-bit multiplies vectorise (vpmulld), 64-bit ones do
+// not on AVX2. Keying twice, not once, keeps two frames' noise fields from being shifted copies
+// of each other (with a single additive key, frame b = frame a shifted by some index).
+inline std::uint32_t hash32(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
+  std::uint32_t x = i ^ k0;
+  x ^= x >> 16U;
+  x *= 0x7FEB352DU;
+  x ^= x >> 15U;
+  x *= 0x846CA68BU;
+  x ^= x >> 16U;
+  x ^= k1;
+  x ^= x >> 16U;
+  x *= 0x7FEB352DU;
+  x ^= x >> 15U;
+  x *= 0x846CA68BU;
+  x ^= x >> 16U;
+  return x;
+}
+
+// One row of colour values (3 per pixel): photometric then noise. `r2_row` is the row's
+// (y − cy)² / r²max, `first` the row's first value's index in the image.
+__attribute__((target_clones("avx2", "default"))) void colour_row(
+    std::uint8_t* __restrict row, int n, const float* __restrict column_r2, float r2_row,
+    float gain, float vignetting, float bias, const float* __restrict sigma,
+    const float* __restrict quantiles, std::uint32_t first, std::uint32_t k0, std::uint32_t k1) {
+  // __restrict: a byte store may alias any table, which keeps GCC from gathering from them.
+  for (int i = 0; i < n; ++i) {
+    const float factor = gain * (1.0F - vignetting * (column_r2[i] + r2_row));
+    const float s = static_cast<float>(row[i]) * factor + bias;
+    // Rounded to 8 bits (the camera's image before its noise), half up; clamped as integers
+    // (float compare-selects keep GCC from vectorising; |s| < 2^31 by far, so the conversion is
+    // exact where it matters).
+    const int level = std::clamp(static_cast<int>(s + 0.5F), 0, 255);
+    const std::uint32_t h = hash32(first + static_cast<std::uint32_t>(i), k0, k1);
+    const float v = static_cast<float>(level) + sigma[level] * quantiles[h & 0xFFFU];
+    row[i] = static_cast<std::uint8_t>(std::clamp(static_cast<int>(v + 0.5F), 0, 255));
+  }
+}
+
+// One row of depth: the renderer's 0 (edge band, out of range) stays 0; elsewhere the true depth
+// with its scale bias and σ_Z = k·Z² (k = 0: no noise), dropped when 20 further bits of the hash
+// fall below `drop_below` (dropout · 2^20), kept within 100..10000 mm, rounded half up.
+__attribute__((target_clones("avx2", "default"))) void depth_row(
+    std::uint16_t* __restrict out, const float* __restrict z_true, int n, float scale, float k,
+    std::uint32_t drop_below, const float* __restrict quantiles, std::uint32_t first,
+    std::uint32_t k0, std::uint32_t k1) {
+  for (int i = 0; i < n; ++i) {
+    const std::uint32_t h = hash32(first + static_cast<std::uint32_t>(i), k0, k1);
+    float z = z_true[i] * scale;
+    z = z + z * z * k * quantiles[h & 0xFFFU];
+    const int mm = static_cast<int>(z * 1000.0F + 0.5F);  // z < 20 m: no overflow
+    // & not &&: no branches in the loop (it vectorises).
+    const bool keep = (out[i] != 0) & ((h >> 12U) >= drop_below) & (mm >= 100) & (mm <= 10000);
+    out[i] = static_cast<std::uint16_t>(keep ? mm : 0);
+  }
+}
 
 }  // namespace
 
@@ -67,40 +104,56 @@ FastSensorNoise::FastSensorNoise(const NoiseLevels& levels) : levels_(levels) {
   (void)normal_quantiles();
 }
 
-void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t seed) const {
-  Bits rng(seed);
-  if (levels_.read_noise_dn > 0.0 || levels_.shot_noise_gain > 0.0) {
-    for (int y = 0; y < frame.colour.rows; ++y) {
-      auto* row = frame.colour.ptr<std::uint8_t>(y);
-      const int n = frame.colour.cols * 3;
-      for (int i = 0; i < n; ++i) {
-        const float v = static_cast<float>(row[i]) + colour_sigma_[row[i]] * rng.normal();
-        // Round half up after clamping (no libm call in the hot loop).
-        row[i] = static_cast<std::uint8_t>(std::clamp(v, 0.0F, 255.0F) + 0.5F);
-      }
+void FastSensorNoise::build_vignette(int width, int height) {
+  // As the renderer's vignetting: r² from the image centre over the half-diagonal's square.
+  const double cx = (width - 1) * 0.5;
+  const double cy = (height - 1) * 0.5;
+  const double r2max = cx * cx + cy * cy;
+  column_r2_.resize(static_cast<std::size_t>(width) * 3);
+  for (int x = 0; x < width; ++x) {
+    const auto f = static_cast<float>((x - cx) * (x - cx) / r2max);
+    for (int c = 0; c < 3; ++c) {
+      column_r2_[static_cast<std::size_t>(x) * 3 + static_cast<std::size_t>(c)] = f;
     }
+  }
+  vignette_w_ = width;
+  vignette_h_ = height;
+}
+
+void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t seed) {
+  const std::uint64_t kc = mix64(seed);
+  const std::uint64_t kd = mix64(seed ^ 0xA5A5A5A5ULL);
+  const float* q = normal_quantiles().data();
+  const int w = frame.colour.cols;
+  const int h = frame.colour.rows;
+  if (vignette_w_ != w || vignette_h_ != h) {
+    build_vignette(w, h);
+  }
+  const double cy = (h - 1) * 0.5;
+  const double r2max = (w - 1) * 0.5 * (w - 1) * 0.5 + cy * cy;
+  for (int y = 0; y < h; ++y) {
+    const auto r2_row = static_cast<float>((y - cy) * (y - cy) / r2max);
+    colour_row(frame.colour.ptr<std::uint8_t>(y), w * 3, column_r2_.data(), r2_row,
+               static_cast<float>(levels_.gain), static_cast<float>(levels_.vignetting),
+               static_cast<float>(levels_.bias), colour_sigma_.data(), q,
+               static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(w * 3),
+               static_cast<std::uint32_t>(kc), static_cast<std::uint32_t>(kc >> 32U));
   }
   if (!levels_.depth_noise && levels_.depth_dropout <= 0.0) {
     return;
   }
-  Bits drng(seed ^ 0xA5A5A5A5ULL);
-  const double k = levels_.depth_subpixel / (levels_.depth_focal_px * levels_.depth_baseline_m);
+  const auto k = static_cast<float>(levels_.depth_noise
+                                        ? levels_.depth_subpixel /
+                                              (levels_.depth_focal_px * levels_.depth_baseline_m)
+                                        : 0.0);
+  const auto drop_below = static_cast<std::uint32_t>(
+      std::ceil(std::clamp(levels_.depth_dropout, 0.0, 1.0) * 1048576.0));
+  const auto scale = static_cast<float>(levels_.depth_noise ? 1.0 + levels_.depth_scale_bias : 1.0);
+  const int dw = frame.depth_mm.cols;
   for (int y = 0; y < frame.depth_mm.rows; ++y) {
-    const auto* zr = frame.depth_true_m.ptr<float>(y);
-    auto* out = frame.depth_mm.ptr<std::uint16_t>(y);
-    for (int x = 0; x < frame.depth_mm.cols; ++x) {
-      if (out[x] == 0) {
-        continue;  // the renderer's invalid band or out of range
-      }
-      double z = zr[x];
-      if (levels_.depth_noise) {
-        z *= 1.0 + levels_.depth_scale_bias;
-        z += z * z * k * static_cast<double>(drng.normal());
-      }
-      const bool dropped = levels_.depth_dropout > 0.0 && drng.uniform() < levels_.depth_dropout;
-      out[x] = (dropped || !(z > 0.1) || z > 10.0) ? std::uint16_t{0}
-                                                   : static_cast<std::uint16_t>(z * 1000.0 + 0.5);
-    }
+    depth_row(frame.depth_mm.ptr<std::uint16_t>(y), frame.depth_true_m.ptr<float>(y), dw, scale, k,
+              drop_below, q, static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(dw),
+              static_cast<std::uint32_t>(kd), static_cast<std::uint32_t>(kd >> 32U));
   }
 }
 

@@ -97,7 +97,12 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
   scene_.depth.noise = false;
   scene_.depth.dropout = 0.0;
   scene_.depth.edge_band_px = c.depth_edge_band_px;
+  // Gain, vignetting and bias run in FastSensorNoise's pass too (one pass over the pixels, not
+  // three float passes in the renderer); the scene keeps them for a reference renderer.
   NoiseLevels noise;
+  noise.gain = c.gain;
+  noise.bias = c.bias;
+  noise.vignetting = c.vignetting;
   noise.read_noise_dn = c.read_noise_dn;
   noise.shot_noise_gain = c.shot_noise_gain;
   noise.depth_noise = c.depth_noise;
@@ -167,6 +172,7 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
             10);
 
   camera_ = std::make_unique<SimRgbdCamera>(scene_);
+  camera_->renderer().set_gain_in_post_process(true);
   camera_->set_post_process([this](core::vision::RenderedFrame& f, std::uint64_t noise_seed) {
     noise_->apply(f, noise_seed);
   });

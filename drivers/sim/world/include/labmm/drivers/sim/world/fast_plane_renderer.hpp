@@ -21,6 +21,10 @@ class FastPlaneRenderer {
   // edge band (not its noise). Buffers are reused when the sizes match.
   void render(const core::vision::RenderScene& scene, core::vision::RenderedFrame& out);
 
+  // On: render() stops after the blur and leaves gain, vignetting and bias to the caller's
+  // post-process (FastSensorNoise folds them into its pass over the same pixels).
+  void set_gain_in_post_process(bool on) { gain_in_post_ = on; }
+
  private:
   void photometric(const core::vision::PhotometricModel& m, cv::Mat& colour);
 
@@ -36,6 +40,7 @@ class FastPlaneRenderer {
   double vignette_gain_ = -1.0;
   int vignette_w_ = 0;
   int vignette_h_ = 0;
+  bool gain_in_post_ = false;
 };
 
 }  // namespace labmm::drivers::sim::world

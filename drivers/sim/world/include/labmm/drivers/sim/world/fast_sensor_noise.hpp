@@ -1,21 +1,35 @@
 #pragma once
-// The wrist camera's sensor noise, the same models as core/vision's apply_photometric and
-// apply_depth_model (colour: σ² = read² + shot_gain × signal per channel; depth: σ_Z =
-// Z²·subpixel / (f·B), a scale bias, random dropout, the 0.1..10 m range) with a faster
-// generator: normal deviates are read from a 4096-entry table of the standard normal's quantiles
-// (12 bits of SplitMix64 each, five per draw) instead of Box–Muller's log and cos per value.
-// The renderer's own models cost ~60 ms per 640×480 frame, this ~3 ms; the distributions differ
-// only in the tails beyond ±3.4σ (the table's ends). Deterministic for a given seed.
+// The wrist camera's sensor models after the blur, in one pass over each image: the photometric
+// gain, vignetting and bias (core/vision's apply_photometric: c·gain·(1 − v·r²) + bias, r the
+// distance from the image centre over the half-diagonal), then the same noise models as
+// core/vision's apply_photometric and apply_depth_model (colour: σ² = read² + shot_gain × signal
+// per channel; depth: σ_Z = Z²·subpixel / (f·B), a scale bias, random dropout, the 0.1..10 m
+// range), with a faster generator.
+//
+// The generator is counter-based: every value's random bits are a hash of (the frame's seed, the
+// value's index in the image), so no value depends on the one before, the loops have no serial
+// dependency and vectorise (built for AVX2 and for plain x86-64, picked at load time; both give
+// the same bytes: no FMA contraction, the same float operations lane by lane). A normal deviate is
+// read from a 4096-entry table of the standard normal's quantiles (12 bits of the hash); the
+// distribution differs from the normal only beyond ±3.4σ (the table's ends). Deterministic for a
+// given seed, whatever the pixels' order of evaluation.
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "labmm/core/vision/render_scene.hpp"
 
 namespace labmm::drivers::sim::world {
 
 struct NoiseLevels {
+  // Photometric (deterministic): applied before the noise, to the blurred 8-bit image.
+  double gain = 1.0;
+  double bias = 0.0;
+  double vignetting = 0.0;
+  // Colour noise.
   double read_noise_dn = 0.0;
   double shot_noise_gain = 0.0;
+  // Depth (RealSense D435-like).
   bool depth_noise = false;
   double depth_subpixel = 0.08;
   double depth_focal_px = 424.0;
@@ -28,13 +42,19 @@ class FastSensorNoise {
  public:
   explicit FastSensorNoise(const NoiseLevels& levels);
 
-  // Adds the noise to frame.colour (CV_8UC3, after gain/vignetting) and rebuilds frame.depth_mm
-  // from frame.depth_true_m where the renderer measured a depth (its edge band stays invalid).
-  void apply(core::vision::RenderedFrame& frame, std::uint64_t seed) const;
+  // frame.colour (CV_8UC3, blurred): gain, vignetting, bias, rounded to 8 bits, then the colour
+  // noise; frame.depth_mm is rebuilt from frame.depth_true_m with the depth noise where the
+  // renderer measured a depth (its edge band and the out-of-range pixels stay 0).
+  void apply(core::vision::RenderedFrame& frame, std::uint64_t seed);
 
  private:
+  void build_vignette(int width, int height);
+
   NoiseLevels levels_;
   std::array<float, 256> colour_sigma_{};  // σ per 8-bit level
+  std::vector<float> column_r2_;           // (x − cx)² / r²max per colour value of a row
+  int vignette_w_ = 0;
+  int vignette_h_ = 0;
 };
 
 // The standard normal's quantiles at (i + 0.5) / 4096 (built once).

@@ -35,6 +35,7 @@ class SimRgbdCamera : public core::runtime::RgbdSource {
   const core::vision::RenderedFrame& render_latest();
   // The last frame rendered (which need not be the newest capture).
   const core::vision::RenderedFrame& last() const { return frame_; }
+  FastPlaneRenderer& renderer() { return renderer_; }
   core::vision::RenderScene& world() { return world_; }
   // The newest capture's view (planes in the camera frame): what a renderer is given.
   const core::vision::RenderScene& view() const { return view_; }
