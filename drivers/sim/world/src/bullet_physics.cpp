@@ -39,6 +39,16 @@ constexpr double kTableFriction = 0.5;
 constexpr double kBaseAccelMps2 = 1.5;  // the Ridgeback's acceleration limits
 constexpr double kBaseAngAccelRadps2 = 3.0;
 constexpr double kContactToleranceM = 0.001;
+// Solver iterations while no robot link (arm, Hand-E, fingers) and no free book has a contact
+// point (Bullet adds one within its contact-breaking distance, i.e. shortly before a touch): then
+// the solver's rows are only the arm's and fingers' motors, limits and gear, and they need fewer
+// iterations than the 50 (scenario.physics.solver_iterations) a squeezed book does. How few:
+// with too few the velocity motors go soft against gravity. Commanded zero velocity for 2 s
+// (bullet_arm_test, open loop), the shoulder sags 0.13 mrad at 50, 0.86 at 30, 2.4 at 20 and
+// 8 mrad at 10 iterations (odd counts are worse: 3 mrad at 25); 30 keeps the test's 2 mrad.
+// The controller's position loop closes through these angles, so the mission is unaffected
+// either way (campaign of 8: 7/8 at 10, 20 and 50).
+constexpr int kFreeSolverIterations = 30;
 constexpr double kHeldHysteresisM = 0.002;
 constexpr double kGearRatio = -1.0;  // Bullet: q̇A = −ratio·q̇B; −1 = equal travel
 // UR5e joint torque limits (base, shoulder, elbow 150 N·m; wrists 28 N·m).
@@ -127,6 +137,7 @@ struct BulletPhysics::Impl {
   double contact_m = 0.0;
   double latched_contact_m = 0.0;
   double opening_m = 0.0;
+  bool in_contact = true;  // the first step solves with the full iterations
 
   btCollisionShape* keep(std::unique_ptr<btCollisionShape> s) {
     shapes.push_back(std::move(s));
@@ -400,6 +411,24 @@ struct BulletPhysics::Impl {
     world->addRigidBody(book.get(), kObject, kEnv | kRobot | kFinger);
   }
 
+  // Any contact point (within the breaking distance) of a robot link or of the book once it is
+  // free. The base box (moved kinematically, on the floor) does not count.
+  bool robot_or_book_in_contact() const {
+    const btCollisionObject* base = robot->getBaseCollider();
+    const int n = world->getDispatcher()->getNumManifolds();
+    for (int i = 0; i < n; ++i) {
+      const btPersistentManifold* m = world->getDispatcher()->getManifoldByIndexInternal(i);
+      if (m->getNumContacts() == 0) continue;
+      for (const btCollisionObject* o : {m->getBody0(), m->getBody1()}) {
+        if (o == base) continue;
+        if ((o == book.get() && !scripted) || btMultiBodyLinkCollider::upcast(o) != nullptr) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
   bool touches(const btCollisionObject* finger) const {
     const int n = world->getDispatcher()->getNumManifolds();
     for (int i = 0; i < n; ++i) {
@@ -454,7 +483,11 @@ struct BulletPhysics::Impl {
       book->getMotionState()->setWorldTransform(bt(cover_to_box(cover)));
       rest_cover_z = cover.translation().z();
     }
+    world->getSolverInfo().m_numIterations =
+        in_contact ? scenario.physics.solver_iterations
+                   : std::min(kFreeSolverIterations, scenario.physics.solver_iterations);
     world->stepSimulation(dt, 0, dt);
+    in_contact = robot_or_book_in_contact();
     if (!scripted) {
       book->getMotionState()->getWorldTransform(book->getWorldTransform());
     }

@@ -77,41 +77,107 @@ struct Texture {
   }
 };
 
+// The row kernels below are built for AVX2 and for plain x86-64 (picked at load time); with no
+// FMA contraction and the same operations lane by lane both give the same bytes. Each value is
+// computed from its column directly (c + a·u, not a running sum), so the loops have no serial
+// dependency and vectorise; VisibilityTruth evaluates the same expression.
+
+// The background's 1/Z along a row, 20 m where it is farther or behind the camera.
+__attribute__((target_clones("avx2", "default"))) void background_row(float* __restrict row, int w,
+                                                                      double c, double a0,
+                                                                      double far) {
+  for (int u = 0; u < w; ++u) {
+    const double iz = c + a0 * u;
+    row[u] = static_cast<float>(iz > far ? iz : far);
+  }
+}
+
+// The z-test of one plane over [us, ue] of a row: where its 1/Z is larger (nearer) than the
+// buffer's, it takes the pixel (1/Z, id, mask). True when it took any pixel. (GCC 12 does not
+// vectorise it: the compare-selects over three element widths stay scalar.)
+__attribute__((target_clones("avx2", "default"))) bool ztest_row(float* __restrict drow,
+                                                                 std::uint16_t* __restrict irow,
+                                                                 unsigned char* __restrict mrow,
+                                                                 int us, int ue, double c,
+                                                                 double a0, std::uint16_t id) {
+  unsigned char any = 0;
+  for (int u = us; u <= ue; ++u) {
+    const double iz = c + a0 * u;
+    const bool won = iz > static_cast<double>(drow[u]);
+    drow[u] = won ? static_cast<float>(iz) : drow[u];
+    irow[u] = won ? id : irow[u];
+    mrow[u] = won ? static_cast<unsigned char>(255) : mrow[u];
+    any |= static_cast<unsigned char>(won);
+  }
+  return any != 0;
+}
+
+// 1/Z → Z, and the jumps between neighbours of a row: jump[x] = |Z(x) − Z(x+1)| over the
+// threshold, near[x] = that the right-hand one is the nearer.
+__attribute__((target_clones("avx2", "default"))) void depth_row(
+    const float* __restrict iz, float* __restrict z, unsigned char* __restrict jump,
+    unsigned char* __restrict right_nearer, int w) {
+  for (int x = 0; x < w; ++x) {
+    z[x] = 1.0F / iz[x];
+  }
+  for (int x = 0; x + 1 < w; ++x) {
+    const float z0 = z[x];
+    const float z1 = z[x + 1];
+    const float lo = z0 < z1 ? z0 : z1;
+    const float t = 0.03F * lo;
+    const float threshold = t > 0.01F ? t : 0.01F;
+    const float diff = std::fabs(z0 - z1);
+    jump[x] = static_cast<unsigned char>(diff > threshold);
+    right_nearer[x] = static_cast<unsigned char>(z1 < z0);
+  }
+}
+
 // RgbdRenderer's deterministic depth model (apply_depth_model without noise or dropout): no
 // measurement beside a depth edge (the shadow band left of a nearer surface) or outside
 // 0.1..10 m; otherwise the true depth rounded to the millimetre.
-void depth_to_mm(int edge_band_px, const cv::Mat& depth_true_m, cv::Mat& depth_mm,
-                 std::vector<unsigned char>& invalid) {
-  const int w = depth_true_m.cols;
-  const int h = depth_true_m.rows;
+__attribute__((target_clones("avx2", "default"))) void depth_mm_row(
+    const float* __restrict z, const unsigned char* __restrict invalid,
+    std::uint16_t* __restrict out, int w) {
+  for (int x = 0; x < w; ++x) {
+    // Z ≤ 20 m (the background's far plane): the conversion cannot overflow. The range test on
+    // the integer millimetres (100..10000), not on float Z: GCC does not vectorise a loop whose
+    // float compares may trap (-ftrapping-math).
+    const auto mm = static_cast<int>(z[x] * 1000.0F + 0.5F);
+    const bool ok = (invalid[x] == 0) & (mm >= 100) & (mm <= 10000);
+    out[x] = static_cast<std::uint16_t>(ok ? mm : 0);
+  }
+}
+
+void depth_to_mm(int edge_band_px, const cv::Mat& inv_depth, cv::Mat& depth_true_m,
+                 cv::Mat& depth_mm, std::vector<unsigned char>& scratch) {
+  const int w = inv_depth.cols;
+  const int h = inv_depth.rows;
+  depth_true_m.create(h, w, CV_32FC1);
   depth_mm.create(h, w, CV_16UC1);
-  invalid.resize(static_cast<std::size_t>(w));
+  scratch.resize(static_cast<std::size_t>(w) * 3);
+  unsigned char* jump = scratch.data();
+  unsigned char* nearer = jump + w;
+  unsigned char* invalid = nearer + w;
   for (int y = 0; y < h; ++y) {
-    const auto* zr = depth_true_m.ptr<float>(y);
-    auto* out = depth_mm.ptr<std::uint16_t>(y);
-    std::fill(invalid.begin(), invalid.end(), 0);
+    auto* zr = depth_true_m.ptr<float>(y);
+    depth_row(inv_depth.ptr<float>(y), zr, jump, nearer, w);
+    std::fill(invalid, invalid + w, 0);
     if (edge_band_px > 0) {
+      // Both pixels of a jump; left of a nearer right-hand surface, the band's further pixels.
       for (int x = 0; x + 1 < w; ++x) {
-        const float z0 = zr[x];
-        const float z1 = zr[x + 1];
-        const float jump = std::max(0.01F, 0.03F * std::min(z0, z1));
-        if (std::abs(z0 - z1) > jump) {
-          invalid[static_cast<std::size_t>(x)] = 1;
-          invalid[static_cast<std::size_t>(x + 1)] = 1;
-          if (z1 < z0) {
-            for (int k = 1; k < edge_band_px && x - k >= 0; ++k) {
-              invalid[static_cast<std::size_t>(x - k)] = 1;
-            }
+        if (jump[x] == 0) {
+          continue;
+        }
+        invalid[x] = 1;
+        invalid[x + 1] = 1;
+        if (nearer[x] != 0) {
+          for (int k = 1; k < edge_band_px && x - k >= 0; ++k) {
+            invalid[x - k] = 1;
           }
         }
       }
     }
-    for (int x = 0; x < w; ++x) {
-      const double z = zr[x];
-      out[x] = (invalid[static_cast<std::size_t>(x)] != 0 || !(z > 0.1) || z > 10.0)
-                   ? std::uint16_t{0}
-                   : static_cast<std::uint16_t>(z * 1000.0 + 0.5);  // z > 0: lround's result
-    }
+    depth_mm_row(zr, invalid, depth_mm.ptr<std::uint16_t>(y), w);
   }
 }
 
@@ -137,13 +203,10 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     const cv::Vec3d a = kinv.t() * scene.background_normal;
     const double d = scene.background_d;
     const double far = 1.0 / kFarM;
+    const bool seen = std::abs(d) > 1e-12;
     for (int v = 0; v < h; ++v) {
-      auto* row = inv_depth_.ptr<float>(v);
-      const double step = std::abs(d) > 1e-12 ? a[0] / d : 0.0;
-      double iz = std::abs(d) > 1e-12 ? (a[1] * v + a[2]) / d : 0.0;
-      for (int u = 0; u < w; ++u, iz += step) {
-        row[u] = static_cast<float>(iz > far ? iz : far);
-      }
+      background_row(inv_depth_.ptr<float>(v), w, seen ? (a[1] * v + a[2]) / d : 0.0,
+                     seen ? a[0] / d : 0.0, far);
     }
   }
 
@@ -153,7 +216,7 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
       continue;
     }
     const auto id = static_cast<std::uint16_t>(p.id);
-    const cv::Vec3d& a = r.a;
+    const cv::Vec3d& a = r.a;  // 1/Z = a·[u v 1]
     // Pass 1: depth, id and a mask of the pixels this plane wins (no texture reads).
     cv::Mat mask = mask_(cv::Rect(r.ua, r.va, r.ub - r.ua + 1, r.vb - r.va + 1));
     mask.setTo(0);
@@ -167,25 +230,24 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
       if (!r.row(v, us, ue)) {
         continue;
       }
-      auto* drow = inv_depth_.ptr<float>(v);
-      auto* irow = out.id.ptr<std::uint16_t>(v);
       auto* mrow = mask_.ptr<unsigned char>(v);
-      double iz = a[0] * us + a[1] * v + a[2];
-      bool won = false;
-      for (int u = us; u <= ue; ++u, iz += a[0]) {
-        if (iz > static_cast<double>(drow[u])) {  // nearer than the buffer (larger 1/Z)
-          drow[u] = static_cast<float>(iz);
-          irow[u] = id;
-          mrow[u] = 255;
-          wu0 = std::min(wu0, u);
-          wu1 = std::max(wu1, u);
-          won = true;
-        }
+      if (!ztest_row(inv_depth_.ptr<float>(v), out.id.ptr<std::uint16_t>(v), mrow, us, ue,
+                     r.row_inv_depth(v), a[0], id)) {
+        continue;
       }
-      if (won) {
-        wv0 = std::min(wv0, v);
-        wv1 = std::max(wv1, v);
+      // The row's first and last won pixels (the warp's box).
+      int first = us;
+      while (mrow[first] == 0) {
+        ++first;
       }
+      int last = ue;
+      while (mrow[last] == 0) {
+        --last;
+      }
+      wu0 = std::min(wu0, first);
+      wu1 = std::max(wu1, last);
+      wv0 = std::min(wv0, v);
+      wv1 = std::max(wv1, v);
     }
     if (wu1 < 0) {
       continue;
@@ -202,11 +264,10 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     warped_.copyTo(out.colour(box), mask_(box));
   }
 
-  cv::divide(1.0, inv_depth_, out.depth_true_m, CV_32F);  // vectorised 1/(1/Z)
   photometric(scene.photometric, out.colour);
   // The deterministic half of the depth model (its edge band, the range); the random half runs
   // in FastSensorNoise.
-  depth_to_mm(scene.depth.edge_band_px, out.depth_true_m, out.depth_mm, invalid_);
+  depth_to_mm(scene.depth.edge_band_px, inv_depth_, out.depth_true_m, out.depth_mm, invalid_);
 }
 
 void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, cv::Mat& colour) {

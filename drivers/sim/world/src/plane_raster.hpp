@@ -98,6 +98,10 @@ struct PlaneRaster {
     return true;
   }
 
+  // 1/Z at (u, v) = row_inv_depth(v) + a[0]·u: evaluated this way (not as a running sum) by
+  // both FastPlaneRenderer and VisibilityTruth, so their z-tests agree bit for bit.
+  double row_inv_depth(int v) const { return a[1] * v + a[2]; }
+
   // Row v's pixels inside the texture's rectangle and in front of the camera: [us, ue] within
   // [ua, ub]; false when there are none. With the homogeneous w made positive (its sign is 1/Z's,
   // constant), every condition tx ≥ −0.5, tx < tw − 0.5, … is affine in u.

@@ -53,7 +53,8 @@ Visibility VisibilityTruth::measure(const core::vision::RenderScene& view, std::
       continue;
     }
     for (int u = cs; u <= ce; ++u) {
-      const double iz = std::abs(d) > 1e-12 ? (bg[0] * u + bg[1] * v + bg[2]) / d : 0.0;
+      // The renderer's background: c + a0·u with c and a0 divided by d first.
+      const double iz = std::abs(d) > 1e-12 ? (bg[1] * v + bg[2]) / d + bg[0] / d * u : 0.0;
       inv_depth_[static_cast<std::size_t>(u)] = static_cast<float>(iz > far ? iz : far);
       winner_[static_cast<std::size_t>(u)] = 0;
     }
@@ -70,8 +71,9 @@ Visibility VisibilityTruth::measure(const core::vision::RenderScene& view, std::
       us = std::max(us, cs);
       ue = std::min(ue, ce);
       const auto mark = static_cast<std::uint16_t>(others[j].index + 1);
-      double iz = r.a[0] * us + r.a[1] * v + r.a[2];
-      for (int u = us; u <= ue; ++u, iz += r.a[0]) {
+      const double c = r.row_inv_depth(v);
+      for (int u = us; u <= ue; ++u) {
+        const double iz = c + r.a[0] * u;
         auto& best = inv_depth_[static_cast<std::size_t>(u)];
         if (iz > static_cast<double>(best)) {
           best = static_cast<float>(iz);
