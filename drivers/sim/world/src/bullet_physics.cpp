@@ -273,7 +273,10 @@ struct BulletPhysics::Impl {
         btTransform(btQuaternion(0, 0, 0, 1),
                     btVector3(-r.mount_x_m, -r.mount_y_m, 0.22 - r.mount_z_m)),
         keep(std::make_unique<btBoxShape>(btVector3(0.48, 0.395, 0.21))));
-    add_collider(-1, base_shape, kRobot, kEnv | kObject, 0.5);
+    // Not against the environment: the base is moved kinematically (a fixed-base multibody) and
+    // the environment is static, so their contacts can do nothing, yet the box 1 cm over the floor
+    // kept a manifold whose contact and friction rows the solver iterated every step.
+    add_collider(-1, base_shape, kRobot, kObject, 0.5);
     for (int j = 0; j < kArmLinks; ++j) {
       const auto k = static_cast<std::size_t>(j);
       auto* compound = new btCompoundShape();
