@@ -30,9 +30,12 @@ inline fcl::CollisionRequestd collision_request() {
   return request;
 }
 
+// FCL's own GJK for distances: libccd's allocates its two support objects for every
+// capsule-triangle pair (~300 heap calls per arm query on the flask), FCL's keeps them on the
+// stack.
 inline fcl::DistanceRequestd distance_request() {
   fcl::DistanceRequestd request;
-  request.gjk_solver_type = fcl::GST_LIBCCD;
+  request.gjk_solver_type = fcl::GST_INDEP;
   request.enable_nearest_points = false;
   return request;
 }

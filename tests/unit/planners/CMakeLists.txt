@@ -19,3 +19,6 @@ if(TARGET plan_command_test)
     LABMM_BINARY="$<TARGET_FILE:labmm>"
     LABMM_SCENE_FILE="${PROJECT_SOURCE_DIR}/tests/data/planners/lab_scene.yaml")
 endif()
+# is_valid() must not allocate; the distance queries' heap use is bounded (counting allocator).
+labmm_add_test(NAME arm_collision_alloc_test SOURCES arm_collision_alloc_test.cpp
+  LABELS unit LIBS labmm_motion labmm_test_counting_allocator ARGS --cases 300)

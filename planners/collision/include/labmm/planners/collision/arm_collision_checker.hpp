@@ -1,7 +1,11 @@
 #pragma once
 // Is the arm at q free of the scene and of itself? Capsules are placed from the link frames,
 // tested against the world (AABB broad phase, then the exact narrow phase) and pairwise for
-// self-collision (non-adjacent links). Allocation-free per query; not thread-safe (counters).
+// self-collision (non-adjacent links). Not thread-safe (counters).
+// Heap use per query (tests/unit/planners/arm_collision_alloc_test.cpp): is_valid() none.
+// clearance() and report() call FCL's capsule-to-mesh distance, which fits a bounding volume to
+// the capsule with a std::vector (two heap calls per capsule-mesh pair): keep them off cyclic
+// paths; the grasp selector's clearance is planners/grasp's SceneClearance, which does not.
 #include <array>
 #include <cstdint>
 
