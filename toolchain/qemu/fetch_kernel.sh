@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Fetches Debian's stock kernel (the package linux-image-amd64 depends on; the cloud kernel has
-# no CAN) and extracts vmlinuz plus the four CAN modules into a cache directory, once.
+# no CAN and no vivid) and extracts into a cache directory, once: vmlinuz, the four CAN modules,
+# and the V4L2 test driver vivid with every module it needs. The package ships no modules.dep
+# (depmod writes it on install), so the dependencies are read where depmod reads them: the
+# `depends=` field of each module's .modinfo section (objcopy). `vivid.order` lists the closure
+# in load order (dependencies first), for insmod.
 #   usage: fetch_kernel.sh [CACHE_DIR]    prints the directory holding vmlinuz and *.ko
 # The .deb is downloaded with `apt-get download` (not installed: no root needed). Modules that
 # ship compressed (.ko.xz, .ko.zst) are decompressed here, since busybox insmod may not.
@@ -26,7 +30,8 @@ fi
 
 OUT="$CACHE/$PKG"
 MODULES=(can can-raw can-dev vcan)
-if [ -f "$OUT/vmlinuz" ] && [ -f "$OUT/vcan.ko" ]; then
+V4L2_ROOTS=(vivid)
+if [ -f "$OUT/vmlinuz" ] && [ -f "$OUT/vcan.ko" ] && [ -f "$OUT/vivid.order" ]; then
   echo "$OUT"
   exit 0
 fi
@@ -40,14 +45,21 @@ fi
 
 TMP=$(mktemp -d "$CACHE/extract.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
-# Only vmlinuz and the four modules (the package holds hundreds of MB of others).
+# Only vmlinuz, the four CAN modules and the media subsystem (the package holds hundreds of MB
+# of others).
 dpkg-deb --fsys-tarfile "$DEB" | tar -x -C "$TMP" --wildcards './boot/vmlinuz-*' \
   '*/kernel/net/can/can.ko*' '*/kernel/net/can/can-raw.ko*' \
-  '*/kernel/drivers/net/can/dev/can-dev.ko*' '*/kernel/drivers/net/can/vcan.ko*'
+  '*/kernel/drivers/net/can/dev/can-dev.ko*' '*/kernel/drivers/net/can/vcan.ko*' \
+  '*/kernel/drivers/media/*'
 mkdir -p "$OUT.tmp"
 cp "$TMP"/boot/vmlinuz-* "$OUT.tmp/vmlinuz"
-for m in "${MODULES[@]}"; do
-  f=$( (find "$TMP/lib/modules" "$TMP/usr/lib/modules" -name "$m.ko*" 2>/dev/null || true) | head -n 1)
+
+# copy_module NAME: the module, decompressed, as $OUT.tmp/NAME.ko (module names treat - and _
+# alike; the file may use either).
+copy_module() {
+  local m=$1 f
+  f=$( (find "$TMP/lib/modules" "$TMP/usr/lib/modules" \( -name "$m.ko*" -o -name "${m//-/_}.ko*" \
+        -o -name "${m//_/-}.ko*" \) 2>/dev/null || true) | head -n 1)
   [ -n "$f" ] || { log "module $m not found in $PKG"; exit 1; }
   case "$f" in
     *.ko.xz) xz -dc "$f" >"$OUT.tmp/$m.ko" ;;
@@ -55,6 +67,31 @@ for m in "${MODULES[@]}"; do
     *.ko.gz) gzip -dc "$f" >"$OUT.tmp/$m.ko" ;;
     *) cp "$f" "$OUT.tmp/$m.ko" ;;
   esac
+}
+for m in "${MODULES[@]}"; do copy_module "$m"; done
+
+# depends_of NAME: the modules NAME needs, from its .modinfo (what depmod puts in modules.dep).
+depends_of() {
+  objcopy -O binary --only-section=.modinfo "$OUT.tmp/$1.ko" /dev/stdout |
+    tr '\0' '\n' | sed -n 's/^depends=//p' | tr ',' ' '
+}
+# Depth-first, dependencies before their users, each module once.
+declare -A SEEN=()
+ORDER=()
+visit() {
+  local m=$1 d
+  [ -n "${SEEN[$m]:-}" ] && return 0
+  SEEN[$m]=1
+  copy_module "$m"
+  for d in $(depends_of "$m"); do visit "$d"; done
+  ORDER+=("$m")
+}
+for m in "${V4L2_ROOTS[@]}"; do
+  SEEN=()
+  ORDER=()
+  visit "$m"
+  printf '%s\n' "${ORDER[@]}" >"$OUT.tmp/$m.order"
+  log "$m needs: ${ORDER[*]}"
 done
 rm -rf "$OUT"
 mv "$OUT.tmp" "$OUT"
