@@ -39,6 +39,13 @@ bool CaptureSource::grab(std::int64_t stamp_ns) {
   return true;
 }
 
+bool CaptureSource::grab() {
+  if (!grab(0)) return false;
+  const double ms = capture_->get(cv::CAP_PROP_POS_MSEC);
+  stamp_ns_ = ms > 0.0 ? static_cast<std::int64_t>(ms * 1e6) : 0;
+  return true;
+}
+
 rt::FrameStatus CaptureSource::try_next(rt::RgbdFrame& frame) {
   if (failed_) {
     return rt::FrameStatus::kError;

@@ -1,8 +1,9 @@
 #pragma once
 // A colour camera through OpenCV's capture (V4L2 on Linux): a USB camera or the colour stream of
-// a depth camera exposed as a V4L2 device. Depth is not available this way (librealsense is not
-// packaged for this build), so frames carry an empty depth view and perception uses IPPE.
-// grab() waits for the next frame: call it from a driver thread, never from a cyclic task.
+// a depth camera exposed as a V4L2 device. Its frames carry no depth; a depth camera's 16-bit
+// stream (another V4L2 node) is paired with them by timestamp in DepthPairingSource, else
+// perception uses IPPE. grab() waits for the next frame: call it from a driver thread, never
+// from a cyclic task.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -33,6 +34,10 @@ class CaptureSource : public core::runtime::RgbdSource {
   bool open();
   // Blocks until the device delivers a frame; `stamp_ns` is the caller's clock at the grab.
   bool grab(std::int64_t stamp_ns);
+  // The same, stamped with the driver's own buffer timestamp (OpenCV's V4L2 backend reports it
+  // as CAP_PROP_POS_MSEC: CLOCK_MONOTONIC, the clock a depth stream's V4L2 stamps are on), or
+  // 0 when the backend has none. This is the stamp to pair depth frames against.
+  bool grab();
   core::runtime::FrameStatus try_next(core::runtime::RgbdFrame& frame) override;
 
  private:
