@@ -18,7 +18,12 @@ robot:
   camera:
     backend: v4l2              # v4l2 | recorded
     colour_device: /dev/video0 # v4l2: the colour stream
-    depth_device: /dev/video2  # v4l2: the aligned 16-bit depth stream (optional)
+    depth_device: /dev/video2  # v4l2: the 16-bit depth stream (optional; Z16, or Y16), same
+                               # size as the colour and registered to it (docs/camera.md)
+    depth_unit_m: 0.001        # metres per depth count (a D4xx's Z16: 1 mm by default); also
+                               # the recorded depth PNGs' unit
+    max_skew_ms: 16.7          # with depth_device: the largest colour-depth timestamp gap paired
+                               # (0.1 to one frame; default half a frame at `fps`)
     # recorded_dir: seq/       # recorded: colour_000000.png, depth_000000.png, ... (drivers/camera)
     # loop: false
     fps: 30

@@ -1,11 +1,14 @@
 #include "commands/run_backends.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands/threaded_rgbd_source.hpp"
 #include "labmm/drivers/camera/capture_source.hpp"
+#include "labmm/drivers/camera/depth_pairing_source.hpp"
 #include "labmm/drivers/camera/recorded_sequence_source.hpp"
 #include "labmm/drivers/gripper/hande_config.hpp"
 #include "labmm/drivers/gripper/modbus_rtu_port.hpp"
@@ -15,6 +18,7 @@
 #include "labmm/drivers/linux/socketpair_can_port.hpp"
 #include "labmm/drivers/linux/tcp_client_stream.hpp"
 #include "labmm/drivers/linux/tcp_server_stream.hpp"
+#include "labmm/drivers/linux/v4l2_depth_capture.hpp"
 #include "labmm/drivers/sim/hande/hande_server_thread.hpp"
 #include "labmm/drivers/sim/puma/sim_puma_bus.hpp"
 
@@ -26,19 +30,84 @@ namespace lx = drivers::linux;
 namespace {
 
 // CaptureSource delivers a frame only after a (blocking) grab(): this adapter grabs in
-// try_next(), which ThreadedRgbdSource calls from its own thread.
+// try_next(), which ThreadedRgbdSource calls from its own thread. The frame keeps the driver's
+// stamp (CLOCK_MONOTONIC), which the depth pairing compares with the depth stream's; a backend
+// without one gets the arrival time on the same clock.
 class GrabbingCapture final : public rt::RgbdSource {
  public:
   explicit GrabbingCapture(std::unique_ptr<drivers::camera::CaptureSource> c)
       : capture_(std::move(c)) {}
   rt::FrameStatus try_next(rt::RgbdFrame& frame) override {
-    if (!capture_->grab(0)) return rt::FrameStatus::kError;
-    return capture_->try_next(frame);
+    if (!capture_->grab()) return rt::FrameStatus::kError;
+    const rt::FrameStatus st = capture_->try_next(frame);
+    if (st == rt::FrameStatus::kOk && frame.stamp_ns == 0) frame.stamp_ns = clock_.now_ns();
+    return st;
   }
 
  private:
   std::unique_ptr<drivers::camera::CaptureSource> capture_;
+  lx::MonotonicClock clock_;
 };
+
+// The depth camera's 16-bit V4L2 node as the pairing's DepthStream. A driver whose stamps are
+// not CLOCK_MONOTONIC cannot be compared with the colour stream's: its frames get their
+// dequeue time instead (late by the delivery latency, which max_skew_ms then has to cover).
+class V4l2DepthStream final : public drivers::camera::DepthStream {
+ public:
+  explicit V4l2DepthStream(lx::V4l2DepthOptions o) : capture_(std::move(o)) {}
+  lx::V4l2DepthCapture& capture() { return capture_; }
+  drivers::camera::DepthStatus next(drivers::camera::DepthFrame16& out, int timeout_ms) override {
+    lx::V4l2DepthFrame f;
+    switch (capture_.next(f, timeout_ms)) {
+      case lx::V4l2Status::kTimeout:
+        return drivers::camera::DepthStatus::kTimeout;
+      case lx::V4l2Status::kError:
+        return drivers::camera::DepthStatus::kError;
+      case lx::V4l2Status::kOk:
+        break;
+    }
+    out = {f.data,
+           f.width,
+           f.height,
+           f.stride_bytes,
+           f.monotonic_stamp ? f.stamp_ns : clock_.now_ns(),
+           f.sequence};
+    return drivers::camera::DepthStatus::kOk;
+  }
+
+ private:
+  lx::V4l2DepthCapture capture_;
+  lx::MonotonicClock clock_;
+};
+
+// The colour source paired with the depth camera's 16-bit node (robot.camera.depth_device).
+std::unique_ptr<rt::RgbdSource> paired_with_depth(const config::RobotCameraConfig& c,
+                                                  std::unique_ptr<rt::RgbdSource> colour) {
+  lx::V4l2DepthOptions o;
+  o.device = c.depth_device;
+  o.width_px = c.width_px;  // the depth must be registered to the colour image, pixel for pixel
+  o.height_px = c.height_px;
+  o.fps = c.fps;
+  auto depth = std::make_unique<V4l2DepthStream>(o);
+  lx::V4l2DepthCapture& cap = depth->capture();
+  if (!cap.open()) throw DeviceError("robot.camera.depth_device: " + cap.error());
+  std::fprintf(stderr,
+               "labmm run: depth %s ('%s', %s): %s %dx%d at %.1f fps, %.5f m per count, paired "
+               "within %.1f ms\n",
+               c.depth_device.c_str(), cap.card().c_str(), cap.driver().c_str(),
+               lx::fourcc_text(cap.pixel_format()).c_str(), c.width_px, c.height_px, cap.fps(),
+               c.depth_unit_m, c.max_skew_ms);
+  drivers::camera::DepthPairingConfig pc;
+  pc.width_px = c.width_px;
+  pc.height_px = c.height_px;
+  pc.depth_unit_m = c.depth_unit_m;
+  pc.max_skew_ns = static_cast<std::int64_t>(std::llround(c.max_skew_ms * 1e6));
+  // Long enough for the next depth frame to be delivered (a frame and a half), short enough
+  // that a stalled depth stream costs the colour stream one frame, not many.
+  pc.wait_ms = static_cast<int>(std::ceil(1.5 * 1000.0 / c.fps));
+  return std::make_unique<drivers::camera::DepthPairingSource>(std::move(colour), std::move(depth),
+                                                               pc);
+}
 
 }  // namespace
 
@@ -155,6 +224,7 @@ void RunBackends::open_camera(const config::RobotCameraConfig& c, const rt::Cloc
     rc.period_ns = period_ns;
     rc.intrinsics = k;
     rc.loop = c.loop;
+    rc.depth_unit_m = c.depth_unit_m;
     inner = std::make_unique<drivers::camera::RecordedSequenceSource>(rc);
   } else {
     drivers::camera::CaptureConfig cc;
@@ -168,6 +238,7 @@ void RunBackends::open_camera(const config::RobotCameraConfig& c, const rt::Cloc
       throw DeviceError("robot.camera.colour_device: cannot open '" + c.colour_device + "'");
     }
     inner = std::make_unique<GrabbingCapture>(std::move(capture));
+    if (!c.depth_device.empty()) inner = paired_with_depth(c, std::move(inner));
   }
   camera_ = std::make_unique<ThreadedRgbdSource>(std::move(inner), clock, period_ns, c.width_px,
                                                  c.height_px);

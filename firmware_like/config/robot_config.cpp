@@ -215,20 +215,35 @@ RobotBaseConfig parse_base(const YAML::Node& n) {
 
 RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir) {
   const Section s(n, "robot.camera",
-                  {"backend", "colour_device", "depth_device", "recorded_dir", "loop", "fps",
-                   "width_px", "height_px", "intrinsics"});
+                  {"backend", "colour_device", "depth_device", "depth_unit_m", "max_skew_ms",
+                   "recorded_dir", "loop", "fps", "width_px", "height_px", "intrinsics"});
   RobotCameraConfig c;
   c.backend = s.one_of("backend", {"v4l2", "recorded"});
   c.fps = s.number("fps", 1.0, 240.0, 30.0);
   c.width_px = s.integer("width_px", 16, 8192, 640);
   c.height_px = s.integer("height_px", 16, 8192, 480);
+  // A D4xx's Z16 counts 1 mm by default (its depth units setting can make that 0.1 mm).
+  c.depth_unit_m = s.number("depth_unit_m", 1e-6, 0.1, 0.001);
+  // Values first, devices after, so a file for another machine is checked as far as it can be.
+  const bool with_depth = c.backend == "v4l2" && s.has("depth_device");
+  if (s.has("max_skew_ms") && !with_depth) {
+    throw ConfigError(s.at("max_skew_ms") + ": needs robot.camera.depth_device (backend v4l2)");
+  }
+  // Streams at the same rate are never more than half a frame apart: the default pairs every
+  // frame of two free-running streams, and a bound above a whole frame would pair stale depth.
+  const double frame_ms = 1000.0 / c.fps;
+  c.max_skew_ms = with_depth ? s.number("max_skew_ms", 0.1, frame_ms, frame_ms / 2.0) : 0.0;
   if (c.backend == "v4l2") {
     c.colour_device = s.text("colour_device");
-    require_char_device(s, "colour_device", c.colour_device);
-    if (s.has("depth_device")) {
+    if (with_depth) {
       c.depth_device = s.text("depth_device");
-      require_char_device(s, "depth_device", c.depth_device);
+      if (c.depth_device == c.colour_device) {
+        throw ConfigError(s.at("depth_device") + ": '" + c.depth_device +
+                          "' is the colour device; the depth stream is another V4L2 node");
+      }
     }
+    require_char_device(s, "colour_device", c.colour_device);
+    if (with_depth) require_char_device(s, "depth_device", c.depth_device);
   } else {
     c.recorded_dir = resolve(base_dir, s.text("recorded_dir"));
     c.loop = s.boolean("loop", false);
@@ -439,6 +454,8 @@ nlohmann::json RobotConfig::to_json() const {
            {{"backend", camera.backend},
             {"colour_device", camera.colour_device},
             {"depth_device", camera.depth_device},
+            {"depth_unit_m", camera.depth_unit_m},
+            {"max_skew_ms", camera.max_skew_ms},
             {"recorded_dir", camera.recorded_dir},
             {"loop", camera.loop},
             {"fps", camera.fps},

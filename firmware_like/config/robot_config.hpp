@@ -30,11 +30,13 @@ struct RobotBaseConfig {
 };
 
 struct RobotCameraConfig {
-  std::string backend;        // v4l2 | recorded
-  std::string colour_device;  // v4l2: /dev/videoN
-  std::string depth_device;   // v4l2: the aligned 16-bit depth stream (optional)
-  std::string recorded_dir;   // recorded: colour_NNNNNN.png [+ depth_NNNNNN.png]
-  bool loop = false;          // recorded: start again at the end
+  std::string backend;          // v4l2 | recorded
+  std::string colour_device;    // v4l2: /dev/videoN
+  std::string depth_device;     // v4l2: the aligned 16-bit depth stream (optional)
+  double depth_unit_m = 0.001;  // metres per depth count (v4l2 depth and recorded depth PNGs)
+  double max_skew_ms = 0.0;     // v4l2 + depth: colour-depth stamp bound (default: half a frame)
+  std::string recorded_dir;     // recorded: colour_NNNNNN.png [+ depth_NNNNNN.png]
+  bool loop = false;            // recorded: start again at the end
   double fps = 30.0;
   int width_px = 640;
   int height_px = 480;

@@ -56,7 +56,7 @@ rt::FrameStatus RecordedSequenceSource::try_next(rt::RgbdFrame& frame) {
     frame.depth = {};
   } else {
     frame.depth = {reinterpret_cast<const std::uint16_t*>(depth_.data), depth_.cols, depth_.rows,
-                   static_cast<std::int32_t>(depth_.step), 0.001};
+                   static_cast<std::int32_t>(depth_.step), config_.depth_unit_m};
   }
   frame.intrinsics = config_.intrinsics;
   ++index_;

@@ -1,8 +1,8 @@
 #pragma once
-// Replays a recorded RGB-D sequence: colour_NNNNNN.png (8-bit BGR) and depth_NNNNNN.png (16-bit
-// millimetres, optional) in one folder, numbered from 0, at a fixed frame period. Frames are
-// decoded one at a time on try_next(): run it where file reads are allowed (a replay tool, a
-// test, or a driver thread), not inside a cyclic task.
+// Replays a recorded RGB-D sequence: colour_NNNNNN.png (8-bit BGR) and depth_NNNNNN.png (16-bit,
+// depth_unit_m per count, millimetres by default; optional) in one folder, numbered from 0, at
+// a fixed frame period. Frames are decoded one at a time on try_next(): run it where file reads
+// are allowed (a replay tool, a test, or a driver thread), not inside a cyclic task.
 #include <cstdint>
 #include <string>
 
@@ -18,6 +18,7 @@ struct RecordedSequenceConfig {
   std::int64_t first_stamp_ns = 0;
   core::runtime::PinholeIntrinsics intrinsics{615.0, 615.0, 320.0, 240.0};
   bool loop = false;
+  double depth_unit_m = 0.001;  // metres per count of the depth PNGs
 };
 
 class RecordedSequenceSource : public core::runtime::RgbdSource {
