@@ -8,3 +8,9 @@ target_link_libraries(labmm_test_support PUBLIC GTest::gtest PRIVATE labmm_build
 add_library(labmm_test_counting_allocator OBJECT src/counting_allocator.cpp)
 target_include_directories(labmm_test_counting_allocator PUBLIC include)
 target_link_libraries(labmm_test_counting_allocator PRIVATE labmm_build)
+
+# Child processes for the end-to-end tests of the labmm binary (spawn with output to files,
+# wait, read; wait for a child's ready line).
+add_library(labmm_test_process STATIC src/child_process.cpp)
+target_include_directories(labmm_test_process PUBLIC include)
+target_link_libraries(labmm_test_process PRIVATE labmm_build)

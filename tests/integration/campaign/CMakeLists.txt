@@ -4,7 +4,7 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
   add_executable(fake_sim_child fake_sim_child.cpp)
   target_link_libraries(fake_sim_child PRIVATE labmm_build nlohmann_json::nlohmann_json)
   labmm_add_test(NAME campaign_cli_test SOURCES campaign_cli_test.cpp LABELS integration
-    TIMEOUT 120 LIBS nlohmann_json::nlohmann_json)
+    TIMEOUT 120 LIBS nlohmann_json::nlohmann_json labmm_test_process)
   if(TARGET campaign_cli_test)
     target_include_directories(campaign_cli_test PRIVATE ${CMAKE_SOURCE_DIR}/firmware_like)
     add_dependencies(campaign_cli_test labmm fake_sim_child)
@@ -15,7 +15,7 @@ endif()
 # The real child: a two-trial campaign of `labmm sim` (about 40 s of CPU per trial).
 if(TARGET labmm AND NOT LABMM_SANITIZE)
   labmm_add_test(NAME campaign_sim_test SOURCES campaign_sim_test.cpp LABELS integration
-    TIMEOUT 900 LIBS nlohmann_json::nlohmann_json)
+    TIMEOUT 900 LIBS nlohmann_json::nlohmann_json labmm_test_process)
   if(TARGET campaign_sim_test)
     target_include_directories(campaign_sim_test PRIVATE ${CMAKE_SOURCE_DIR}/firmware_like)
     add_dependencies(campaign_sim_test labmm)

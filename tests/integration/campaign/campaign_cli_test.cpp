@@ -3,11 +3,8 @@
 // without re-running recorded trials, shards + merge equal the whole run, and bad arguments exit
 // 2 naming the argument. The expected figures come from fake_sim_model.hpp, not from the
 // campaign's code.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,13 +14,13 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "campaign/trial_set.hpp"
 #include "fake_sim_model.hpp"
+#include "labmm/test/child_process.hpp"
 
 namespace {
 
@@ -31,17 +28,8 @@ namespace fs = std::filesystem;
 using labmm::firmware::campaign::trial_seed;
 using nlohmann::json;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using CliResult = labmm::test::ProcessResult;
+using labmm::test::read_text_file;
 
 class CampaignCli : public ::testing::Test {
  protected:
@@ -58,29 +46,10 @@ class CampaignCli : public ::testing::Test {
   pid_t spawn(const std::vector<std::string>& args) {
     std::vector<std::string> argv = {std::getenv("LABMM_BIN")};
     argv.insert(argv.end(), args.begin(), args.end());
-    std::vector<char*> c;
-    for (auto& a : argv) c.push_back(a.data());
-    c.push_back(nullptr);
-    const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(o, 1);
-      ::dup2(e, 2);
-      ::execv(c[0], c.data());
-      ::_exit(127);
-    }
-    return pid;
+    return labmm::test::spawn_process(argv, dir_ / "stdout", dir_ / "stderr");
   }
   CliResult finish(pid_t pid) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_file(dir_ / "stdout");
-    r.err = read_file(dir_ / "stderr");
-    return r;
+    return labmm::test::finish_process(pid, dir_ / "stdout", dir_ / "stderr");
   }
   CliResult labmm(const std::vector<std::string>& args) { return finish(spawn(args)); }
 
@@ -97,7 +66,7 @@ class CampaignCli : public ::testing::Test {
 
   static std::vector<json> lines(const fs::path& p) {
     std::vector<json> out;
-    std::istringstream in(read_file(p));
+    std::istringstream in(read_text_file(p));
     for (std::string l; std::getline(in, l);) out.push_back(json::parse(l));
     return out;
   }
@@ -202,7 +171,7 @@ TEST_F(CampaignCli, RunsEveryTrialOnceAndRecordsChildFailuresWithTheirReason) {
   EXPECT_EQ(lines(dir_ / "inv").size(), n);  // each child ran exactly once
 
   const Expected e = expected_for(seed, range(n), 23, 7, 5, 11);
-  for (const json& s : {json::parse(r.out), json::parse(read_file(out / "summary.json"))}) {
+  for (const json& s : {json::parse(r.out), json::parse(read_text_file(out / "summary.json"))}) {
     EXPECT_EQ(s["trials"].get<std::uint64_t>(), n);
     EXPECT_EQ(s["failed_trials"].get<std::uint64_t>(), e.failed);
     EXPECT_DOUBLE_EQ(s["grasp_success_rate"].get<double>(),
@@ -222,11 +191,11 @@ TEST_F(CampaignCli, RunsEveryTrialOnceAndRecordsChildFailuresWithTheirReason) {
     EXPECT_NEAR(s["detection_latency_ms_p50"].get<double>(),
                 l[lo] + (h - static_cast<double>(lo)) * (l[lo + 1] - l[lo]), 1e-9);
   }
-  const std::string report = read_file(out / "report.md");
+  const std::string report = read_text_file(out / "report.md");
   EXPECT_NE(report.find("| tracking accuracy"), std::string::npos);
   EXPECT_NE(report.find("98.4 %"), std::string::npos);
   for (const char* png : {"pose_error.png", "latency.png", "outcomes.png"}) {
-    const std::string bytes = read_file(out / png);
+    const std::string bytes = read_text_file(out / png);
     ASSERT_GT(bytes.size(), 8u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
   }
@@ -249,7 +218,7 @@ TEST_F(CampaignCli, ResumeSkipsRecordedTrialsAndRedoesATornLastLine) {
                                          "--jobs",   "3",  "--out",  out.string()};
   ASSERT_EQ(labmm(campaign(args, {"--invocations", inv.string()})).exit_code, 0);
   // Keep 4 whole records and half of the fifth, as a kill during the write would leave it.
-  const std::string text = read_file(out / "trials.jsonl");
+  const std::string text = read_text_file(out / "trials.jsonl");
   std::size_t cut = 0;
   for (int k = 0; k < 4; ++k) cut = text.find('\n', cut) + 1;
   const std::size_t fifth_end = text.find('\n', cut);
@@ -262,7 +231,7 @@ TEST_F(CampaignCli, ResumeSkipsRecordedTrialsAndRedoesATornLastLine) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("torn"), std::string::npos) << r.err;
   EXPECT_EQ(lines(inv).size(), 6u);  // only the 6 trials not recorded whole ran again
-  const std::string after = read_file(out / "trials.jsonl");
+  const std::string after = read_text_file(out / "trials.jsonl");
   EXPECT_EQ(after.substr(0, kept.size()), kept);  // recorded trials are kept byte for byte
   std::set<std::uint64_t> idx;
   for (const json& rec : lines(out / "trials.jsonl")) idx.insert(rec["trial"].get<std::uint64_t>());
@@ -281,11 +250,7 @@ TEST_F(CampaignCli, AnInterruptedCampaignLosesNoFinishedTrialAndResumes) {
                                          "--jobs",   "2",  "--out",  out.string()};
   const pid_t pid = spawn(campaign(args, {"--sleep-ms", "300"}));
   // Interrupt once the first trial is on disk (a loaded machine starts processes slowly).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (read_file(out / "trials.jsonl").find('\n') == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  labmm::test::wait_for_text(out / "trials.jsonl", "\n", std::chrono::seconds(30));
   ::kill(pid, SIGINT);
   const CliResult r = finish(pid);
   EXPECT_EQ(r.exit_code, 1) << r.err;
@@ -322,8 +287,8 @@ TEST_F(CampaignCli, ShardsMergedEqualTheWholeCampaign) {
   merge_args.insert(merge_args.end(), {"--out", (dir_ / "merged").string(), "--trials", n});
   const CliResult m = labmm(merge_args);
   ASSERT_EQ(m.exit_code, 0) << m.err;
-  const json a = json::parse(read_file(whole / "summary.json"));
-  const json b = json::parse(read_file(dir_ / "merged" / "summary.json"));
+  const json a = json::parse(read_text_file(whole / "summary.json"));
+  const json b = json::parse(read_text_file(dir_ / "merged" / "summary.json"));
   for (const char* k :
        {"trials", "failed_trials", "grasp_success_rate", "tracking_accuracy", "pose_error_mm_mean",
         "detection_latency_ms_p50", "precision", "recall", "perception_fps", "outcomes"}) {

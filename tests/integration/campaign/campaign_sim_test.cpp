@@ -3,19 +3,17 @@
 // the summary carries the figures (fractions in 0..1). Slow:
 // each trial is a whole simulated mission (about 40 s of CPU), so CI runs two.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "campaign/trial_set.hpp"
+#include "labmm/test/child_process.hpp"
 
 namespace {
 
@@ -28,22 +26,15 @@ TEST(CampaignSim, ATwoTrialCampaignOfTheRealMissionCompletes) {
   char tmpl[] = "/tmp/labmm_campaign_sim_XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const fs::path dir = tmpl;
-  const std::string cmd = std::string(bin) +
-                          " campaign --trials 2 --seed 3 --jobs 2 --json --out " +
-                          (dir / "c").string() + " 2>" + (dir / "err").string();
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  const int status = pclose(p);
-  std::ifstream err_in(dir / "err");
-  std::stringstream err;
-  err << err_in.rdbuf();
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err.str();
+  const labmm::test::ProcessResult run =
+      labmm::test::run_process({bin, "campaign", "--trials", "2", "--seed", "3", "--jobs", "2",
+                                "--json", "--out", (dir / "c").string()},
+                               dir / "out", dir / "err");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string& out = run.out;
   const json s = json::parse(out);
   EXPECT_EQ(s["trials"], 2);
-  EXPECT_EQ(s["failed_trials"], 0) << err.str();
+  EXPECT_EQ(s["failed_trials"], 0) << run.err;
   for (const char* k : {"tracking_accuracy", "grasp_success_rate", "precision", "recall"}) {
     if (s[k].is_null()) continue;  // no frames of that kind in two trials
     EXPECT_GE(s[k].get<double>(), 0.0) << k;

@@ -4,7 +4,7 @@
 # serially, since a machine loaded by other work stalls the wall-clock loops (docs/campaign.md).
 if(TARGET labmm AND NOT LABMM_SANITIZE)
   labmm_add_test(NAME run_emulator_test SOURCES run_emulator_test.cpp LABELS integration timing
-    TIMEOUT 180 SERIAL LIBS labmm_firmware nlohmann_json::nlohmann_json)
+    TIMEOUT 180 SERIAL LIBS labmm_firmware nlohmann_json::nlohmann_json labmm_test_process)
   if(TARGET run_emulator_test)
     add_dependencies(run_emulator_test labmm)
     set_tests_properties(run_emulator_test PROPERTIES ENVIRONMENT "LABMM_BIN=$<TARGET_FILE:labmm>")

@@ -5,11 +5,8 @@
 // (socketpair CAN) and the gripper on the simulated Hand-E behind a pty (real RTU bytes). It
 // passes when the arm reaches the chosen grasp pose (settled, with the TCP on the book) and the
 // gripper is commanded closed (seen in the simulated gripper's registers).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,7 +16,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -30,12 +26,16 @@
 #include "labmm/core/vision/benchmark_assets.hpp"
 #include "labmm/core/vision/synthetic_camera.hpp"
 #include "labmm/drivers/camera/recorded_sequence_source.hpp"
+#include "labmm/test/child_process.hpp"
 #include "mission/camera_view.hpp"
 #include "mission/mission_options.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using labmm::test::read_text_file;
+using labmm::test::spawn_process;
+using labmm::test::wait_process;
 using nlohmann::json;
 
 constexpr double kThickness = 0.03;  // the book
@@ -50,13 +50,6 @@ constexpr double kSceneBaseXM = -0.15;
 const Eigen::Vector3d kBookFace(0.675, -0.03, 0.33);
 const double kTableZ = kBookFace.z() - kThickness;
 constexpr int kPortOffset = 2650;  // beside the other loopback tests (ur: 1700)
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string matrix(const Eigen::Isometry3d& t) {
   std::ostringstream ss;
@@ -133,30 +126,6 @@ labmm::core::vision::SceneObject record_sequence(const fs::path& dir,
   return object;
 }
 
-// A child process with stdout to a file.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  std::vector<std::string> a = args;
-  std::vector<char*> c;
-  for (auto& s : a) c.push_back(s.data());
-  c.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::execv(c[0], c.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(RunCommand, GraspsOnTheStandaloneEmulatorOverLoopback) {
   const char* bin = std::getenv("LABMM_BIN");
   ASSERT_NE(bin, nullptr);
@@ -199,22 +168,18 @@ TEST(RunCommand, GraspsOnTheStandaloneEmulatorOverLoopback) {
       << kBookFace.y() << ", " << kBookFace.z() << "]}\n";
 
   const pid_t emu =
-      spawn({bin, "ur-emulator", "--port-offset", std::to_string(kPortOffset), "--running"},
-            dir / "emu.out", dir / "emu.err");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (slurp(dir / "emu.out").find("listening") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_NE(slurp(dir / "emu.out").find("listening"), std::string::npos) << slurp(dir / "emu.err");
+      spawn_process({bin, "ur-emulator", "--port-offset", std::to_string(kPortOffset), "--running"},
+                    dir / "emu.out", dir / "emu.err");
+  ASSERT_TRUE(labmm::test::wait_for_text(dir / "emu.out", "listening", std::chrono::seconds(20)))
+      << read_text_file(dir / "emu.err");
 
-  const pid_t run =
-      spawn({bin, "run", "--config", (dir / "robot.yaml").string(), "--json", "--duration", "100"},
-            dir / "run.out", dir / "run.err");
-  const int rc = wait_exit(run);
+  const pid_t run = spawn_process(
+      {bin, "run", "--config", (dir / "robot.yaml").string(), "--json", "--duration", "100"},
+      dir / "run.out", dir / "run.err");
+  const int rc = wait_process(run);
   ::kill(emu, SIGTERM);
-  wait_exit(emu);
-  const std::string out = slurp(dir / "run.out"), err = slurp(dir / "run.err");
+  wait_process(emu);
+  const std::string out = read_text_file(dir / "run.out"), err = read_text_file(dir / "run.err");
   std::fprintf(stderr, "%s", err.c_str());
   ASSERT_EQ(rc, 0) << err;
   const json j = json::parse(out);
