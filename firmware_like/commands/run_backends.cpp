@@ -66,12 +66,9 @@ class V4l2DepthStream final : public drivers::camera::DepthStream {
       case lx::V4l2Status::kOk:
         break;
     }
-    out = {f.data,
-           f.width,
-           f.height,
-           f.stride_bytes,
-           f.monotonic_stamp ? f.stamp_ns : clock_.now_ns(),
-           f.sequence};
+    out.image = {f.data, f.width, f.height, f.stride_bytes, 0.001};
+    out.stamp_ns = f.monotonic_stamp ? f.stamp_ns : clock_.now_ns();
+    out.sequence = f.sequence;
     return drivers::camera::DepthStatus::kOk;
   }
 

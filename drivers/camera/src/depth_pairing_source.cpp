@@ -30,7 +30,9 @@ DepthStatus DepthPairingSource::pull(int timeout_ms) {
   const DepthStatus st = depth_->next(in, timeout_ms);
   if (st != DepthStatus::kOk) return st;
   ++stats_.depth_frames;
-  if (in.data == nullptr || in.width != config_.width_px || in.height != config_.height_px) {
+  const rt::DepthView16& image = in.image;
+  if (image.data == nullptr || image.width != config_.width_px ||
+      image.height != config_.height_px) {
     ++stats_.wrong_size;
     return DepthStatus::kOk;
   }
@@ -39,8 +41,8 @@ DepthStatus DepthPairingSource::pull(int timeout_ms) {
   const std::size_t row = static_cast<std::size_t>(config_.width_px) * sizeof(std::uint16_t);
   for (int y = 0; y < config_.height_px; ++y) {
     std::memcpy(slot.pixels.data() + static_cast<std::size_t>(y * config_.width_px),
-                reinterpret_cast<const std::uint8_t*>(in.data) +
-                    static_cast<std::ptrdiff_t>(in.stride_bytes) * y,
+                reinterpret_cast<const std::uint8_t*>(image.data) +
+                    static_cast<std::ptrdiff_t>(image.stride_bytes) * y,
                 row);
   }
   slot.stamp_ns = in.stamp_ns + config_.depth_stamp_offset_ns;

@@ -4,13 +4,13 @@
 // uvcvideo stamps them). Every colour frame must get the nearest depth frame within the bound,
 // the copy must hold vivid's pattern, and the waits must not slow the colour stream down.
 #include <gtest/gtest.h>
-#include <time.h>
 
 #include <cstring>
 #include <memory>
 #include <vector>
 
 #include "labmm/drivers/camera/depth_pairing_source.hpp"
+#include "labmm/drivers/linux/monotonic_clock.hpp"
 #include "labmm/drivers/linux/v4l2_depth_capture.hpp"
 #include "labmm/test/test_options.hpp"
 
@@ -24,17 +24,7 @@ constexpr int kW = 640;
 constexpr int kH = 480;
 
 std::int64_t now_ns() {
-  ::timespec t{};
-  ::clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
-void sleep_until_ns(std::int64_t t_ns) {
-  ::timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
+  return lx::MonotonicClock().now_ns();
 }
 
 // The depth node as the pairing's DepthStream (the robot's adapter is the same, in
@@ -48,7 +38,7 @@ class VividDepth final : public cam::DepthStream {
     const lx::V4l2Status st = cap_.next(f, timeout_ms);
     if (st == lx::V4l2Status::kTimeout) return cam::DepthStatus::kTimeout;
     if (st == lx::V4l2Status::kError) return cam::DepthStatus::kError;
-    out = {f.data, f.width, f.height, f.stride_bytes, f.stamp_ns, f.sequence};
+    out = {{f.data, f.width, f.height, f.stride_bytes, 0.001}, f.stamp_ns, f.sequence};
     stamps.push_back(f.stamp_ns);
     return cam::DepthStatus::kOk;
   }
@@ -68,7 +58,7 @@ class PacedColour final : public rt::RgbdSource {
     next_ns_ += period_ns_;
     const std::int64_t now = now_ns();
     if (next_ns_ < now) next_ns_ = now;  // late: take it now, do not catch up in a burst
-    sleep_until_ns(next_ns_);
+    lx::MonotonicClock().sleep_until_ns(next_ns_);
     f.stamp_ns = now_ns();
     f.sequence = sequence_++;
     f.colour = {pixels_.data(), kW, kH, 3, kW * 3};

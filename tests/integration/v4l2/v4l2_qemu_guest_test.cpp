@@ -6,7 +6,6 @@
 // falls bar by bar from white to black. Also the sizes, the driver's sequence and monotonic
 // timestamps at the frame rate asked for, a poll timeout, and errors that name device and call.
 #include <gtest/gtest.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -14,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "labmm/drivers/linux/monotonic_clock.hpp"
 #include "labmm/drivers/linux/v4l2_depth_capture.hpp"
 #include "labmm/test/test_options.hpp"
 
@@ -26,9 +26,7 @@ constexpr int kWidth = 640;
 constexpr int kHeight = 480;
 
 std::int64_t monotonic_now_ns() {
-  ::timespec t{};
-  ::clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+  return lx::MonotonicClock().now_ns();
 }
 
 // vivid's webcam runs 640x480 at up to 25 fps (its larger sizes allow fewer intervals).

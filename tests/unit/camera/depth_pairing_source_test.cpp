@@ -58,10 +58,8 @@ class FakeDepth final : public cam::DepthStream {
       t_.now_ns = s.arrival_ns;
     }
     for (auto& p : pixels_) p = s.value;
-    f.data = pixels_.data();
-    f.width = s.width;
-    f.height = kH;
-    f.stride_bytes = kW * 2 * 2;  // rows padded to twice the width: the copy must honour stride
+    // Rows padded to twice the width: the copy must honour the stride.
+    f.image = {pixels_.data(), s.width, kH, kW * 2 * 2, 0.001};
     f.stamp_ns = s.stamp_ns;
     f.sequence = s.value;
     frames_.pop_front();

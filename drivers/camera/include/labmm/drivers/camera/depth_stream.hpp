@@ -6,14 +6,14 @@
 // it: perception sees RgbdFrames.
 #include <cstdint>
 
+#include "labmm/core/runtime/hal/rgbd_source.hpp"
+
 namespace labmm::drivers::camera {
 
-// One depth frame, valid until the next next() on the same stream.
+// One depth frame, valid until the next next() on the same stream (the view's depth_unit_m is
+// not read: the pairing applies the configured unit).
 struct DepthFrame16 {
-  const std::uint16_t* data = nullptr;
-  std::int32_t width = 0;
-  std::int32_t height = 0;
-  std::int32_t stride_bytes = 0;
+  core::runtime::DepthView16 image;
   std::int64_t stamp_ns = 0;  // the device's timestamp, on the colour stream's clock
   std::uint64_t sequence = 0;
 };
