@@ -17,8 +17,12 @@ std::int64_t abs_ns(std::int64_t v) {
 
 DepthPairingSource::DepthPairingSource(std::unique_ptr<rt::RgbdSource> colour,
                                        std::unique_ptr<DepthStream> depth,
-                                       DepthPairingConfig config)
-    : colour_(std::move(colour)), depth_(std::move(depth)), config_(config) {
+                                       DepthPairingConfig config,
+                                       std::unique_ptr<DepthRegistration> registration)
+    : colour_(std::move(colour)),
+      depth_(std::move(depth)),
+      config_(config),
+      registration_(std::move(registration)) {
   for (Slot& s : slots_) {
     s.pixels.resize(static_cast<std::size_t>(config_.width_px) *
                     static_cast<std::size_t>(config_.height_px));
@@ -101,8 +105,9 @@ rt::FrameStatus DepthPairingSource::try_next(rt::RgbdFrame& frame) {
       best = &s;
     }
   }
-  const bool aligned =
-      frame.colour.width == config_.width_px && frame.colour.height == config_.height_px;
+  const int colour_w = registration_ ? registration_->config().colour_width_px : config_.width_px;
+  const int colour_h = registration_ ? registration_->config().colour_height_px : config_.height_px;
+  const bool aligned = frame.colour.width == colour_w && frame.colour.height == colour_h;
   if (!aligned || best == nullptr || abs_ns(best->stamp_ns - colour_ns) > config_.max_skew_ns) {
     ++stats_.unpaired;
     frame.depth = rt::DepthView16{};
@@ -113,9 +118,16 @@ rt::FrameStatus DepthPairingSource::try_next(rt::RgbdFrame& frame) {
   if (abs_ns(stats_.last_skew_ns) > stats_.max_abs_skew_ns) {
     stats_.max_abs_skew_ns = abs_ns(stats_.last_skew_ns);
   }
-  frame.depth = rt::DepthView16{best->pixels.data(), config_.width_px, config_.height_px,
-                                static_cast<std::int32_t>(config_.width_px * sizeof(std::uint16_t)),
-                                config_.depth_unit_m};
+  rt::DepthView16 chosen{best->pixels.data(), config_.width_px, config_.height_px,
+                         static_cast<std::int32_t>(config_.width_px * sizeof(std::uint16_t)),
+                         config_.depth_unit_m};
+  if (registration_) {
+    const std::vector<std::uint16_t>& reg =
+        registration_->register_depth(chosen, config_.depth_unit_m);
+    chosen = {reg.data(), colour_w, colour_h,
+              static_cast<std::int32_t>(colour_w * sizeof(std::uint16_t)), config_.depth_unit_m};
+  }
+  frame.depth = chosen;
   return rt::FrameStatus::kOk;
 }
 

@@ -7,3 +7,6 @@ if(TARGET labmm_firmware)
   labmm_add_test(NAME depth_config_test SOURCES depth_config_test.cpp LABELS unit
     LIBS labmm_firmware ${OpenCV_LIBS})
 endif()
+
+labmm_add_test(NAME depth_registration_test SOURCES depth_registration_test.cpp
+  LABELS unit LIBS labmm_camera labmm_test_counting_allocator ARGS --cases 6 SANITIZE)

@@ -37,7 +37,8 @@ struct ScriptedDepth {
 
 class FakeDepth final : public cam::DepthStream {
  public:
-  FakeDepth(SimTime& t, std::deque<ScriptedDepth> frames) : t_(t), frames_(std::move(frames)) {
+  FakeDepth(SimTime& t, std::deque<ScriptedDepth> frames, int height = kH)
+      : t_(t), frames_(std::move(frames)), height_(height) {
     pixels_.resize(static_cast<std::size_t>(kW * 2 * kH));
   }
   cam::DepthStatus next(cam::DepthFrame16& f, int timeout_ms) override {
@@ -59,7 +60,7 @@ class FakeDepth final : public cam::DepthStream {
     }
     for (auto& p : pixels_) p = s.value;
     // Rows padded to twice the width: the copy must honour the stride.
-    f.image = {pixels_.data(), s.width, kH, kW * 2 * 2, 0.001};
+    f.image = {pixels_.data(), s.width, height_, kW * 2 * 2, 0.001};
     f.stamp_ns = s.stamp_ns;
     f.sequence = s.value;
     frames_.pop_front();
@@ -71,6 +72,7 @@ class FakeDepth final : public cam::DepthStream {
  private:
   SimTime& t_;
   std::deque<ScriptedDepth> frames_;
+  int height_;
   std::vector<std::uint16_t> pixels_;
 };
 
@@ -260,6 +262,36 @@ TEST(DepthPairing, RandomStreamsGetTheNearestFrameOverall) {
   std::printf("paired %llu of %llu colour frames\n", static_cast<unsigned long long>(paired_total),
               static_cast<unsigned long long>(frames_total));
   EXPECT_GT(paired_total, frames_total / 4);  // the generator does produce pairs
+}
+
+// With a registration the depth frames have the depth camera's size and come out in the colour
+// camera's: here a depth camera of half the resolution on the same centre, so each depth pixel
+// covers 2x2 colour pixels and a constant depth stays constant.
+TEST(DepthPairing, ARegisteredFrameHasTheColourSize) {
+  SimTime t;
+  std::deque<ScriptedDepth> d{at(100, 2, 700)};
+  d.front().width = kW / 2;
+  auto depth = std::make_unique<FakeDepth>(t, d, kH / 2);
+  cam::DepthPairingConfig cfg;
+  cfg.width_px = kW / 2;
+  cfg.height_px = kH / 2;
+  cfg.depth_unit_m = 0.001;
+  cam::DepthRegistrationConfig rc;
+  rc.depth_width_px = kW / 2;
+  rc.depth_height_px = kH / 2;
+  rc.depth_intrinsics = {5.0, 5.0, kW / 4.0 - 0.5, kH / 4.0 - 0.5};
+  rc.colour_width_px = kW;
+  rc.colour_height_px = kH;
+  rc.colour_intrinsics = {10.0, 10.0, kW / 2.0 - 0.5, kH / 2.0 - 0.5};
+  cam::DepthPairingSource source(
+      std::make_unique<FakeColour>(t, std::vector<std::int64_t>{101 * kMs}, 5 * kMs),
+      std::move(depth), cfg, std::make_unique<cam::DepthRegistration>(rc));
+  rt::RgbdFrame f;
+  ASSERT_EQ(source.try_next(f), rt::FrameStatus::kOk);
+  ASSERT_NE(f.depth.data, nullptr);
+  EXPECT_EQ(f.depth.width, kW);
+  EXPECT_EQ(f.depth.height, kH);
+  for (int i = 0; i < kW * kH; ++i) EXPECT_EQ(f.depth.data[i], 700) << i;
 }
 
 TEST(DepthPairing, TryNextDoesNotAllocate) {

@@ -2,7 +2,8 @@
 // DepthPairingSource: an RGB-D source made of a colour source and a separate 16-bit depth stream
 // (a RealSense D4xx on uvcvideo exposes them as two V4L2 nodes, each with its own timestamps).
 // Each colour frame gets the depth frame whose timestamp is nearest to its own, if that is
-// within max_skew_ns; otherwise it goes out with an empty depth view (perception falls back to
+// within max_skew_ns (reprojected into the colour camera's pixels when a DepthRegistration is
+// given); otherwise it goes out with an empty depth view (perception falls back to
 // the homography-only pose) and is counted.
 //
 // The depth stream is drained on every colour frame into a short history (copies, so the
@@ -20,12 +21,15 @@
 #include <vector>
 
 #include "labmm/core/runtime/hal/rgbd_source.hpp"
+#include "labmm/drivers/camera/depth_registration.hpp"
 #include "labmm/drivers/camera/depth_stream.hpp"
 
 namespace labmm::drivers::camera {
 
 struct DepthPairingConfig {
-  int width_px = 640;  // the depth frames' size, which must be the colour frames' (aligned)
+  // The depth frames' size: the colour frames' when the depth is registered to colour already,
+  // the depth camera's own when a DepthRegistration is given.
+  int width_px = 640;
   int height_px = 480;
   double depth_unit_m = 0.001;            // metres per depth count (Z16 on a D4xx: 1 mm by default)
   std::int64_t max_skew_ns = 16'666'667;  // half a frame at 30 fps
@@ -51,8 +55,11 @@ class DepthPairingSource final : public core::runtime::RgbdSource {
  public:
   static constexpr std::size_t kHistory = 4;
 
+  // `registration` (optional) reprojects the chosen depth frame into the colour camera's
+  // pixels; without it the depth must be registered already (same size as colour).
   DepthPairingSource(std::unique_ptr<core::runtime::RgbdSource> colour,
-                     std::unique_ptr<DepthStream> depth, DepthPairingConfig config);
+                     std::unique_ptr<DepthStream> depth, DepthPairingConfig config,
+                     std::unique_ptr<DepthRegistration> registration = nullptr);
 
   // The colour source's status; kError also when the depth stream fails.
   core::runtime::FrameStatus try_next(core::runtime::RgbdFrame& frame) override;
@@ -73,6 +80,7 @@ class DepthPairingSource final : public core::runtime::RgbdSource {
   std::unique_ptr<core::runtime::RgbdSource> colour_;
   std::unique_ptr<DepthStream> depth_;
   DepthPairingConfig config_;
+  std::unique_ptr<DepthRegistration> registration_;
   std::array<Slot, kHistory> slots_;
   std::size_t next_slot_ = 0;
   std::int64_t newest_ns_ = 0;
