@@ -24,6 +24,18 @@ robot:
                                # the recorded depth PNGs' unit
     max_skew_ms: 16.7          # with depth_device: the largest colour-depth timestamp gap paired
                                # (0.1 to one frame; default half a frame at `fps`)
+    depth_registration:        # with depth_device, when the camera does not register the depth
+                               # to colour itself (a D4xx over uvcvideo): the depth imager's own
+                               # calibration; its frames are reprojected into the colour image.
+                               # Figures: `rs-enumerate-devices -c` (Depth intrinsics, and
+                               # "Extrinsic from Depth To Color"). Omit for registered depth.
+      width_px: 640            # the depth stream's size (asked of the depth device)
+      height_px: 480
+      intrinsics: {fx_px: 386.0, fy_px: 386.0, cx_px: 321.5, cy_px: 238.9}
+      colour_T_depth: [1, 0, 0, 0.0147,   # a depth-frame point in the colour camera's frame
+                       0, 1, 0, 0.0001,
+                       0, 0, 1, 0.0003,
+                       0, 0, 0, 1]
     # recorded_dir: seq/       # recorded: colour_000000.png, depth_000000.png, ... (drivers/camera)
     # loop: false
     fps: 30

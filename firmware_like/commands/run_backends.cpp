@@ -80,30 +80,48 @@ class V4l2DepthStream final : public drivers::camera::DepthStream {
 // The colour source paired with the depth camera's 16-bit node (robot.camera.depth_device).
 std::unique_ptr<rt::RgbdSource> paired_with_depth(const config::RobotCameraConfig& c,
                                                   std::unique_ptr<rt::RgbdSource> colour) {
+  // Registered already: the depth has the colour image's size, pixel for pixel. Otherwise the
+  // depth camera's own size, reprojected into colour after pairing.
+  const config::RobotCameraConfig::DepthRegistration& dr = c.depth_registration;
+  const int depth_w = c.register_depth ? dr.width_px : c.width_px;
+  const int depth_h = c.register_depth ? dr.height_px : c.height_px;
   lx::V4l2DepthOptions o;
   o.device = c.depth_device;
-  o.width_px = c.width_px;  // the depth must be registered to the colour image, pixel for pixel
-  o.height_px = c.height_px;
+  o.width_px = depth_w;
+  o.height_px = depth_h;
   o.fps = c.fps;
   auto depth = std::make_unique<V4l2DepthStream>(o);
   lx::V4l2DepthCapture& cap = depth->capture();
   if (!cap.open()) throw DeviceError("robot.camera.depth_device: " + cap.error());
   std::fprintf(stderr,
                "labmm run: depth %s ('%s', %s): %s %dx%d at %.1f fps, %.5f m per count, paired "
-               "within %.1f ms\n",
+               "within %.1f ms, %s\n",
                c.depth_device.c_str(), cap.card().c_str(), cap.driver().c_str(),
-               lx::fourcc_text(cap.pixel_format()).c_str(), c.width_px, c.height_px, cap.fps(),
-               c.depth_unit_m, c.max_skew_ms);
+               lx::fourcc_text(cap.pixel_format()).c_str(), depth_w, depth_h, cap.fps(),
+               c.depth_unit_m, c.max_skew_ms,
+               c.register_depth ? "reprojected into colour" : "registered by the camera");
   drivers::camera::DepthPairingConfig pc;
-  pc.width_px = c.width_px;
-  pc.height_px = c.height_px;
+  pc.width_px = depth_w;
+  pc.height_px = depth_h;
   pc.depth_unit_m = c.depth_unit_m;
   pc.max_skew_ns = static_cast<std::int64_t>(std::llround(c.max_skew_ms * 1e6));
   // Long enough for the next depth frame to be delivered (a frame and a half), short enough
   // that a stalled depth stream costs the colour stream one frame, not many.
   pc.wait_ms = static_cast<int>(std::ceil(1.5 * 1000.0 / c.fps));
+  std::unique_ptr<drivers::camera::DepthRegistration> registration;
+  if (c.register_depth) {
+    drivers::camera::DepthRegistrationConfig rc;
+    rc.depth_intrinsics = {dr.fx_px, dr.fy_px, dr.cx_px, dr.cy_px};
+    rc.depth_width_px = dr.width_px;
+    rc.depth_height_px = dr.height_px;
+    rc.colour_intrinsics = {c.fx_px, c.fy_px, c.cx_px, c.cy_px};
+    rc.colour_width_px = c.width_px;
+    rc.colour_height_px = c.height_px;
+    rc.colour_T_depth = dr.colour_T_depth;
+    registration = std::make_unique<drivers::camera::DepthRegistration>(rc);
+  }
   return std::make_unique<drivers::camera::DepthPairingSource>(std::move(colour), std::move(depth),
-                                                               pc);
+                                                               pc, std::move(registration));
 }
 
 }  // namespace

@@ -214,9 +214,10 @@ RobotBaseConfig parse_base(const YAML::Node& n) {
 }
 
 RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir) {
-  const Section s(n, "robot.camera",
-                  {"backend", "colour_device", "depth_device", "depth_unit_m", "max_skew_ms",
-                   "recorded_dir", "loop", "fps", "width_px", "height_px", "intrinsics"});
+  const Section s(
+      n, "robot.camera",
+      {"backend", "colour_device", "depth_device", "depth_unit_m", "max_skew_ms",
+       "depth_registration", "recorded_dir", "loop", "fps", "width_px", "height_px", "intrinsics"});
   RobotCameraConfig c;
   c.backend = s.one_of("backend", {"v4l2", "recorded"});
   c.fps = s.number("fps", 1.0, 240.0, 30.0);
@@ -233,6 +234,32 @@ RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir)
   // frame of two free-running streams, and a bound above a whole frame would pair stale depth.
   const double frame_ms = 1000.0 / c.fps;
   c.max_skew_ms = with_depth ? s.number("max_skew_ms", 0.1, frame_ms, frame_ms / 2.0) : 0.0;
+  if (s.has("depth_registration")) {
+    if (!with_depth) {
+      throw ConfigError(s.at("depth_registration") +
+                        ": needs robot.camera.depth_device (backend v4l2)");
+    }
+    const Section r(s.node("depth_registration"), "robot.camera.depth_registration",
+                    {"width_px", "height_px", "intrinsics", "colour_T_depth"});
+    RobotCameraConfig::DepthRegistration& d = c.depth_registration;
+    d.width_px = r.integer("width_px", 16, 8192, std::nullopt);
+    d.height_px = r.integer("height_px", 16, 8192, std::nullopt);
+    const Section k(r.required("intrinsics"), "robot.camera.depth_registration.intrinsics",
+                    {"fx_px", "fy_px", "cx_px", "cy_px"});
+    d.fx_px = k.number("fx_px", 1.0, 1e5, std::nullopt);
+    d.fy_px = k.number("fy_px", 1.0, 1e5, std::nullopt);
+    d.cx_px = k.number("cx_px", 0.0, d.width_px, std::nullopt);
+    d.cy_px = k.number("cy_px", 0.0, d.height_px, std::nullopt);
+    d.colour_T_depth = pose_of(r.required("colour_T_depth"), r.at("colour_T_depth"));
+    // The two imagers of one camera are centimetres apart, not metres: a bigger offset is a
+    // transform in the wrong unit or the wrong direction.
+    if (d.colour_T_depth.translation().norm() > 0.5) {
+      throw ConfigError(r.at("colour_T_depth") + ": the cameras are " +
+                        show(d.colour_T_depth.translation().norm()) +
+                        " m apart (at most 0.5 m; metres, not millimetres)");
+    }
+    c.register_depth = true;
+  }
   if (c.backend == "v4l2") {
     c.colour_device = s.text("colour_device");
     if (with_depth) {
@@ -442,53 +469,65 @@ nlohmann::json RobotConfig::to_json() const {
                     {"width_m", o.width_m},
                     {"height_m", o.height_m}});
   }
-  return {{"arm",
-           {{"model", arm.model},
-            {"host", arm.host},
-            {"port_offset", arm.port_offset},
-            {"pc_host", arm.pc_host},
-            {"headless", arm.headless},
-            {"read_timeout_ms", arm.read_timeout_ms}}},
-          {"base", {{"backend", base.backend}, {"can_interface", base.can_interface}}},
-          {"camera",
-           {{"backend", camera.backend},
-            {"colour_device", camera.colour_device},
-            {"depth_device", camera.depth_device},
-            {"depth_unit_m", camera.depth_unit_m},
-            {"max_skew_ms", camera.max_skew_ms},
-            {"recorded_dir", camera.recorded_dir},
-            {"loop", camera.loop},
-            {"fps", camera.fps},
-            {"width_px", camera.width_px},
-            {"height_px", camera.height_px},
-            {"intrinsics",
-             {{"fx_px", camera.fx_px},
-              {"fy_px", camera.fy_px},
-              {"cx_px", camera.cx_px},
-              {"cy_px", camera.cy_px}}}}},
-          {"gripper",
-           {{"backend", gripper.backend},
-            {"port", gripper.port},
-            {"baud", gripper.baud},
-            {"slave_id", gripper.slave_id},
-            {"simulated_object_width_m", gripper.simulated_object_width_m}}},
-          {"objects", objs},
-          {"hand_eye", {{"flange_T_camera", pose(flange_T_camera)}}},
-          {"base_T_arm", pose(base_T_arm)},
-          {"task_table",
-           {{"name", task_table.name},
-            {"cpus", task_table.cpus},
-            {"fifo_priority", task_table.fifo_priority},
-            {"lock_memory", task_table.lock_memory}}},
-          {"mission",
-           {{"drive_base", mission.drive_base},
-            {"workstation_x_m", mission.workstation_x_m},
-            {"workstation_y_m", mission.workstation_y_m},
-            {"workstation_yaw_rad", mission.workstation_yaw_rad},
-            {"observe_target_m", mission.observe_target_m},
-            {"observe_stand_off_m", mission.observe_stand_off_m},
-            {"stand_off_m", mission.stand_off_m},
-            {"timeout_s", mission.timeout_s}}}};
+  return {
+      {"arm",
+       {{"model", arm.model},
+        {"host", arm.host},
+        {"port_offset", arm.port_offset},
+        {"pc_host", arm.pc_host},
+        {"headless", arm.headless},
+        {"read_timeout_ms", arm.read_timeout_ms}}},
+      {"base", {{"backend", base.backend}, {"can_interface", base.can_interface}}},
+      {"camera",
+       {{"backend", camera.backend},
+        {"colour_device", camera.colour_device},
+        {"depth_device", camera.depth_device},
+        {"depth_unit_m", camera.depth_unit_m},
+        {"max_skew_ms", camera.max_skew_ms},
+        {"depth_registration",
+         camera.register_depth
+             ? nlohmann::json{{"width_px", camera.depth_registration.width_px},
+                              {"height_px", camera.depth_registration.height_px},
+                              {"intrinsics",
+                               {{"fx_px", camera.depth_registration.fx_px},
+                                {"fy_px", camera.depth_registration.fy_px},
+                                {"cx_px", camera.depth_registration.cx_px},
+                                {"cy_px", camera.depth_registration.cy_px}}},
+                              {"colour_T_depth", pose(camera.depth_registration.colour_T_depth)}}
+             : nlohmann::json(nullptr)},
+        {"recorded_dir", camera.recorded_dir},
+        {"loop", camera.loop},
+        {"fps", camera.fps},
+        {"width_px", camera.width_px},
+        {"height_px", camera.height_px},
+        {"intrinsics",
+         {{"fx_px", camera.fx_px},
+          {"fy_px", camera.fy_px},
+          {"cx_px", camera.cx_px},
+          {"cy_px", camera.cy_px}}}}},
+      {"gripper",
+       {{"backend", gripper.backend},
+        {"port", gripper.port},
+        {"baud", gripper.baud},
+        {"slave_id", gripper.slave_id},
+        {"simulated_object_width_m", gripper.simulated_object_width_m}}},
+      {"objects", objs},
+      {"hand_eye", {{"flange_T_camera", pose(flange_T_camera)}}},
+      {"base_T_arm", pose(base_T_arm)},
+      {"task_table",
+       {{"name", task_table.name},
+        {"cpus", task_table.cpus},
+        {"fifo_priority", task_table.fifo_priority},
+        {"lock_memory", task_table.lock_memory}}},
+      {"mission",
+       {{"drive_base", mission.drive_base},
+        {"workstation_x_m", mission.workstation_x_m},
+        {"workstation_y_m", mission.workstation_y_m},
+        {"workstation_yaw_rad", mission.workstation_yaw_rad},
+        {"observe_target_m", mission.observe_target_m},
+        {"observe_stand_off_m", mission.observe_stand_off_m},
+        {"stand_off_m", mission.stand_off_m},
+        {"timeout_s", mission.timeout_s}}}};
 }
 
 }  // namespace labmm::firmware::config

@@ -32,7 +32,7 @@ struct RobotBaseConfig {
 struct RobotCameraConfig {
   std::string backend;          // v4l2 | recorded
   std::string colour_device;    // v4l2: /dev/videoN
-  std::string depth_device;     // v4l2: the aligned 16-bit depth stream (optional)
+  std::string depth_device;     // v4l2: the 16-bit depth stream (optional)
   double depth_unit_m = 0.001;  // metres per depth count (v4l2 depth and recorded depth PNGs)
   double max_skew_ms = 0.0;     // v4l2 + depth: colour-depth stamp bound (default: half a frame)
   std::string recorded_dir;     // recorded: colour_NNNNNN.png [+ depth_NNNNNN.png]
@@ -41,6 +41,16 @@ struct RobotCameraConfig {
   int width_px = 640;
   int height_px = 480;
   double fx_px = 615.0, fy_px = 615.0, cx_px = 320.0, cy_px = 240.0;
+  // v4l2 + depth: the depth camera's own calibration, for a depth stream that is not registered
+  // to the colour image (a D4xx over uvcvideo); the depth is then reprojected into colour.
+  struct DepthRegistration {
+    int width_px = 0;
+    int height_px = 0;
+    double fx_px = 0.0, fy_px = 0.0, cx_px = 0.0, cy_px = 0.0;
+    Eigen::Isometry3d colour_T_depth = Eigen::Isometry3d::Identity();
+  };
+  bool register_depth = false;
+  DepthRegistration depth_registration;
 };
 
 struct RobotGripperConfig {

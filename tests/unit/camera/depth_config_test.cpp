@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include <filesystem>
+#include <regex>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
@@ -75,6 +76,33 @@ TEST_F(DepthConfig, DefaultsAreOneMillimetreAndHalfAFrame) {
   const cfg::RobotCameraConfig none = parse(kV4l2);
   EXPECT_TRUE(none.depth_device.empty());
   EXPECT_DOUBLE_EQ(none.max_skew_ms, 0.0);
+}
+
+constexpr const char* kRegistration =
+    "    depth_registration:\n"
+    "      width_px: 848\n"
+    "      height_px: 480\n"
+    "      intrinsics: {fx_px: 425, fy_px: 425, cx_px: 424, cy_px: 240}\n"
+    "      colour_T_depth: [1, 0, 0, 0.015, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+
+TEST_F(DepthConfig, ARegistrationTakesTheDepthCamerasOwnCalibration) {
+  const std::string v4l2 = std::string(kV4l2) + "    depth_device: /dev/zero\n";
+  const cfg::RobotCameraConfig c = parse(v4l2 + kRegistration);
+  ASSERT_TRUE(c.register_depth);
+  EXPECT_EQ(c.depth_registration.width_px, 848);
+  EXPECT_DOUBLE_EQ(c.depth_registration.fx_px, 425.0);
+  EXPECT_DOUBLE_EQ(c.depth_registration.colour_T_depth.translation().x(), 0.015);
+  EXPECT_FALSE(parse(v4l2).register_depth);
+  const std::string reg = kRegistration;
+  expect_refused(std::string(kV4l2) + reg, "robot.camera.depth_registration", "needs");
+  expect_refused(v4l2 + std::regex_replace(reg, std::regex("cx_px: 424"), "cx_px: 900"),
+                 "robot.camera.depth_registration.intrinsics.cx_px", "outside");
+  expect_refused(v4l2 + std::regex_replace(reg, std::regex("0.015"), "15"),
+                 "robot.camera.depth_registration.colour_T_depth", "metres, not millimetres");
+  expect_refused(v4l2 + std::regex_replace(reg, std::regex("      width_px: 848\n"), ""),
+                 "robot.camera.depth_registration.width_px", "missing");
+  expect_refused(v4l2 + std::regex_replace(reg, std::regex("1, 0, 0, 0.015"), "1, 0.2, 0, 0.015"),
+                 "robot.camera.depth_registration.colour_T_depth", "orthonormal");
 }
 
 TEST_F(DepthConfig, DepthKeysAreCheckedWithTheKeyNamed) {
