@@ -8,9 +8,11 @@
 // Each depth pixel (u, v) with depth z covers the square (u ± ½, v ± ½). Its two corners, at
 // depth z, are moved into the colour camera's frame and projected; every colour pixel whose
 // centre lies in the projected box gets z' (the point's depth in the colour frame) unless a
-// nearer surface already landed there (z-buffer). So a surface sampled more coarsely by the
-// depth camera leaves no holes, an occluded one does not show through, and pixels nothing
-// lands on stay 0 ("no measurement"), as the RgbdFrame convention says.
+// nearer surface already landed there (z-buffer; depths within 2 % are one surface, and there
+// the sample whose centre lands nearest wins, so a slope is not biased towards the camera). So
+// a surface sampled more coarsely by the depth camera leaves no holes, an occluded one does not
+// show through, and pixels nothing lands on stay 0 ("no measurement"), as the RgbdFrame
+// convention says.
 //
 // register_depth() does not allocate (the output and the per-column/row rays are made at
 // construction); it is a few milliseconds for VGA on one core, in the camera thread.
@@ -48,9 +50,13 @@ class DepthRegistration {
 
  private:
   DepthRegistrationConfig config_;
-  std::vector<double> ray_x_;  // (u - cx) / fx at the depth pixels' column edges (width + 1)
-  std::vector<double> ray_y_;  // (v - cy) / fy at the row edges (height + 1)
+  // R (x, 0, 0) at the depth pixels' column edges (width + 1) and R (0, y, 1) at the row edges
+  // (height + 1), x = (u - cx) / fx, y = (v - cy) / fy: a corner's ray in the colour frame is a
+  // sum of two of them.
+  std::vector<Eigen::Vector3d> col_rays_;
+  std::vector<Eigen::Vector3d> row_rays_;
   std::vector<std::uint16_t> out_;
+  std::vector<float> centre_d2_;  // squared distance from each pixel to its sample's centre
 };
 
 }  // namespace labmm::drivers::camera
