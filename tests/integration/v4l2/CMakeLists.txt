@@ -3,13 +3,15 @@
 # machine's kernel cannot load modules. The kernel .deb is downloaded once and cached
 # (~/.cache/labmm/qemu, or $LABMM_QEMU_CACHE). Not part of the sanitizer trees.
 # The guest also runs the colour/depth pairing on vivid's stream. labmm_camera links OpenCV,
-# which Debian ships only as shared libraries, so the pairing's one source file (std and
-# core/runtime headers only) is compiled into the static guest instead.
+# which is not linked statically here, so the pairing's two source files (std, Eigen's headers
+# and core/runtime headers only) are compiled into the static guest instead.
 if(NOT LABMM_SANITIZE)
   add_executable(v4l2_qemu_guest_test v4l2_qemu_guest_test.cpp v4l2_pairing_guest_test.cpp
-    ${PROJECT_SOURCE_DIR}/drivers/camera/src/depth_pairing_source.cpp)
+    ${PROJECT_SOURCE_DIR}/drivers/camera/src/depth_pairing_source.cpp
+    ${PROJECT_SOURCE_DIR}/drivers/camera/src/depth_registration.cpp)
   target_include_directories(v4l2_qemu_guest_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/camera/include)
-  target_link_libraries(v4l2_qemu_guest_test PRIVATE labmm_build labmm_test_support labmm_linux)
+  target_link_libraries(v4l2_qemu_guest_test PRIVATE labmm_build labmm_test_support labmm_linux
+    Eigen3::Eigen)
   target_link_options(v4l2_qemu_guest_test PRIVATE -static)
   add_test(NAME v4l2_qemu
     COMMAND "${PROJECT_SOURCE_DIR}/toolchain/qemu/run_qemu_guest.sh" v4l2
