@@ -93,6 +93,9 @@ for m in "${V4L2_ROOTS[@]}"; do
   printf '%s\n' "${ORDER[@]}" >"$OUT.tmp/$m.order"
   log "$m needs: ${ORDER[*]}"
 done
-rm -rf "$OUT"
-mv "$OUT.tmp" "$OUT"
+# File by file, by rename: a cache filled by an older version of this script (CAN modules only)
+# gains the new files while a test that already resolved it may still be copying from it.
+mkdir -p "$OUT"
+for f in "$OUT.tmp"/*; do mv -f "$f" "$OUT/"; done
+rmdir "$OUT.tmp"
 echo "$OUT"
