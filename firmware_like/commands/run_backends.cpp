@@ -58,13 +58,18 @@ class V4l2DepthStream final : public drivers::camera::DepthStream {
   lx::V4l2DepthCapture& capture() { return capture_; }
   drivers::camera::DepthStatus next(drivers::camera::DepthFrame16& out, int timeout_ms) override {
     lx::V4l2DepthFrame f;
-    switch (capture_.next(f, timeout_ms)) {
-      case lx::V4l2Status::kTimeout:
-        return drivers::camera::DepthStatus::kTimeout;
-      case lx::V4l2Status::kError:
-        return drivers::camera::DepthStatus::kError;
-      case lx::V4l2Status::kOk:
-        break;
+    // A frame the driver flags V4L2_BUF_FLAG_ERROR (a damaged USB transfer) is skipped: the
+    // next one already queued is taken instead, or none.
+    for (int wait = timeout_ms;; wait = 0) {
+      switch (capture_.next(f, wait)) {
+        case lx::V4l2Status::kTimeout:
+          return drivers::camera::DepthStatus::kTimeout;
+        case lx::V4l2Status::kError:
+          return drivers::camera::DepthStatus::kError;
+        case lx::V4l2Status::kOk:
+          break;
+      }
+      if (!f.error_flag) break;
     }
     out.image = {f.data, f.width, f.height, f.stride_bytes, 0.001};
     out.stamp_ns = f.monotonic_stamp ? f.stamp_ns : clock_.now_ns();
