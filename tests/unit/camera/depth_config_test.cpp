@@ -93,6 +93,14 @@ TEST_F(DepthConfig, ARegistrationTakesTheDepthCamerasOwnCalibration) {
   EXPECT_DOUBLE_EQ(c.depth_registration.fx_px, 425.0);
   EXPECT_DOUBLE_EQ(c.depth_registration.colour_T_depth.translation().x(), 0.015);
   EXPECT_FALSE(parse(v4l2).register_depth);
+  // `labmm run --check` prints what was resolved.
+  const nlohmann::json j = cfg::parse_robot_config(robot(v4l2 + kRegistration), dir_).to_json();
+  EXPECT_EQ(j["camera"]["depth_registration"]["width_px"], 848);
+  EXPECT_EQ(j["camera"]["depth_registration"]["colour_T_depth"][3], 0.015);
+  EXPECT_NEAR(j["camera"]["max_skew_ms"].get<double>(), 1000.0 / 60.0, 1e-9);
+  EXPECT_TRUE(cfg::parse_robot_config(robot(v4l2), dir_)
+                  .to_json()["camera"]["depth_registration"]
+                  .is_null());
   const std::string reg = kRegistration;
   expect_refused(std::string(kV4l2) + reg, "robot.camera.depth_registration", "needs");
   expect_refused(v4l2 + std::regex_replace(reg, std::regex("cx_px: 424"), "cx_px: 900"),
