@@ -213,6 +213,17 @@ RobotBaseConfig parse_base(const YAML::Node& n) {
   return b;
 }
 
+// `{fx_px, fy_px, cx_px, cy_px}` of a width x height image (the principal point inside it),
+// into fx, fy, cx, cy.
+void parse_intrinsics(const YAML::Node& n, const std::string& path, int width_px, int height_px,
+                      std::array<double*, 4> out) {
+  const Section k(n, path, {"fx_px", "fy_px", "cx_px", "cy_px"});
+  *out[0] = k.number("fx_px", 1.0, 1e5, std::nullopt);
+  *out[1] = k.number("fy_px", 1.0, 1e5, std::nullopt);
+  *out[2] = k.number("cx_px", 0.0, width_px, std::nullopt);
+  *out[3] = k.number("cy_px", 0.0, height_px, std::nullopt);
+}
+
 RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir) {
   const Section s(
       n, "robot.camera",
@@ -244,12 +255,8 @@ RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir)
     RobotCameraConfig::DepthRegistration& d = c.depth_registration;
     d.width_px = r.integer("width_px", 16, 8192, std::nullopt);
     d.height_px = r.integer("height_px", 16, 8192, std::nullopt);
-    const Section k(r.required("intrinsics"), "robot.camera.depth_registration.intrinsics",
-                    {"fx_px", "fy_px", "cx_px", "cy_px"});
-    d.fx_px = k.number("fx_px", 1.0, 1e5, std::nullopt);
-    d.fy_px = k.number("fy_px", 1.0, 1e5, std::nullopt);
-    d.cx_px = k.number("cx_px", 0.0, d.width_px, std::nullopt);
-    d.cy_px = k.number("cy_px", 0.0, d.height_px, std::nullopt);
+    parse_intrinsics(r.required("intrinsics"), r.at("intrinsics"), d.width_px, d.height_px,
+                     {&d.fx_px, &d.fy_px, &d.cx_px, &d.cy_px});
     d.colour_T_depth = pose_of(r.required("colour_T_depth"), r.at("colour_T_depth"));
     // The two imagers of one camera are centimetres apart, not metres: a bigger offset is a
     // transform in the wrong unit or the wrong direction.
@@ -285,12 +292,8 @@ RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir)
                         drivers::camera::RecordedSequenceSource::colour_name(0));
     }
   }
-  const Section k(s.required("intrinsics"), "robot.camera.intrinsics",
-                  {"fx_px", "fy_px", "cx_px", "cy_px"});
-  c.fx_px = k.number("fx_px", 1.0, 1e5, std::nullopt);
-  c.fy_px = k.number("fy_px", 1.0, 1e5, std::nullopt);
-  c.cx_px = k.number("cx_px", 0.0, c.width_px, std::nullopt);
-  c.cy_px = k.number("cy_px", 0.0, c.height_px, std::nullopt);
+  parse_intrinsics(s.required("intrinsics"), s.at("intrinsics"), c.width_px, c.height_px,
+                   {&c.fx_px, &c.fy_px, &c.cx_px, &c.cy_px});
   return c;
 }
 
