@@ -14,8 +14,13 @@ CaptureSource::~CaptureSource() = default;
 
 bool CaptureSource::open() {
   capture_ = std::make_unique<cv::VideoCapture>();
-  const bool ok = config_.path.empty() ? capture_->open(config_.device, cv::CAP_V4L2)
-                                       : capture_->open(config_.path);
+  // A device node goes to OpenCV's V4L2 backend by name: left to CAP_ANY a path may be tried by
+  // FFmpeg or GStreamer first, whose frames do not carry the driver's timestamps (the depth
+  // pairing compares those).
+  const bool device_node = config_.path.rfind("/dev/", 0) == 0;
+  const bool ok = config_.path.empty()
+                      ? capture_->open(config_.device, cv::CAP_V4L2)
+                      : capture_->open(config_.path, device_node ? cv::CAP_V4L2 : cv::CAP_ANY);
   if (!ok) {
     failed_ = true;
     return false;
