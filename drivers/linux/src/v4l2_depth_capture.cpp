@@ -261,7 +261,7 @@ V4l2Status V4l2DepthCapture::next(V4l2DepthFrame& frame, int timeout_ms) {
     ++stats_.short_frames;
     return requeue_held() ? V4l2Status::kTimeout : V4l2Status::kError;
   }
-  if (have_sequence_ && b.sequence != last_sequence_ + 1) {
+  if (have_sequence_ && b.sequence > last_sequence_ + 1) {  // (a driver restarting at 0: no gap)
     stats_.sequence_gaps += b.sequence - last_sequence_ - 1;
   }
   have_sequence_ = true;
