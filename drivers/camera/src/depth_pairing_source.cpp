@@ -34,6 +34,7 @@ DepthStatus DepthPairingSource::pull(int timeout_ms) {
   const DepthStatus st = depth_->next(in, timeout_ms);
   if (st != DepthStatus::kOk) return st;
   ++stats_.depth_frames;
+  stalled_ = false;
   const rt::DepthView16& image = in.image;
   if (image.data == nullptr || image.width != config_.width_px ||
       image.height != config_.height_px) {
@@ -66,6 +67,9 @@ DepthStatus DepthPairingSource::pull(int timeout_ms) {
 }
 
 bool DepthPairingSource::worth_waiting(std::int64_t colour_ns) const {
+  // After a wait in vain, not again until the stream delivers: a stalled depth camera must not
+  // slow every colour frame down by wait_ms.
+  if (stalled_) return false;
   if (!have_depth_) return true;
   const std::int64_t behind = colour_ns - newest_ns_;
   if (behind <= 0) return false;  // a depth frame at or after the colour frame is held already
@@ -93,7 +97,10 @@ rt::FrameStatus DepthPairingSource::try_next(rt::RgbdFrame& frame) {
        ++k) {
     ++stats_.waits;
     ds = pull(config_.wait_ms);
-    if (ds == DepthStatus::kTimeout) ++stats_.wait_timeouts;
+    if (ds == DepthStatus::kTimeout) {
+      ++stats_.wait_timeouts;
+      stalled_ = true;
+    }
     if (ds != DepthStatus::kOk) break;
   }
   if (ds == DepthStatus::kError) return rt::FrameStatus::kError;

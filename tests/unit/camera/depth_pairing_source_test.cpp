@@ -184,6 +184,21 @@ TEST(DepthPairing, NoDepthBeyondTheSkewBound) {
   EXPECT_EQ(rig->source->stats().wait_timeouts, 1u);
 }
 
+TEST(DepthPairing, AStalledDepthStreamCostsOneWaitNotOnePerFrame) {
+  // Two depth frames, then nothing for the rest of the run.
+  std::vector<std::int64_t> colour;
+  for (int i = 0; i < 10; ++i) colour.push_back(100 + 33 * i);
+  auto rig = make_rig(colour, {at(67, 2, 1), at(100, 2, 2)});
+  for (int i = 0; i < 10; ++i) {
+    rt::RgbdFrame f;
+    ASSERT_EQ(rig->source->try_next(f), rt::FrameStatus::kOk);
+  }
+  EXPECT_EQ(rig->source->stats().waits, 1u);
+  EXPECT_EQ(rig->source->stats().wait_timeouts, 1u);
+  EXPECT_EQ(rig->t.waited_ns, 50 * kMs);       // one wait_ms
+  EXPECT_EQ(rig->source->stats().paired, 1u);  // only the first colour frame has a partner
+}
+
 TEST(DepthPairing, DepthOfAnotherSizeIsDroppedAndCounted) {
   std::deque<ScriptedDepth> d{at(100, 2, 1)};
   d.front().width = kW / 2;

@@ -10,7 +10,9 @@
 // driver gets its buffers back at once). When the newest depth frame is older than the colour
 // frame by more than half the depth period, the next depth frame may be nearer: the source then
 // waits for it, at most wait_ms, and only if it can fall within max_skew_ns. So with streams at
-// the same rate every colour frame is paired, and no wait is longer than needed.
+// the same rate every colour frame is paired, and no wait is longer than needed. After a wait in
+// vain it does not wait again until the depth stream delivers (a stalled depth camera costs
+// the colour stream one wait, not one per frame).
 //
 // try_next() calls the colour source's try_next() and may wait on the depth stream: run it
 // where waiting is allowed (ThreadedRgbdSource's thread), not in a cyclic task. Buffers are
@@ -86,6 +88,7 @@ class DepthPairingSource final : public core::runtime::RgbdSource {
   std::int64_t newest_ns_ = 0;
   std::int64_t period_ns_ = 0;  // the depth stream's mean frame interval (0: unknown)
   bool have_depth_ = false;
+  bool stalled_ = false;  // the last wait timed out and nothing has come since
   DepthPairingStats stats_;
 };
 
