@@ -142,7 +142,9 @@ PairingRun pair(double depth_fps, double colour_fps, double max_skew_ms, int fra
 
 TEST(V4l2PairingOnVivid, SameRateStreamsPairEveryFrameWithTheNearest) {
   const int frames = static_cast<int>(labmm::test::case_count(50));
-  const PairingRun r = pair(25.0, 25.0, 20.0, frames);  // half a frame: every frame has a partner
+  // Half a frame (20 ms) plus room for the two streams' jitter: every frame has a partner even
+  // when their phases are half a frame apart.
+  const PairingRun r = pair(25.0, 25.0, 24.0, frames);
   std::printf(
       "pairing 25/25 fps: %d of %d paired, %d nearest, max |skew| %.2f ms, %llu waits, "
       "%.2f s for %d frames\n",
