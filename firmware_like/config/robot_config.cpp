@@ -213,22 +213,71 @@ RobotBaseConfig parse_base(const YAML::Node& n) {
   return b;
 }
 
+// `{fx_px, fy_px, cx_px, cy_px}` of a width x height image (the principal point inside it),
+// into fx, fy, cx, cy.
+void parse_intrinsics(const YAML::Node& n, const std::string& path, int width_px, int height_px,
+                      std::array<double*, 4> out) {
+  const Section k(n, path, {"fx_px", "fy_px", "cx_px", "cy_px"});
+  *out[0] = k.number("fx_px", 1.0, 1e5, std::nullopt);
+  *out[1] = k.number("fy_px", 1.0, 1e5, std::nullopt);
+  *out[2] = k.number("cx_px", 0.0, width_px, std::nullopt);
+  *out[3] = k.number("cy_px", 0.0, height_px, std::nullopt);
+}
+
 RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir) {
-  const Section s(n, "robot.camera",
-                  {"backend", "colour_device", "depth_device", "recorded_dir", "loop", "fps",
-                   "width_px", "height_px", "intrinsics"});
+  const Section s(
+      n, "robot.camera",
+      {"backend", "colour_device", "depth_device", "depth_unit_m", "max_skew_ms",
+       "depth_registration", "recorded_dir", "loop", "fps", "width_px", "height_px", "intrinsics"});
   RobotCameraConfig c;
   c.backend = s.one_of("backend", {"v4l2", "recorded"});
   c.fps = s.number("fps", 1.0, 240.0, 30.0);
   c.width_px = s.integer("width_px", 16, 8192, 640);
   c.height_px = s.integer("height_px", 16, 8192, 480);
+  // A D4xx's Z16 counts 1 mm by default (its depth units setting can make that 0.1 mm).
+  c.depth_unit_m = s.number("depth_unit_m", 1e-6, 0.1, 0.001);
+  // Values first, devices after, so a file for another machine is checked as far as it can be.
+  const bool with_depth = c.backend == "v4l2" && s.has("depth_device");
+  if (s.has("max_skew_ms") && !with_depth) {
+    throw ConfigError(s.at("max_skew_ms") + ": needs robot.camera.depth_device (backend v4l2)");
+  }
+  // Streams at the same rate are never more than half a frame apart: the default pairs every
+  // frame of two free-running streams, and a bound above a whole frame would pair stale depth.
+  const double frame_ms = 1000.0 / c.fps;
+  c.max_skew_ms = with_depth ? s.number("max_skew_ms", 0.1, frame_ms, frame_ms / 2.0) : 0.0;
+  if (s.has("depth_registration")) {
+    if (!with_depth) {
+      throw ConfigError(s.at("depth_registration") +
+                        ": needs robot.camera.depth_device (backend v4l2)");
+    }
+    const Section r(s.node("depth_registration"), "robot.camera.depth_registration",
+                    {"width_px", "height_px", "intrinsics", "colour_T_depth"});
+    RobotCameraConfig::DepthRegistration& d = c.depth_registration;
+    d.width_px = r.integer("width_px", 16, 8192, std::nullopt);
+    d.height_px = r.integer("height_px", 16, 8192, std::nullopt);
+    parse_intrinsics(r.required("intrinsics"), r.at("intrinsics"), d.width_px, d.height_px,
+                     {&d.fx_px, &d.fy_px, &d.cx_px, &d.cy_px});
+    d.colour_T_depth = pose_of(r.required("colour_T_depth"), r.at("colour_T_depth"));
+    // The two imagers of one camera are centimetres apart, not metres: a bigger offset is a
+    // transform in the wrong unit or the wrong direction.
+    if (d.colour_T_depth.translation().norm() > 0.5) {
+      throw ConfigError(r.at("colour_T_depth") + ": the cameras are " +
+                        show(d.colour_T_depth.translation().norm()) +
+                        " m apart (at most 0.5 m; metres, not millimetres)");
+    }
+    c.register_depth = true;
+  }
   if (c.backend == "v4l2") {
     c.colour_device = s.text("colour_device");
-    require_char_device(s, "colour_device", c.colour_device);
-    if (s.has("depth_device")) {
+    if (with_depth) {
       c.depth_device = s.text("depth_device");
-      require_char_device(s, "depth_device", c.depth_device);
+      if (c.depth_device == c.colour_device) {
+        throw ConfigError(s.at("depth_device") + ": '" + c.depth_device +
+                          "' is the colour device; the depth stream is another V4L2 node");
+      }
     }
+    require_char_device(s, "colour_device", c.colour_device);
+    if (with_depth) require_char_device(s, "depth_device", c.depth_device);
   } else {
     c.recorded_dir = resolve(base_dir, s.text("recorded_dir"));
     c.loop = s.boolean("loop", false);
@@ -243,12 +292,8 @@ RobotCameraConfig parse_camera(const YAML::Node& n, const std::string& base_dir)
                         drivers::camera::RecordedSequenceSource::colour_name(0));
     }
   }
-  const Section k(s.required("intrinsics"), "robot.camera.intrinsics",
-                  {"fx_px", "fy_px", "cx_px", "cy_px"});
-  c.fx_px = k.number("fx_px", 1.0, 1e5, std::nullopt);
-  c.fy_px = k.number("fy_px", 1.0, 1e5, std::nullopt);
-  c.cx_px = k.number("cx_px", 0.0, c.width_px, std::nullopt);
-  c.cy_px = k.number("cy_px", 0.0, c.height_px, std::nullopt);
+  parse_intrinsics(s.required("intrinsics"), s.at("intrinsics"), c.width_px, c.height_px,
+                   {&c.fx_px, &c.fy_px, &c.cx_px, &c.cy_px});
   return c;
 }
 
@@ -427,6 +472,16 @@ nlohmann::json RobotConfig::to_json() const {
                     {"width_m", o.width_m},
                     {"height_m", o.height_m}});
   }
+  nlohmann::json depth_registration_json = nullptr;
+  if (camera.register_depth) {
+    const RobotCameraConfig::DepthRegistration& d = camera.depth_registration;
+    depth_registration_json = {
+        {"width_px", d.width_px},
+        {"height_px", d.height_px},
+        {"intrinsics",
+         {{"fx_px", d.fx_px}, {"fy_px", d.fy_px}, {"cx_px", d.cx_px}, {"cy_px", d.cy_px}}},
+        {"colour_T_depth", pose(d.colour_T_depth)}};
+  }
   return {{"arm",
            {{"model", arm.model},
             {"host", arm.host},
@@ -439,6 +494,9 @@ nlohmann::json RobotConfig::to_json() const {
            {{"backend", camera.backend},
             {"colour_device", camera.colour_device},
             {"depth_device", camera.depth_device},
+            {"depth_unit_m", camera.depth_unit_m},
+            {"max_skew_ms", camera.max_skew_ms},
+            {"depth_registration", depth_registration_json},
             {"recorded_dir", camera.recorded_dir},
             {"loop", camera.loop},
             {"fps", camera.fps},
