@@ -12,7 +12,7 @@ namespace {
 cv::Ptr<cv::Feature2D> make_feature(const DetectorConfig& c, int max_features) {
   switch (c.feature) {
     case FeatureType::kSift:
-      return cv::SIFT::create(max_features, c.sift_octave_layers);
+      return cv::SIFT::create(max_features, c.sift_octave_layers, c.sift_contrast_threshold);
     case FeatureType::kOrb:
       return cv::ORB::create(max_features > 0 ? max_features : 2000, 1.2F, 8, 15, 0, 2,
                              cv::ORB::HARRIS_SCORE, 15);
@@ -57,7 +57,7 @@ TemplateMatcher::TemplateMatcher(const DetectorConfig& config, const cv::Mat& te
         throw std::invalid_argument("FLANN kd-tree needs float descriptors (SIFT); use LSH");
       }
       matcher_ = cv::makePtr<cv::FlannBasedMatcher>(
-          cv::makePtr<cv::flann::KDTreeIndexParams>(4),
+          cv::makePtr<cv::flann::KDTreeIndexParams>(config.flann_trees),
           cv::makePtr<cv::flann::SearchParams>(config.flann_checks));
       break;
     case MatcherType::kFlannLsh:

@@ -70,7 +70,7 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
   const cv::Rect whole(0, 0, grey_.cols, grey_.rows);
   Detection d = detect_at(frame, only, scaled ? s : 1.0, whole);
   if (!d.detected && scaled && config_.full_resolution_fallback) {
-    Detection full = detect_at(frame, only, 1.0, whole);
+    Detection full = detect_at(frame, only, std::clamp(config_.fallback_scale, s, 1.0), whole);
     if (full.detected || static_cast<int>(full.gate) > static_cast<int>(d.gate)) {
       d = std::move(full);
     }

@@ -13,3 +13,6 @@ if(TARGET bench_perception AND VISP_FOUND)
   target_include_directories(bench_perception SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
   target_link_libraries(bench_perception PRIVATE ${VISP_LIBRARIES})
 endif()
+
+# bench_redetect: one re-detection, configuration against configuration, on the same frames.
+labmm_add_benchmark(NAME bench_redetect SOURCES bench_redetect.cpp LIBS labmm_vision)

@@ -8,10 +8,12 @@
 //
 //   bench_perception [--frames N] [--sequences M] [--seed S] [--baseline]
 //
-// --baseline also runs, on the same frames, labmm's pipeline as it was before issue 4's second
-// round (unbounded tracker search with the full-resolution retry, every template feature, no
-// depth occlusion mask, no residual trimming) and prints its figures with a `baseline_` prefix
-// and the ratios against it: the A/B comparison, side by side in one process.
+// --baseline also runs, on the same frames, labmm's pipeline as main had it at the start of
+// issue 4's third round (½-scale detection, full-resolution retry, 32 FLANN checks, 1500
+// search features) and prints its figures with a `baseline_` prefix and the ratios against
+// it: the A/B comparison, side by side in one process. --no-source skips the source's method
+// (quicker runs; its figures are then meaningless). Every latency is also given in thread CPU
+// time (`*_cpu_ms_*`), the figure that a machine shared with other builds does not inflate.
 //
 // Figures (RESULT lines, last): see docs/vision.md.
 #include <malloc.h>
@@ -28,6 +30,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "bench_support.hpp"
 #include "labmm/core/vision/benchmark_assets.hpp"
 #include "labmm/core/vision/planar_detector.hpp"
 #include "labmm/core/vision/planar_tracker.hpp"
@@ -42,33 +45,11 @@
 namespace {
 
 using namespace labmm::core::vision;
-using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) {
-    return std::nan("");
-  }
-  std::sort(v.begin(), v.end());
-  const double idx = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(idx));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) {
-    return std::nan("");
-  }
-  double s = 0.0;
-  for (const double x : v) {
-    s += x;
-  }
-  return s / static_cast<double>(v.size());
-}
+using labmm::bench::detection_correct;
+using labmm::bench::mean;
+using labmm::bench::percentile;
+using labmm::bench::Stopwatch;
 
 // Counts and errors of one method.
 struct Stats {
@@ -79,6 +60,8 @@ struct Stats {
   std::vector<double> rot_deg;
   std::vector<double> redetect_ms;
   std::vector<double> update_ms;
+  std::vector<double> redetect_cpu_ms;  // thread CPU time of the same calls
+  std::vector<double> update_cpu_ms;
   int track_frames = 0;
   int track_ok = 0;
 
@@ -92,22 +75,6 @@ struct PoseErr {
   std::vector<double> pos_mm;
   std::vector<double> rot_deg;
 };
-
-bool detection_correct(const Detection& d, const SceneTruth& truth, const PlanarTemplate& tpl) {
-  if (!d.detected || !truth.present || d.template_index != truth.object_index) {
-    return false;
-  }
-  std::array<cv::Point2d, 4> gt{};
-  if (!project_corners(truth.h, tpl.width_px(), tpl.height_px(), gt)) {
-    return false;
-  }
-  const double diag = cv::norm(gt[0] - gt[2]);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < 4; ++i) {
-    worst = std::max(worst, cv::norm(d.corners[i] - gt[i]));
-  }
-  return worst <= std::max(4.0, 0.04 * diag);
-}
 
 void add_pose_error(const ObjectPose& p, const SceneTruth& truth, std::vector<double>& pos_mm,
                     std::vector<double>& rot_deg) {
@@ -128,12 +95,19 @@ void score_frame(Stats& s, const Detection& d, const SceneTruth& truth, const Pl
   }
 }
 
-// labmm's pipeline before the second round of issue 4 (the A/B peer of --baseline).
+// labmm's pipeline as main had it at the start of issue 4's third round (84e2b78), the A/B
+// peer of --baseline: every field this round changed, set back.
 DetectorConfig baseline_config() {
   DetectorConfig c;
-  c.min_feature_image_px = 0.0;
-  c.depth_occlusion_mask = false;
-  c.trim_residuals = false;
+  c.detect_scale = 0.5;
+  c.fallback_scale = 1.0;
+  c.flann_checks = 32;
+  return c;
+}
+
+TrackerConfig baseline_tracker_config() {
+  TrackerConfig c;
+  c.search_max_features = 1500;
   return c;
 }
 
@@ -153,6 +127,10 @@ void print_method(const char* prefix, const Stats& s, bool tracking) {
   std::printf("RESULT %stracking_accuracy %.5f fraction\n", prefix,
               s.track_frames > 0 ? static_cast<double>(s.track_ok) / s.track_frames : 0.0);
   std::printf("RESULT %sfps %.2f Hz\n", prefix, 1000.0 / mean(upd));
+  const std::vector<double>& cpu = tracking ? s.update_cpu_ms : s.redetect_cpu_ms;
+  std::printf("RESULT %spose_update_cpu_ms_p50 %.3f ms\n", prefix, percentile(cpu, 0.5));
+  std::printf("RESULT %spose_update_cpu_ms_p99 %.3f ms\n", prefix, percentile(cpu, 0.99));
+  std::printf("RESULT %sredetect_cpu_ms_p50 %.3f ms\n", prefix, percentile(s.redetect_cpu_ms, 0.5));
 }
 
 }  // namespace
@@ -162,10 +140,13 @@ int main(int argc, char** argv) {
   int sequences = -1;
   std::uint64_t seed = 1;
   bool baseline = false;
+  bool run_source = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--baseline") {
       baseline = true;
+    } else if (a == "--no-source") {
+      run_source = false;  // quicker iterations; the seed_method_ figures are then empty
     } else if ((a == "--frames" || a == "--sequences" || a == "--seed") && i + 1 < argc) {
       const long long v = std::atoll(argv[++i]);
       if (v < 0) {
@@ -182,7 +163,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_perception [--frames N] [--sequences M] [--seed S] "
-                   "[--baseline]\n");
+                   "[--baseline] [--no-source]\n");
       return 2;
     }
   }
@@ -217,8 +198,7 @@ int main(int argc, char** argv) {
     }
   }
   PlanarTracker tracker(labmm_det);
-  TrackerConfig base_tracker_config;
-  base_tracker_config.bounded_search = false;
+  TrackerConfig base_tracker_config = baseline_tracker_config();
   PlanarTracker base_tracker(base_det, base_tracker_config);
   RgbdRenderer renderer;
   RenderedFrame rendered;
@@ -247,23 +227,26 @@ int main(int argc, char** argv) {
     // The baseline goes first on every other frame: whoever runs first on a fresh frame meets
     // other caches than whoever runs second, and alternating takes that out of the ratios.
     auto run_baseline = [&] {
-      const auto tb = Clock::now();
+      const Stopwatch tb;
       const Detection db = base_det.detect(view);
-      base.redetect_ms.push_back(ms_since(tb));
+      base.redetect_ms.push_back(tb.wall_ms());
+      base.redetect_cpu_ms.push_back(tb.cpu_ms());
       score_frame(base, db, gt, gt.present ? &base_det.template_at(gt.object_index) : nullptr);
     };
     if (baseline && f % 2 == 1) {
       run_baseline();
     }
-    auto t0 = Clock::now();
+    const Stopwatch t0;
     const Detection d = labmm_det.detect(view);
-    lab.redetect_ms.push_back(ms_since(t0));
+    lab.redetect_ms.push_back(t0.wall_ms());
+    lab.redetect_cpu_ms.push_back(t0.cpu_ms());
     if (baseline && f % 2 == 0) {
       run_baseline();
     }
-    t0 = Clock::now();
-    const Detection ds = seed_det.detect(view);
-    src.redetect_ms.push_back(ms_since(t0));
+    const Stopwatch ts;
+    const Detection ds = run_source ? seed_det.detect(view) : Detection{};
+    src.redetect_ms.push_back(ts.wall_ms());
+    src.redetect_cpu_ms.push_back(ts.cpu_ms());
 
     for (auto* pr : {&lab, &src}) {
       pr->present += gt.present ? 1 : 0;
@@ -346,9 +329,10 @@ int main(int argc, char** argv) {
       FrameView view{rendered.colour, rendered.depth_mm, 0.001, camera};
       const SceneTruth& gt = sc.truth;
       auto run_baseline = [&] {
-        const auto tb = Clock::now();
+        const Stopwatch tb;
         const TrackUpdate ub = base_tracker.update(view);
-        base.update_ms.push_back(ms_since(tb));
+        base.update_ms.push_back(tb.wall_ms());
+        base.update_cpu_ms.push_back(tb.cpu_ms());
         const PlanarTemplate* bt = gt.present ? &base_det.template_at(gt.object_index) : nullptr;
         score_frame(base, ub.detection, gt, bt);
         if (gt.present) {
@@ -362,16 +346,27 @@ int main(int argc, char** argv) {
       if (baseline && frame_index % 2 == 1) {
         run_baseline();
       }
-      auto t0 = Clock::now();
+      const Stopwatch t0;
       const TrackUpdate u = tracker.update(view);
-      const double ms = ms_since(t0);
+      const double ms = t0.wall_ms();
+      const double cpu_ms = t0.cpu_ms();
       lab.update_ms.push_back(ms);
+      lab.update_cpu_ms.push_back(cpu_ms);
+      if (cpu_ms > 20.0) {
+        // The frames behind the p99: which state, which search attempt.
+        std::fprintf(stderr,
+                     "labmm slow frame: sequence %d frame %d %.1f ms (cpu %.1f) present %d state "
+                     "%d redetected %d gate %s\n",
+                     q, frame_index, ms, cpu_ms, gt.present ? 1 : 0, static_cast<int>(u.state),
+                     u.redetected ? 1 : 0, to_string(u.detection.gate));
+      }
       if (baseline && frame_index % 2 == 0) {
         run_baseline();
       }
-      t0 = Clock::now();
-      const Detection ds = seed_det.detect(view);
-      src.update_ms.push_back(ms_since(t0));
+      const Stopwatch ts;
+      const Detection ds = run_source ? seed_det.detect(view) : Detection{};
+      src.update_ms.push_back(ts.wall_ms());
+      src.update_cpu_ms.push_back(ts.cpu_ms());
       const PlanarTemplate* tpl = gt.present ? &labmm_det.template_at(gt.object_index) : nullptr;
       lab.present += gt.present ? 1 : 0;
       src.present += gt.present ? 1 : 0;
@@ -452,6 +447,10 @@ int main(int argc, char** argv) {
                 percentile(lab.redetect_ms, 0.5) / percentile(base.redetect_ms, 0.5));
     std::printf("RESULT fps_vs_baseline_ratio %.4f x\n",
                 mean(base.update_ms) / mean(lab.update_ms));
+    std::printf("RESULT pose_update_cpu_p99_vs_baseline_ratio %.4f x\n",
+                percentile(lab.update_cpu_ms, 0.99) / percentile(base.update_cpu_ms, 0.99));
+    std::printf("RESULT redetect_cpu_vs_baseline_ratio %.4f x\n",
+                percentile(lab.redetect_cpu_ms, 0.5) / percentile(base.redetect_cpu_ms, 0.5));
   }
   std::printf("RESULT three_point_pose_error_mm_mean %.3f mm\n", mean(est_a.pos_mm));
   std::printf("RESULT three_point_rot_error_deg_median %.3f deg\n", percentile(est_a.rot_deg, 0.5));

@@ -42,13 +42,21 @@ struct DetectorConfig {
   MatchFilter filter = MatchFilter::kUnique;
   HomographyMethod homography = HomographyMethod::kUsac;
   PoseMethod pose = PoseMethod::kAuto;
-  double ratio = 0.75;        // Lowe's ratio test
-  double detect_scale = 0.5;  // features found on the image resized by this factor
-  // Nothing found at detect_scale < 1: try once more at full resolution (a small, far or partly
-  // hidden cover). Costs a full-frame detection only on frames that would otherwise be misses.
+  double ratio = 0.75;  // Lowe's ratio test
+  // Features found on the image resized by this factor. SIFT doubles its input for its first
+  // octave, so the cost follows scale²: 0.4 costs 0.64 of ½ and, on the benchmark's 600 single
+  // frames (seeds 1 and 2), missed one cover more than ½, which the 0.7 retry below finds.
+  double detect_scale = 0.4;
+  // Nothing found at detect_scale < 1: try once more at fallback_scale (a small, far or partly
+  // hidden cover). Costs a larger detection only on frames that would otherwise be misses.
   bool full_resolution_fallback = true;
+  // 0.7, not 1: it found every cover the full-resolution retry found on those frames (a far
+  // cover is often found *only* at 0.7, as SIFT's doubled first octave of a 0.7 image resolves
+  // it better than the 3000-feature budget of the full frame does) for half its cost.
+  double fallback_scale = 0.7;
   int sift_octave_layers = 3;
-  int max_scene_features = 1500;  // 0: no limit (binary detectors need one)
+  double sift_contrast_threshold = 0.04;  // OpenCV's default (Lowe's 0.03 over 3 layers)
+  int max_scene_features = 1500;          // 0: no limit (binary detectors need one)
   int max_template_features = 0;  // 0: all (a capped template keeps only fine-scale features)
   // Template features too fine to ever be seen: at the nearest working distance the template is
   // magnified by m = focal · (metric width / pixel width) / distance, and a template feature of
@@ -69,7 +77,10 @@ struct DetectorConfig {
   double occlusion_margin = 0.04;  // nearer than the plane by this fraction of Z (≥ 8 mm)
   int max_track_points = 160;      // template points used by refinement and tracking
   int min_depth_samples = 60;      // fewer valid depth pixels: (b) is not used
-  int flann_checks = 32;
+  int flann_trees = 4;
+  // 16 checks (of 4 trees over ≈ 2.5 k template descriptors) lost no detection against 32 on
+  // 600 single frames and halve the matching's ≈ 20 % of a detection; 2 trees did lose one.
+  int flann_checks = 16;
   std::uint64_t seed = 1;  // FLANN index builds and the depth-plane RANSAC
   GateConfig gates;
 };
