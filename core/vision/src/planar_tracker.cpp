@@ -31,6 +31,33 @@ void PlanarTracker::remember_plane(const Detection& d) {
   }
 }
 
+bool PlanarTracker::last_region(const cv::Size& size, cv::Rect& region) const {
+  if (!has_last_ || template_index_ < 0) {
+    return false;
+  }
+  const PlanarTemplate& tpl = detector_->template_at(template_index_);
+  std::array<cv::Point2d, 4> q{};
+  if (!project_corners(h_, tpl.width_px(), tpl.height_px(), q)) {
+    return false;
+  }
+  double x0 = q[0].x;
+  double x1 = q[0].x;
+  double y0 = q[0].y;
+  double y1 = q[0].y;
+  for (const auto& p : q) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  const double m = config_.region_margin * std::max(x1 - x0, y1 - y0) + 16.0;
+  region = cv::Rect(static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m)),
+                    static_cast<int>(std::ceil(x1 - x0 + 2.0 * m)),
+                    static_cast<int>(std::ceil(y1 - y0 + 2.0 * m)));
+  region &= cv::Rect(0, 0, size.width, size.height);
+  return region.width >= 32 && region.height >= 32;
+}
+
 Detection PlanarTracker::search(const FrameView& frame) {
   if (!config_.bounded_search) {
     return detector_->detect(frame);
@@ -40,41 +67,24 @@ Detection PlanarTracker::search(const FrameView& frame) {
   const double base_scale = s0 > 0.0 && s0 < 1.0 ? s0 : 1.0;
   // The pixels one attempt may search: those of the whole frame at the detector's scale.
   const double budget_px = static_cast<double>(size.area()) * base_scale * base_scale;
+  ++lost_frames_;
+  const cv::Rect whole(0, 0, size.width, size.height);
+  if (config_.search_budget_fraction < 1.0) {
+    return sliced_search(frame, budget_px);
+  }
   auto scale_for = [&](const cv::Rect& r) {
     return std::clamp(std::sqrt(budget_px / std::max(1, r.area())), base_scale, 1.0);
   };
-  ++lost_frames_;
-  const cv::Rect whole(0, 0, size.width, size.height);
   // Recently lost: the last region and the whole frame take turns (the region first, at up to
   // full resolution: an occluded or far object is found where it was).
   const bool recent = has_last_ && template_index_ >= 0 && lost_frames_ <= config_.region_frames;
   if (recent && lost_frames_ % 2 == 0) {
     return detector_->detect_region(frame, whole, base_scale, -1, config_.search_max_features);
   }
-  if (recent) {
-    const PlanarTemplate& tpl = detector_->template_at(template_index_);
-    std::array<cv::Point2d, 4> q{};
-    if (project_corners(h_, tpl.width_px(), tpl.height_px(), q)) {
-      double x0 = q[0].x;
-      double x1 = q[0].x;
-      double y0 = q[0].y;
-      double y1 = q[0].y;
-      for (const auto& p : q) {
-        x0 = std::min(x0, p.x);
-        x1 = std::max(x1, p.x);
-        y0 = std::min(y0, p.y);
-        y1 = std::max(y1, p.y);
-      }
-      const double m = config_.region_margin * std::max(x1 - x0, y1 - y0) + 16.0;
-      cv::Rect region(static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m)),
-                      static_cast<int>(std::ceil(x1 - x0 + 2.0 * m)),
-                      static_cast<int>(std::ceil(y1 - y0 + 2.0 * m)));
-      region &= cv::Rect(0, 0, size.width, size.height);
-      if (region.width >= 32 && region.height >= 32) {
-        return detector_->detect_region(frame, region, scale_for(region), -1,
-                                        config_.search_max_features);
-      }
-    }
+  cv::Rect region;
+  if (recent && last_region(size, region)) {
+    return detector_->detect_region(frame, region, scale_for(region), -1,
+                                    config_.search_max_features);
   }
   // Nothing to go by: the whole frame at the detector's scale, then its tiles, one per frame.
   const int step = search_step_;
@@ -89,6 +99,45 @@ Detection PlanarTracker::search(const FrameView& frame) {
   const int k = step - 1;
   const cv::Rect tile((k % 2) * (size.width - tw), (k / 2) * (size.height - th), tw, th);
   return detector_->detect_region(frame, tile, scale_for(tile), -1, config_.search_max_features);
+}
+
+Detection PlanarTracker::sliced_search(const FrameView& frame, double full_budget_px) {
+  const cv::Size size = frame.image.size();
+  const double s0 = detector_->config().detect_scale;
+  const double base_scale = s0 > 0.0 && s0 < 1.0 ? s0 : 1.0;
+  const double f = std::clamp(config_.search_budget_fraction, 0.05, 1.0);
+  const int features =
+      config_.search_max_features > 0
+          ? std::max(50, static_cast<int>(std::lround(config_.search_max_features * f)))
+          : -1;
+  // A region's scale spends the attempt's pixel budget (up to full resolution for a small,
+  // far cover); a large region — a near cover — is searched coarser, down to ¼, which its
+  // size allows (a cover 400 px wide is still 100 px wide at ¼).
+  auto attempt = [&](const cv::Rect& r) {
+    const double scale =
+        std::clamp(std::sqrt(f * full_budget_px / std::max(1, r.area())), 0.25, 1.0);
+    return detector_->detect_region(frame, r, scale, -1, features);
+  };
+  // The first attempt of a track, with nothing seen yet: the whole frame, as a detection.
+  if (!has_last_ && lost_frames_ == 1 && search_step_ == 0) {
+    return detector_->detect_region(frame, cv::Rect(0, 0, size.width, size.height), base_scale, -1,
+                                    config_.search_max_features);
+  }
+  // Halves of 5/8 of the width, overlapping by 1/4 of it, and tiles of 5/8 × 5/8.
+  const int tw = size.width * 5 / 8;
+  const int th = size.height * 5 / 8;
+  const bool recent = has_last_ && lost_frames_ <= config_.region_frames;
+  cv::Rect region;
+  if (recent && lost_frames_ % 4 != 0 && last_region(size, region)) {
+    return attempt(region);
+  }
+  const int step = search_step_;
+  search_step_ = (search_step_ + 1) % (recent ? 2 : 6);
+  if (step < 2) {
+    return attempt(cv::Rect(step * (size.width - tw), 0, tw, size.height));
+  }
+  const int k = step - 2;
+  return attempt(cv::Rect((k % 2) * (size.width - tw), (k / 2) * (size.height - th), tw, th));
 }
 
 bool PlanarTracker::track(const FrameView& frame, Detection& out) {

@@ -108,6 +108,7 @@ DetectorConfig baseline_config() {
 TrackerConfig baseline_tracker_config() {
   TrackerConfig c;
   c.search_max_features = 1500;
+  c.search_budget_fraction = 1.0;
   return c;
 }
 

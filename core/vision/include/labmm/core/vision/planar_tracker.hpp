@@ -28,10 +28,18 @@ struct TrackerConfig {
   // image misses is found in its tile a few frames later). false: detect() as before.
   bool bounded_search = true;
   double region_margin = 0.35;  // of the last quadrilateral's size, added on each side
-  int region_frames = 30;       // lost frames during which the region takes every other turn
+  int region_frames = 30;       // lost frames during which the region takes most turns
   // Scene features per search attempt (the strongest): SIFT's descriptors and the matching grow
   // with them, and a cluttered background otherwise doubles an attempt. ≤ 0: the detector's.
-  int search_max_features = 1500;
+  int search_max_features = 800;
+  // Sliced search: after a loss, every attempt searches at most this fraction of the pixels
+  // (and of the features) of the whole frame at the detector's scale: the region around the
+  // last quadrilateral on three frames of four, one of two overlapping halves of the frame on
+  // the fourth; with nothing to go by, the halves and then four tiles take turns. Only the
+  // very first attempt of a track (nothing seen yet) searches the whole frame. A whole-frame
+  // attempt in a cluttered scene was what set the p99 (≈ 1.5× a median detection, frames
+  // without the object included). 1: whole-frame turns as before (main at 84e2b78).
+  double search_budget_fraction = 0.5;
 };
 
 struct TrackUpdate {
@@ -51,6 +59,10 @@ class PlanarTracker {
  private:
   bool track(const FrameView& frame, Detection& out);
   Detection search(const FrameView& frame);
+  Detection sliced_search(const FrameView& frame, double full_budget_px);
+  // The last quadrilateral's box grown by region_margin, clipped to the image; false when there
+  // is none or it is too small to search.
+  bool last_region(const cv::Size& size, cv::Rect& region) const;
   void remember_plane(const Detection& d);
 
   PlanarDetector* detector_;
