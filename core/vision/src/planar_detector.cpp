@@ -65,6 +65,7 @@ void PlanarDetector::make_grey(const cv::Mat& image) {
 
 Detection PlanarDetector::detect(const FrameView& frame, int only) {
   make_grey(frame.image);
+  searched_px_ = 0.0;
   const double s = config_.detect_scale;
   const bool scaled = s > 0.0 && s < 1.0;
   const cv::Rect whole(0, 0, grey_.cols, grey_.rows);
@@ -81,6 +82,7 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
 Detection PlanarDetector::detect_region(const FrameView& frame, const cv::Rect& region,
                                         double scale, int only, int max_features) {
   make_grey(frame.image);
+  searched_px_ = 0.0;
   const cv::Rect r = region & cv::Rect(0, 0, grey_.cols, grey_.rows);
   if (r.width < 16 || r.height < 16 || !(scale > 0.0)) {
     return Detection{};
@@ -91,6 +93,7 @@ Detection PlanarDetector::detect_region(const FrameView& frame, const cv::Rect& 
 Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale,
                                     const cv::Rect& region, int max_features) {
   region_origin_ = cv::Point2f(static_cast<float>(region.x), static_cast<float>(region.y));
+  searched_px_ += static_cast<double>(region.area()) * scale * scale;
   const cv::Mat src = grey_(region);
   // The feature budget (max_scene_features is that of a ½-scale frame) follows the square root
   // of the pixels searched: twice it for the full-resolution frame, less for a small region.

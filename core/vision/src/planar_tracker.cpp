@@ -198,6 +198,7 @@ TrackUpdate PlanarTracker::update(const FrameView& frame) {
   }
   u.redetected = true;
   u.detection = search(frame);
+  u.searched_px = detector_->last_searched_px();
   if (u.detection.detected) {
     state_ = TrackState::kTracking;
     template_index_ = u.detection.template_index;

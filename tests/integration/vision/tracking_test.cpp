@@ -12,20 +12,32 @@
 
 namespace v = labmm::core::vision;
 
-TEST(PlanarTracker, FollowsThroughOcclusionLosesAndReacquires) {
-  const v::BenchmarkAssets assets = v::load_benchmark_assets();
-  ASSERT_TRUE(assets.ok()) << assets.missing;
-  const v::CameraIntrinsics camera;
-  v::SamplerConfig cfg;
-  cfg.sequence_frames = 45;
-  const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
-                                cfg);
-  v::PlanarDetector detector;
+namespace {
+
+void add_templates(const v::BenchmarkAssets& assets, v::PlanarDetector& detector) {
   for (std::size_t i = 0; i < assets.objects.size(); ++i) {
     const auto& o = assets.objects[i];
     detector.add_template(
         v::PlanarTemplate(assets.object_names[i], o.texture, o.width_m, o.height_m));
   }
+}
+
+v::SamplerConfig sequence_config() {
+  v::SamplerConfig cfg;
+  cfg.sequence_frames = 45;
+  return cfg;
+}
+
+}  // namespace
+
+TEST(PlanarTracker, FollowsThroughOcclusionLosesAndReacquires) {
+  const v::BenchmarkAssets assets = v::load_benchmark_assets();
+  ASSERT_TRUE(assets.ok()) << assets.missing;
+  const v::CameraIntrinsics camera;
+  const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
+                                sequence_config());
+  v::PlanarDetector detector;
+  add_templates(assets, detector);
   v::PlanarTracker tracker(detector);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;
@@ -79,4 +91,69 @@ TEST(PlanarTracker, FollowsThroughOcclusionLosesAndReacquires) {
     EXPECT_FALSE(was_absent) << "not re-acquired after the object came back";
     EXPECT_LE(frames_to_reacquire, 1);
   }
+}
+
+// The sliced search (issue 4's p99): after a loss no attempt runs SIFT on more than
+// search_budget_fraction of the pixels of a whole-frame detection, only the track's first
+// attempt takes the whole frame, and the object is still re-acquired at once. The same frames
+// through main's whole-frame turns (fraction 1) show what the slicing removes.
+TEST(PlanarTracker, SearchAfterALossNeverTakesTheWholeFrame) {
+  const v::BenchmarkAssets assets = v::load_benchmark_assets();
+  ASSERT_TRUE(assets.ok()) << assets.missing;
+  const v::CameraIntrinsics camera;
+  const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
+                                sequence_config());
+  v::PlanarDetector detector;
+  add_templates(assets, detector);
+  v::PlanarTracker sliced(detector);
+  v::TrackerConfig whole_config;
+  whole_config.search_budget_fraction = 1.0;
+  v::PlanarTracker whole(detector, whole_config);
+  const double s0 = detector.config().detect_scale;
+  const double frame_px = static_cast<double>(camera.width_px * camera.height_px) * s0 * s0;
+  const double fraction = v::TrackerConfig{}.search_budget_fraction;
+  ASSERT_LT(fraction, 1.0);
+
+  v::RgbdRenderer renderer;
+  v::RenderedFrame frame;
+  v::SeededRng rng(labmm::test::seed());
+  const std::vector<v::SampledScene> seq = sampler.sample_sequence(rng);
+  int absent = 0;
+  int sliced_attempts = 0;
+  double sliced_max = 0.0;
+  double whole_max = 0.0;
+  bool was_absent = false;
+  bool reacquired = false;
+  for (std::size_t k = 0; k < seq.size(); ++k) {
+    renderer.render(seq[k].scene, frame);
+    const v::FrameView view{frame.colour, frame.depth_mm, 0.001, camera};
+    const v::TrackUpdate u = sliced.update(view);
+    const v::TrackUpdate w = whole.update(view);
+    if (k == 0) {
+      ASSERT_TRUE(u.redetected);
+      EXPECT_LE(u.searched_px, frame_px * 1.001) << "the first attempt: one whole frame";
+      EXPECT_TRUE(u.detection.detected);
+      continue;
+    }
+    if (u.redetected) {
+      ++sliced_attempts;
+      sliced_max = std::max(sliced_max, u.searched_px);
+      EXPECT_LE(u.searched_px, fraction * frame_px * 1.01) << "frame " << k;
+    }
+    if (w.redetected) {
+      whole_max = std::max(whole_max, w.searched_px);
+    }
+    if (!seq[k].truth.present) {
+      ++absent;
+      was_absent = true;
+    } else if (was_absent && !reacquired) {
+      reacquired = true;
+      EXPECT_TRUE(u.detection.detected) << "not re-acquired in the frame the object came back";
+    }
+  }
+  EXPECT_GE(absent, 5);
+  EXPECT_GE(sliced_attempts, absent);
+  EXPECT_TRUE(reacquired);
+  EXPECT_GT(sliced_max, 0.25 * fraction * frame_px) << "the attempts search something";
+  EXPECT_GT(whole_max, 0.95 * frame_px) << "main's turns took whole frames";
 }

@@ -50,6 +50,11 @@ class PlanarDetector {
   Detection detect_region(const FrameView& frame, const cv::Rect& region, double scale,
                           int only = -1, int max_features = -1);
 
+  // Pixels the last detect() or detect_region() ran SIFT on: the searched region's area × its
+  // scale², summed over the retries. A detection's cost follows it, so the tracker's sliced
+  // search is checked against it (tests), without a clock.
+  double last_searched_px() const { return searched_px_; }
+
   // The grey full-resolution image of the last detect() (the tracker reuses it).
   const cv::Mat& grey() const { return grey_; }
   HomographyRefiner& refiner(int i) { return templates_[static_cast<std::size_t>(i)]->refiner; }
@@ -93,6 +98,7 @@ class PlanarDetector {
   SeededRng rng_;
   cv::Mat grey_;
   cv::Mat small_;
+  double searched_px_ = 0.0;
   cv::Point2f region_origin_{0.0F, 0.0F};  // of the region the scene keypoints were found in
   std::vector<cv::KeyPoint> scene_keypoints_;
   cv::Mat scene_descriptors_;

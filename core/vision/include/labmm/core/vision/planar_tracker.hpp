@@ -45,7 +45,8 @@ struct TrackerConfig {
 struct TrackUpdate {
   Detection detection;
   TrackState state = TrackState::kSearching;
-  bool redetected = false;  // a full detection ran in this frame
+  bool redetected = false;   // a search attempt (a detection) ran in this frame
+  double searched_px = 0.0;  // its pixels × scale² (PlanarDetector::last_searched_px)
 };
 
 class PlanarTracker {
