@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "labmm/core/vision/image_files.hpp"
+#include "labmm/core/vision/planar_detector.hpp"
 
 namespace labmm::core::vision {
 
@@ -42,6 +43,13 @@ BenchmarkAssets load_benchmark_assets() {
     a.distractors.push_back(img);
   }
   return a;
+}
+
+void add_benchmark_templates(const BenchmarkAssets& assets, PlanarDetector& detector) {
+  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
+    const SceneObject& o = assets.objects[i];
+    detector.add_template(PlanarTemplate(assets.object_names[i], o.texture, o.width_m, o.height_m));
+  }
 }
 
 }  // namespace labmm::core::vision

@@ -257,20 +257,12 @@ const cv::Mat& PlanarDetector::occlusion_mask(const FrameView& frame, int templa
   if (!project_corners(h, tpl.width_px(), tpl.height_px(), q)) {
     return no_mask_;
   }
-  double x0 = q[0].x;
-  double x1 = q[0].x;
-  double y0 = q[0].y;
-  double y1 = q[0].y;
-  for (const auto& p : q) {
-    x0 = std::min(x0, p.x);
-    x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y);
-    y1 = std::max(y1, p.y);
-  }
+  const cv::Rect2d b = quad_bounds(q);
   const cv::Rect image(0, 0, frame.depth.cols, frame.depth.rows);
   const cv::Rect box =
-      cv::Rect(static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2,
-               static_cast<int>(std::ceil(x1 - x0)) + 5, static_cast<int>(std::ceil(y1 - y0)) + 5) &
+      cv::Rect(static_cast<int>(std::floor(b.x)) - 2, static_cast<int>(std::floor(b.y)) - 2,
+               static_cast<int>(std::ceil(b.width)) + 5,
+               static_cast<int>(std::ceil(b.height)) + 5) &
       image;
   if (box.width <= 0 || box.height <= 0) {
     return no_mask_;

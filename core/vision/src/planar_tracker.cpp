@@ -40,20 +40,11 @@ bool PlanarTracker::last_region(const cv::Size& size, cv::Rect& region) const {
   if (!project_corners(h_, tpl.width_px(), tpl.height_px(), q)) {
     return false;
   }
-  double x0 = q[0].x;
-  double x1 = q[0].x;
-  double y0 = q[0].y;
-  double y1 = q[0].y;
-  for (const auto& p : q) {
-    x0 = std::min(x0, p.x);
-    x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y);
-    y1 = std::max(y1, p.y);
-  }
-  const double m = config_.region_margin * std::max(x1 - x0, y1 - y0) + 16.0;
-  region = cv::Rect(static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m)),
-                    static_cast<int>(std::ceil(x1 - x0 + 2.0 * m)),
-                    static_cast<int>(std::ceil(y1 - y0 + 2.0 * m)));
+  const cv::Rect2d b = quad_bounds(q);
+  const double m = config_.region_margin * std::max(b.width, b.height) + 16.0;
+  region = cv::Rect(static_cast<int>(std::floor(b.x - m)), static_cast<int>(std::floor(b.y - m)),
+                    static_cast<int>(std::ceil(b.width + 2.0 * m)),
+                    static_cast<int>(std::ceil(b.height + 2.0 * m)));
   region &= cv::Rect(0, 0, size.width, size.height);
   return region.width >= 32 && region.height >= 32;
 }

@@ -134,4 +134,27 @@ GateResult check_quadrilateral(const std::array<cv::Point2d, 4>& c, cv::Size ima
   return GateResult::kPassed;
 }
 
+cv::Rect2d quad_bounds(const std::array<cv::Point2d, 4>& q) {
+  double x0 = q[0].x;
+  double x1 = q[0].x;
+  double y0 = q[0].y;
+  double y1 = q[0].y;
+  for (const auto& p : q) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+double worst_corner_distance(const std::array<cv::Point2d, 4>& a,
+                             const std::array<cv::Point2d, 4>& b) {
+  double w = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    w = std::max(w, cv::norm(a[i] - b[i]));
+  }
+  return w;
+}
+
 }  // namespace labmm::core::vision

@@ -189,14 +189,10 @@ int main(int argc, char** argv) {
   PlanarDetector labmm_det{DetectorConfig{}};
   PlanarDetector seed_det{source_method_config()};
   PlanarDetector base_det{baseline_config()};
-  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
-    const PlanarTemplate t(assets.object_names[i], assets.objects[i].texture,
-                           assets.objects[i].width_m, assets.objects[i].height_m);
-    labmm_det.add_template(t);
-    seed_det.add_template(t);
-    if (baseline) {
-      base_det.add_template(t);
-    }
+  add_benchmark_templates(assets, labmm_det);
+  add_benchmark_templates(assets, seed_det);
+  if (baseline) {
+    add_benchmark_templates(assets, base_det);
   }
   PlanarTracker tracker(labmm_det);
   TrackerConfig base_tracker_config = baseline_tracker_config();

@@ -140,11 +140,7 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<PlanarDetector>> detectors;
   for (const Variant& v : variants) {
     detectors.push_back(std::make_unique<PlanarDetector>(v.detector));
-    for (std::size_t i = 0; i < assets.objects.size(); ++i) {
-      detectors.back()->add_template(
-          PlanarTemplate(assets.object_names[i], assets.objects[i].texture,
-                         assets.objects[i].width_m, assets.objects[i].height_m));
-    }
+    add_benchmark_templates(assets, *detectors.back());
   }
 
   const CameraIntrinsics camera;

@@ -71,11 +71,7 @@ inline bool detection_correct(const core::vision::Detection& d,
     return false;
   }
   const double diag = cv::norm(gt[0] - gt[2]);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < 4; ++i) {
-    worst = std::max(worst, cv::norm(d.corners[i] - gt[i]));
-  }
-  return worst <= std::max(4.0, 0.04 * diag);
+  return core::vision::worst_corner_distance(d.corners, gt) <= std::max(4.0, 0.04 * diag);
 }
 
 }  // namespace labmm::bench

@@ -35,11 +35,7 @@ std::uint64_t run_once(const v::BenchmarkAssets& assets, std::uint64_t seed) {
   const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
                                 cfg);
   v::PlanarDetector detector;
-  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
-    const auto& o = assets.objects[i];
-    detector.add_template(
-        v::PlanarTemplate(assets.object_names[i], o.texture, o.width_m, o.height_m));
-  }
+  v::add_benchmark_templates(assets, detector);
   v::PlanarTracker tracker(detector);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;

@@ -14,33 +14,32 @@ namespace v = labmm::core::vision;
 
 namespace {
 
-void add_templates(const v::BenchmarkAssets& assets, v::PlanarDetector& detector) {
-  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
-    const auto& o = assets.objects[i];
-    detector.add_template(
-        v::PlanarTemplate(assets.object_names[i], o.texture, o.width_m, o.height_m));
-  }
-}
-
 v::SamplerConfig sequence_config() {
   v::SamplerConfig cfg;
   cfg.sequence_frames = 45;
   return cfg;
 }
 
-}  // namespace
-
-TEST(PlanarTracker, FollowsThroughOcclusionLosesAndReacquires) {
+// The benchmark's photos, a sampler of 45-frame sequences and a detector with every object.
+class Tracking : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(assets.ok()) << assets.missing;
+    v::add_benchmark_templates(assets, detector);
+  }
   const v::BenchmarkAssets assets = v::load_benchmark_assets();
-  ASSERT_TRUE(assets.ok()) << assets.missing;
   const v::CameraIntrinsics camera;
-  const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
-                                sequence_config());
+  const v::SceneSampler sampler{camera, assets.objects, assets.backgrounds, assets.distractors,
+                                sequence_config()};
   v::PlanarDetector detector;
-  add_templates(assets, detector);
-  v::PlanarTracker tracker(detector);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;
+};
+
+}  // namespace
+
+TEST_F(Tracking, FollowsThroughOcclusionLosesAndReacquires) {
+  v::PlanarTracker tracker(detector);
   v::SeededRng rng(labmm::test::seed());
   const auto sequences = labmm::test::case_count(2);
   for (std::uint64_t q = 0; q < sequences; ++q) {
@@ -97,14 +96,7 @@ TEST(PlanarTracker, FollowsThroughOcclusionLosesAndReacquires) {
 // search_budget_fraction of the pixels of a whole-frame detection, only the track's first
 // attempt takes the whole frame, and the object is still re-acquired at once. The same frames
 // through main's whole-frame turns (fraction 1) show what the slicing removes.
-TEST(PlanarTracker, SearchAfterALossNeverTakesTheWholeFrame) {
-  const v::BenchmarkAssets assets = v::load_benchmark_assets();
-  ASSERT_TRUE(assets.ok()) << assets.missing;
-  const v::CameraIntrinsics camera;
-  const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
-                                sequence_config());
-  v::PlanarDetector detector;
-  add_templates(assets, detector);
+TEST_F(Tracking, SearchAfterALossNeverTakesTheWholeFrame) {
   v::PlanarTracker sliced(detector);
   v::TrackerConfig whole_config;
   whole_config.search_budget_fraction = 1.0;
@@ -114,8 +106,6 @@ TEST(PlanarTracker, SearchAfterALossNeverTakesTheWholeFrame) {
   const double fraction = v::TrackerConfig{}.search_budget_fraction;
   ASSERT_LT(fraction, 1.0);
 
-  v::RgbdRenderer renderer;
-  v::RenderedFrame frame;
   v::SeededRng rng(labmm::test::seed());
   const std::vector<v::SampledScene> seq = sampler.sample_sequence(rng);
   int absent = 0;

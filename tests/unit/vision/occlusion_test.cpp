@@ -32,24 +32,13 @@ v::SceneSampler occluded_sampler(const v::BenchmarkAssets& a, const v::CameraInt
   return {k, a.objects, a.backgrounds, a.distractors, cfg};
 }
 
-void add_templates(const v::BenchmarkAssets& a, v::PlanarDetector& det) {
-  for (std::size_t i = 0; i < a.objects.size(); ++i) {
-    const auto& o = a.objects[i];
-    det.add_template(v::PlanarTemplate(a.object_names[i], o.texture, o.width_m, o.height_m));
-  }
-}
-
 double worst_corner_error(const v::Detection& d, const v::SceneTruth& t,
                           const v::PlanarTemplate& tpl) {
   std::array<cv::Point2d, 4> gt{};
   if (!d.detected || !v::project_corners(t.h, tpl.width_px(), tpl.height_px(), gt)) {
     return 1e9;
   }
-  double w = 0.0;
-  for (std::size_t i = 0; i < 4; ++i) {
-    w = std::max(w, cv::norm(d.corners[i] - gt[i]));
-  }
-  return w;
+  return v::worst_corner_distance(d.corners, gt);
 }
 
 }  // namespace
@@ -60,7 +49,7 @@ TEST(Occlusion, DepthMaskCoversTheOccluderAndSparesTheCover) {
   const v::CameraIntrinsics camera;
   const v::SceneSampler sampler = occluded_sampler(assets, camera);
   v::PlanarDetector det;
-  add_templates(assets, det);
+  v::add_benchmark_templates(assets, det);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;
   v::SeededRng rng(labmm::test::seed());
@@ -125,7 +114,7 @@ TEST(Occlusion, NoMaskWithoutAnOccluderOrWithoutDepth) {
   const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
                                 cfg);
   v::PlanarDetector det;
-  add_templates(assets, det);
+  v::add_benchmark_templates(assets, det);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;
   v::SeededRng rng(labmm::test::seed() + 7);
@@ -156,8 +145,8 @@ TEST(Occlusion, MaskedRefinementPutsTheCornersCloser) {
   off.trim_residuals = false;
   v::PlanarDetector with_mask;
   v::PlanarDetector without(off);
-  add_templates(assets, with_mask);
-  add_templates(assets, without);
+  v::add_benchmark_templates(assets, with_mask);
+  v::add_benchmark_templates(assets, without);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;
   v::SeededRng rng(labmm::test::seed() + 1);

@@ -43,11 +43,7 @@ TEST(PoseAccuracy, DepthPlaneAndIppeOnSeededRenders) {
   const v::SceneSampler sampler(fx.camera, fx.assets.objects, fx.assets.backgrounds,
                                 fx.assets.distractors, cfg);
   v::PlanarDetector det;
-  for (std::size_t i = 0; i < fx.assets.objects.size(); ++i) {
-    const auto& o = fx.assets.objects[i];
-    det.add_template(
-        v::PlanarTemplate(fx.assets.object_names[i], o.texture, o.width_m, o.height_m));
-  }
+  v::add_benchmark_templates(fx.assets, det);
   v::SeededRng rng(labmm::test::seed());
   std::vector<double> b_mm;
   std::vector<double> b_deg;

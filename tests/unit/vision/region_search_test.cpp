@@ -19,26 +19,9 @@ namespace v = labmm::core::vision;
 namespace {
 
 cv::Rect bounds(const std::array<cv::Point2d, 4>& q) {
-  double x0 = q[0].x;
-  double x1 = q[0].x;
-  double y0 = q[0].y;
-  double y1 = q[0].y;
-  for (const auto& p : q) {
-    x0 = std::min(x0, p.x);
-    x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y);
-    y1 = std::max(y1, p.y);
-  }
-  return {static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0) + 1,
-          static_cast<int>(y1 - y0) + 1};
-}
-
-double worst(const v::Detection& d, const std::array<cv::Point2d, 4>& gt) {
-  double w = 0.0;
-  for (std::size_t i = 0; i < 4; ++i) {
-    w = std::max(w, cv::norm(d.corners[i] - gt[i]));
-  }
-  return w;
+  const cv::Rect2d b = v::quad_bounds(q);
+  return {static_cast<int>(b.x), static_cast<int>(b.y), static_cast<int>(b.width) + 1,
+          static_cast<int>(b.height) + 1};
 }
 
 }  // namespace
@@ -55,10 +38,7 @@ TEST(RegionSearch, FindsTheObjectInItsRegionAndNothingElsewhere) {
   const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
                                 cfg);
   v::PlanarDetector det;
-  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
-    const auto& o = assets.objects[i];
-    det.add_template(v::PlanarTemplate(assets.object_names[i], o.texture, o.width_m, o.height_m));
-  }
+  v::add_benchmark_templates(assets, det);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;
   v::SeededRng rng(labmm::test::seed());
@@ -76,7 +56,8 @@ TEST(RegionSearch, FindsTheObjectInItsRegionAndNothingElsewhere) {
     const v::Detection in = det.detect_region(view, region, 1.0);
     ASSERT_TRUE(in.detected) << "case " << c << ": " << v::to_string(in.gate);
     EXPECT_EQ(in.template_index, sc.truth.object_index);
-    EXPECT_LE(worst(in, gt), 2.0) << "case " << c << ": corners in whole-frame pixels";
+    EXPECT_LE(v::worst_corner_distance(in.corners, gt), 2.0)
+        << "case " << c << ": corners in whole-frame pixels";
     // The widest strip of the frame beside the object's box, clear of it by 8 px.
     const cv::Rect strips[] = {
         {0, 0, std::max(0, box.x - 8), frame.colour.rows},
@@ -100,10 +81,7 @@ TEST(RegionSearch, PrunedTemplatesFindTheNearestAndTheFarthestCovers) {
   ASSERT_TRUE(assets.ok()) << assets.missing;
   const v::CameraIntrinsics camera;
   v::PlanarDetector det;  // default: features too fine to be seen are dropped
-  for (std::size_t i = 0; i < assets.objects.size(); ++i) {
-    const auto& o = assets.objects[i];
-    det.add_template(v::PlanarTemplate(assets.object_names[i], o.texture, o.width_m, o.height_m));
-  }
+  v::add_benchmark_templates(assets, det);
   v::RgbdRenderer renderer;
   v::RenderedFrame frame;
   v::SeededRng rng(labmm::test::seed() + 3);

@@ -22,4 +22,9 @@ struct BenchmarkAssets {
 
 BenchmarkAssets load_benchmark_assets();
 
+class PlanarDetector;
+// Each object as a template of `detector`, in order, so a template index is the object index of
+// SceneTruth (the benchmarks' and tests' one set-up).
+void add_benchmark_templates(const BenchmarkAssets& assets, PlanarDetector& detector);
+
 }  // namespace labmm::core::vision

@@ -16,6 +16,13 @@ namespace labmm::core::vision {
 bool project_corners(const cv::Matx33d& h, int template_w, int template_h,
                      std::array<cv::Point2d, 4>& corners);
 
+// The axis-aligned box of a quadrilateral (x, y of its top-left corner, width, height).
+cv::Rect2d quad_bounds(const std::array<cv::Point2d, 4>& q);
+
+// The largest distance between corresponding corners (the benchmarks' and tests' corner error).
+double worst_corner_distance(const std::array<cv::Point2d, 4>& a,
+                             const std::array<cv::Point2d, 4>& b);
+
 // kPassed, or the first gate that fails. `template_aspect` = template width / height (pixels).
 GateResult check_quadrilateral(const std::array<cv::Point2d, 4>& corners, cv::Size image,
                                double template_aspect, const GateConfig& gates);
