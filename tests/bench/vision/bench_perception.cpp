@@ -83,13 +83,15 @@ void add_pose_error(const ObjectPose& p, const SceneTruth& truth, std::vector<do
 }
 
 // Counts and pose errors of one detection (the baseline's; labmm's own are scored inline with
-// the three estimators and the ViSP peer).
-void score_frame(Stats& s, const Detection& d, const SceneTruth& truth, const PlanarTemplate* tpl) {
+// the three estimators and the ViSP peer). The pose errors are those of the single frames only,
+// as labmm's are (`with_pose` false on the sequences), so the two means compare.
+void score_frame(Stats& s, const Detection& d, const SceneTruth& truth, const PlanarTemplate* tpl,
+                 bool with_pose = true) {
   s.present += truth.present ? 1 : 0;
   s.detections += d.detected ? 1 : 0;
   if (tpl != nullptr && detection_correct(d, truth, *tpl)) {
     ++s.correct;
-    if (d.has_pose) {
+    if (d.has_pose && with_pose) {
       add_pose_error(d.pose, truth, s.pos_mm, s.rot_deg);
     }
   }
@@ -331,7 +333,7 @@ int main(int argc, char** argv) {
         base.update_ms.push_back(tb.wall_ms());
         base.update_cpu_ms.push_back(tb.cpu_ms());
         const PlanarTemplate* bt = gt.present ? &base_det.template_at(gt.object_index) : nullptr;
-        score_frame(base, ub.detection, gt, bt);
+        score_frame(base, ub.detection, gt, bt, false);
         if (gt.present) {
           ++base.track_frames;
           if (bt != nullptr && detection_correct(ub.detection, gt, *bt) && ub.detection.has_pose &&
