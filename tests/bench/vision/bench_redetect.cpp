@@ -64,6 +64,7 @@ std::map<std::string, std::function<void(Variant&)>> variant_table() {
   t["contrast06"] = [](Variant& v) { v.detector.sift_contrast_threshold = 0.06; };
   t["scale45"] = [](Variant& v) { v.detector.detect_scale = 0.45; };
   t["scale40"] = [](Variant& v) { v.detector.detect_scale = 0.40; };
+  t["scale36"] = [](Variant& v) { v.detector.detect_scale = 0.36; };
   t["retry50"] = [](Variant& v) { v.detector.fallback_scale = 0.5; };
   t["retry70"] = [](Variant& v) { v.detector.fallback_scale = 0.7; };
   t["feat400"] = [](Variant& v) {
