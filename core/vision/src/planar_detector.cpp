@@ -65,12 +65,13 @@ void PlanarDetector::make_grey(const cv::Mat& image) {
 
 Detection PlanarDetector::detect(const FrameView& frame, int only) {
   make_grey(frame.image);
+  searched_px_ = 0.0;
   const double s = config_.detect_scale;
   const bool scaled = s > 0.0 && s < 1.0;
   const cv::Rect whole(0, 0, grey_.cols, grey_.rows);
   Detection d = detect_at(frame, only, scaled ? s : 1.0, whole);
   if (!d.detected && scaled && config_.full_resolution_fallback) {
-    Detection full = detect_at(frame, only, 1.0, whole);
+    Detection full = detect_at(frame, only, std::clamp(config_.fallback_scale, s, 1.0), whole);
     if (full.detected || static_cast<int>(full.gate) > static_cast<int>(d.gate)) {
       d = std::move(full);
     }
@@ -81,6 +82,7 @@ Detection PlanarDetector::detect(const FrameView& frame, int only) {
 Detection PlanarDetector::detect_region(const FrameView& frame, const cv::Rect& region,
                                         double scale, int only, int max_features) {
   make_grey(frame.image);
+  searched_px_ = 0.0;
   const cv::Rect r = region & cv::Rect(0, 0, grey_.cols, grey_.rows);
   if (r.width < 16 || r.height < 16 || !(scale > 0.0)) {
     return Detection{};
@@ -91,6 +93,7 @@ Detection PlanarDetector::detect_region(const FrameView& frame, const cv::Rect& 
 Detection PlanarDetector::detect_at(const FrameView& frame, int only, double scale,
                                     const cv::Rect& region, int max_features) {
   region_origin_ = cv::Point2f(static_cast<float>(region.x), static_cast<float>(region.y));
+  searched_px_ += static_cast<double>(region.area()) * scale * scale;
   const cv::Mat src = grey_(region);
   // The feature budget (max_scene_features is that of a ½-scale frame) follows the square root
   // of the pixels searched: twice it for the full-resolution frame, less for a small region.
@@ -254,20 +257,12 @@ const cv::Mat& PlanarDetector::occlusion_mask(const FrameView& frame, int templa
   if (!project_corners(h, tpl.width_px(), tpl.height_px(), q)) {
     return no_mask_;
   }
-  double x0 = q[0].x;
-  double x1 = q[0].x;
-  double y0 = q[0].y;
-  double y1 = q[0].y;
-  for (const auto& p : q) {
-    x0 = std::min(x0, p.x);
-    x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y);
-    y1 = std::max(y1, p.y);
-  }
+  const cv::Rect2d b = quad_bounds(q);
   const cv::Rect image(0, 0, frame.depth.cols, frame.depth.rows);
   const cv::Rect box =
-      cv::Rect(static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2,
-               static_cast<int>(std::ceil(x1 - x0)) + 5, static_cast<int>(std::ceil(y1 - y0)) + 5) &
+      cv::Rect(static_cast<int>(std::floor(b.x)) - 2, static_cast<int>(std::floor(b.y)) - 2,
+               static_cast<int>(std::ceil(b.width)) + 5,
+               static_cast<int>(std::ceil(b.height)) + 5) &
       image;
   if (box.width <= 0 || box.height <= 0) {
     return no_mask_;
