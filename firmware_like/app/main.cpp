@@ -1,6 +1,7 @@
 // labmm: one process that runs the mobile manipulator, its simulation and its tools.
 // Each sub-command lives in firmware_like/commands/<name>_command.cpp.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 
 #include <cstdio>
 #include <exception>
@@ -8,6 +9,11 @@
 #include "commands/commands.hpp"
 
 int main(int argc, char** argv) {
+  // Perception's SIFT builds multi-megabyte pyramids inside OpenCV on every frame. With glibc's
+  // defaults such blocks are mmapped and handed back to the kernel each time, which made a
+  // detection up to 3x slower (docs/vision.md); keep them in the heap and never trim it.
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
   CLI::App app{"labmm: controller of a mobile manipulator in a self-driving chemistry lab"};
   app.require_subcommand(1);
   int exit_code = 0;
