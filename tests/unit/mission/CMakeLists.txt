@@ -3,3 +3,8 @@ if(TARGET labmm_firmware)
   labmm_add_test(NAME mission_logic_test SOURCES mission_logic_test.cpp LABELS unit
                  LIBS labmm_firmware)
 endif()
+# Randomised trials are possible scenes: a book drawn into an instrument is redrawn.
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME mission_trial_draw_test SOURCES trial_draw_test.cpp LABELS unit
+                 LIBS labmm_firmware)
+endif()
