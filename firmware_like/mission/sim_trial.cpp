@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 #include "config/config_error.hpp"
 #include "config/scenario_file.hpp"
@@ -60,13 +59,6 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
     redraws = drawn.redraws;
   }
   const double duration_s = opt.duration_s > 0.0 ? opt.duration_s : sc.duration_s;
-  if (std::getenv("LABMM_POSE") != nullptr) {
-    std::fprintf(stderr, "POSE %.4f %.4f %.4f mass %.3f fr %.3f\n", sc.object.x_m, sc.object.y_m,
-                 sc.object.yaw_rad, sc.object.mass_kg, sc.object.friction);
-    for (const auto& b : sc.instruments)
-      std::fprintf(stderr, "BOX %s %.3f %.3f %.3f %.3f %.3f\n", b.name.c_str(), b.x_m, b.y_m,
-                   b.yaw_rad, b.size_x_m, b.size_y_m);
-  }
 
   const auto wall0 = std::chrono::steady_clock::now();
   world::SimCell cell(sc, seed);
@@ -123,18 +115,6 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
       }
     }
     if (system.finished()) ++tail;
-    if (std::getenv("LABMM_TRACE") != nullptr && f % 10 == 0) {
-      const auto t = cell.truth();
-      const Eigen::Matrix3d R = t.world_T_object.linear();
-      std::fprintf(stderr,
-                   "TR %.3f st=%d hold=%d obj=%d open=%.4f res=%d | btw=%d fop=%.4f lift=%.4f "
-                   "oz=%.4f nz=%.4f ny=%.4f vis=%.2f occ=%d\n",
-                   static_cast<double>(f) * kFrameS, static_cast<int>(status.state),
-                   gripper.holding, static_cast<int>(gripper.object), gripper.opening_m,
-                   static_cast<int>(gripper.command_result), t.object_between_fingers,
-                   t.finger_opening_m, t.object_lift_m, t.world_T_object.translation().z(),
-                   R(2, 2), R(2, 1), t.visible_fraction, t.occluded_by_gripper);
-    }
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
