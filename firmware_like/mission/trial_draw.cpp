@@ -40,7 +40,8 @@ double gap(const Rect& a, const Rect& b) {
   const auto ca = corners(a);
   const auto cb = corners(b);
   double best = -std::numeric_limits<double>::infinity();
-  for (const double yaw : {a.yaw, a.yaw + 0.5 * std::numbers::pi, b.yaw, b.yaw + 0.5 * std::numbers::pi}) {
+  for (const double yaw :
+       {a.yaw, a.yaw + 0.5 * std::numbers::pi, b.yaw, b.yaw + 0.5 * std::numbers::pi}) {
     const double ux = std::cos(yaw), uy = std::sin(yaw);
     double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
     for (std::size_t i = 0; i < 4; ++i) {
@@ -67,15 +68,16 @@ double book_instrument_gap_m(const world::Scenario& sc) {
   for (const world::BoxSpec& b : sc.instruments) {
     const double z0 = b.z_m - 0.5 * b.size_z_m, z1 = b.z_m + 0.5 * b.size_z_m;
     if (z1 <= book_z0 || z0 >= book_z1) continue;  // above or below the book: no contact
-    nearest = std::min(nearest, gap(book, {b.x_m, b.y_m, b.yaw_rad, 0.5 * b.size_x_m,
-                                           0.5 * b.size_y_m}));
+    nearest =
+        std::min(nearest, gap(book, {b.x_m, b.y_m, b.yaw_rad, 0.5 * b.size_x_m, 0.5 * b.size_y_m}));
   }
   return nearest;
 }
 
 DrawnTrial draw_possible_trial(const world::Scenario& base, std::uint64_t seed) {
   for (int k = 0; k <= kMaxTrialRedraws; ++k) {
-    const std::uint64_t s = k == 0 ? seed : campaign::splitmix64(seed + static_cast<std::uint64_t>(k));
+    const std::uint64_t s =
+        k == 0 ? seed : campaign::splitmix64(seed + static_cast<std::uint64_t>(k));
     world::Scenario sc = world::sample_trial(base, s);
     if (book_instrument_gap_m(sc) >= kBookInstrumentClearanceM) return {std::move(sc), k};
   }
