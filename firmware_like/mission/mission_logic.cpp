@@ -191,6 +191,20 @@ void MissionLogic::follow(const rt::ObjectInBaseMsg& object) {
   }
 }
 
+// The follow goal moves with every frame's pose noise (a tenth of a millimetre, a few at the
+// flange through the view's lever), so the arm task's "reached" (0.2 mm, 2 mrad, joints caught
+// up) may not hold for seconds after the book stopped. Settled over the object is the flange
+// near the latest goal, which a still book makes a still goal.
+bool MissionLogic::settled_over_object(const MissionInputs& in) const {
+  if (in.progress.seq != arm_.seq) return false;
+  if (in.progress.reached) return true;
+  const robot::Pose actual = from_row_major(in.progress.T_base_flange);
+  const robot::Pose goal = from_row_major(arm_.T_base_flange);
+  const double angle = Eigen::AngleAxisd(actual.linear().transpose() * goal.linear()).angle();
+  return (goal.translation() - actual.translation()).norm() <= options_.follow_settled_m &&
+         std::abs(angle) <= options_.follow_settled_rad;
+}
+
 void MissionLogic::request(rt::PlanningKind kind, const MissionInputs& in) {
   const std::uint32_t seq = planning_.seq + 1;
   planning_ = {};
@@ -315,7 +329,7 @@ void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
       // Still long enough, and the arm has settled over it (the pose is from a quiet camera).
       if (still_since_ns_ >= 0 &&
           static_cast<double>(now - still_since_ns_) * 1e-9 >= options_.still_time_s &&
-          arm_done(in)) {
+          settled_over_object(in)) {
         enter(MissionState::kChooseGrasp, MissionReason::kObjectStill, now);
         command_hold();
         request(rt::PlanningKind::kSelectGrasp, in);
@@ -374,7 +388,7 @@ void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
           robot::Pose up = grasp_flange_;
           up.translation().z() += options_.lift_m;
           lift_start_z_m_ = from_row_major(in.progress.T_base_flange).translation().z();
-          command_flange(up, options_.approach_speed_mps);
+          command_flange(up, options_.lift_speed_mps);
         } else {
           enter(MissionState::kLostObject, MissionReason::kGripperEmpty, now);
         }
@@ -406,7 +420,7 @@ void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
           enter(MissionState::kRetreat, MissionReason::kHeld, now);
           robot::Pose back = grasp_flange_;
           back.translation().z() += options_.lift_m + options_.pre_grasp_m;
-          command_flange(back, options_.approach_speed_mps);
+          command_flange(back, options_.retreat_speed_mps);
         }
       } else if (arm_done(in)) {
         enter(MissionState::kSucceeded, MissionReason::kRetreated, now);

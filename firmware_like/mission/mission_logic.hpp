@@ -81,6 +81,7 @@ class MissionLogic {
   void follow(const core::runtime::ObjectInBaseMsg& object);
   void request(core::runtime::PlanningKind kind, const MissionInputs& in);
   void gripper(core::runtime::GripperCommandKind kind, double opening_m, std::int64_t now_ns);
+  bool settled_over_object(const MissionInputs& in) const;
   bool arm_done(const MissionInputs& in) const {
     return in.progress.seq == arm_.seq && in.progress.reached;
   }

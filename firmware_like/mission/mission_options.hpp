@@ -28,16 +28,24 @@ struct MissionOptions {
   std::array<double, 6> observe_branch_q_rad = {0.0, -1.571, 1.571, -1.571, -1.571, 0.0};
   double stand_off_m = 0.35;  // camera-to-object distance while following (same elevation)
   double follow_speed_mps = 0.15;
-  double approach_speed_mps = 0.05;
-  double joint_speed_rad_s = 0.8;
+  // Speeds as a careful UR5e user runs a pick beside a table: free-space joint moves at 1.2 rad/s
+  // (the pendant's default is 1.05, the joints' limit 3.14), the last 10 cm straight in at
+  // 8 cm/s, the lift at 10 cm/s and the retreat, with the book held, at 15 cm/s (all under the
+  // arm task's 0.5 m/s² ramp, 0.05 g on the grip).
+  double approach_speed_mps = 0.08;
+  double lift_speed_mps = 0.10;
+  double retreat_speed_mps = 0.15;
+  double joint_speed_rad_s = 1.2;
 
   // Perception gates.
-  int confirm_frames = 3;          // consecutive detections before tracking
-  double still_speed_mps = 0.004;  // "still": filtered speed below this ...
-  double still_time_s = 0.8;       // ... for this long
-  double moved_speed_mps = 0.02;   // while choosing a grasp: moving again means follow again
-  double lost_time_s = 0.5;        // no detection this long while tracking: lost
-  double lost_timeout_s = 4.0;     // lost this long: the mission ends (lost_object)
+  int confirm_frames = 3;           // consecutive detections before tracking
+  double still_speed_mps = 0.004;   // "still": filtered speed below this ...
+  double still_time_s = 0.8;        // ... for this long
+  double moved_speed_mps = 0.02;    // while choosing a grasp: moving again means follow again
+  double follow_settled_m = 0.002;  // the flange this near its follow goal: settled over it
+  double follow_settled_rad = 0.01;
+  double lost_time_s = 0.5;     // no detection this long while tracking: lost
+  double lost_timeout_s = 4.0;  // lost this long: the mission ends (lost_object)
 
   // Grasp: an edge grasp. The book lies on the table with its near edge over the table's front
   // edge; the fingers come in horizontally from the robot's side (approach along the object's

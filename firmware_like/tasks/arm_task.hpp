@@ -2,11 +2,17 @@
 // The arm task (500 Hz, core 0): steps the UR driver with the release time, publishes the arm
 // state, and turns the mission's arm command into a servoj setpoint every cycle:
 //   kHold       keep the commanded joints;
-//   kCartesian  move the flange toward a target pose on a straight line (speed and acceleration
-//               limited), each 2 ms step solved by IK on the branch nearest to the previous
-//               setpoint (core/robot IkTracker: a branch flip or a jump is refused, not sent);
-//               a moving target (following) simply keeps updating the goal;
-//   kJointPath  through the planner's waypoints in joint space, all joints arriving together.
+//   kCartesian  move the flange toward a target pose, its velocity and angular velocity ramped
+//               as vectors (speed and acceleration limited: a straight line to a fixed goal, a
+//               smooth turn when a followed goal moves), each 2 ms step solved by IK on the
+//               branch nearest to the previous setpoint (core/robot IkTracker: a branch flip or
+//               a jump is refused, not sent); a moving target simply keeps updating the goal;
+//   kJointPath  through the planner's waypoints in joint space, all joints arriving together,
+//               at rest at every corner of the path.
+// The emulated controller's servoj is a stiff proportional loop under a 40 rad/s² joint
+// acceleration limit; a setpoint whose velocity jumps (a Cartesian goal moved sideways, a path
+// corner taken at speed) saturates it and the wrist rings at ±0.2 rad for seconds. So no
+// setpoint here changes a joint's velocity faster than the ramps' accelerations.
 // Every (re)arm of the driver restarts the setpoint from the actual joints (no snap-back).
 // Allocation-free after construction.
 #include <cstdint>
@@ -30,7 +36,8 @@ using ArmProgressTopic = core::runtime::Latest<core::runtime::ArmProgressMsg>;
 
 struct ArmTaskLimits {
   double accel_mps2 = 0.5;          // Cartesian ramp
-  double joint_accel_rad_s2 = 2.0;  // joint-path ramp
+  double joint_accel_rad_s2 = 3.0;  // joint-path ramp (the controller's limit: 40)
+  double guard_accel_rad_s2 = 8.0;  // any setpoint, any joint (command changes mid-motion)
   double ik_max_step_rad = 0.006;   // per 2 ms step (3 rad/s): more is a flip or a singularity
   double reached_m = 2e-4;
   double reached_rad = 2e-3;
@@ -60,9 +67,17 @@ class ArmTask final : public core::runtime::CyclicTask {
 
   core::runtime::ArmCommandMsg cmd_{};
   core::robot::Joints q_cmd_ = core::robot::Joints::Zero();
+  core::robot::Joints q_prev_ = core::robot::Joints::Zero();  // the setpoint sent last cycle
+  core::robot::Joints qd_cmd_ = core::robot::Joints::Zero();  // and its velocity
   bool have_q_ = false;
   std::uint32_t resume_count_ = 0;
-  double speed_ = 0.0;  // along the current motion (m/s or rad/s)
+  // A path corner whose per-joint velocity jump (at unit path speed) exceeds this is passed at
+  // rest; below it the ramp's acceleration covers the turn.
+  static constexpr double kCornerJump = 0.05;
+
+  double speed_ = 0.0;  // along the current joint path (rad/s of the fastest joint)
+  Eigen::Vector3d v_mps_ = Eigen::Vector3d::Zero();    // Cartesian: flange velocity
+  Eigen::Vector3d w_radps_ = Eigen::Vector3d::Zero();  // and angular velocity (base frame)
   std::size_t waypoint_ = 0;
   bool reached_ = false;
   bool ik_failed_ = false;

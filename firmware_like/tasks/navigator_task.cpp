@@ -29,18 +29,21 @@ void NavigatorTask::step(const rt::Tick& tick) {
   const double dy = goal_.y_m - odom_.y_m;
   double dyaw = std::remainder(goal_.yaw_rad - odom_.yaw_rad, 2.0 * std::numbers::pi);
   const double dist = std::hypot(dx, dy);
-  // The error in the body frame (the base command is body-frame velocity).
+  // The speed toward the goal: the largest that can still stop there at accel (v² = 2·a·d),
+  // capped by the top speed and, near the goal, by the proportional term that settles it. A
+  // pure proportional law (v = k·d) spends most of a short drive in its exponential tail.
+  const double speed = std::min({limits_.max_speed_mps, std::sqrt(2.0 * limits_.brake_mps2 * dist),
+                                 limits_.gain_per_s * dist});
+  const double omega = std::min({limits_.max_omega_radps,
+                                 std::sqrt(2.0 * limits_.angular_accel_radps2 * std::abs(dyaw)),
+                                 limits_.gain_per_s * std::abs(dyaw)});
+  // The error direction in the body frame (the base command is body-frame velocity).
   const double c = std::cos(odom_.yaw_rad);
   const double s = std::sin(odom_.yaw_rad);
-  double vx = (c * dx + s * dy) * limits_.gain_per_s;
-  double vy = (-s * dx + c * dy) * limits_.gain_per_s;
-  double w = dyaw * limits_.gain_per_s;
-  const double v = std::hypot(vx, vy);
-  if (v > limits_.max_speed_mps) {
-    vx *= limits_.max_speed_mps / v;
-    vy *= limits_.max_speed_mps / v;
-  }
-  w = std::clamp(w, -limits_.max_omega_radps, limits_.max_omega_radps);
+  const double scale = dist > 1e-9 ? speed / dist : 0.0;
+  double vx = (c * dx + s * dy) * scale;
+  double vy = (-s * dx + c * dy) * scale;
+  double w = std::copysign(omega, dyaw);
   const bool close = dist < limits_.arrived_m && std::abs(dyaw) < limits_.arrived_rad;
   if (!goal_.active || close) vx = vy = w = 0.0;
   const double dt = static_cast<double>(tick.period_ns) * 1e-9;
@@ -49,7 +52,7 @@ void NavigatorTask::step(const rt::Tick& tick) {
   cmd.stamp_ns = tick.release_ns;
   cmd.vx_mps = clamp_step(vx, last_.vx_mps, dv);
   cmd.vy_mps = clamp_step(vy, last_.vy_mps, dv);
-  cmd.omega_radps = clamp_step(w, last_.omega_radps, 2.0 * dv);
+  cmd.omega_radps = clamp_step(w, last_.omega_radps, limits_.angular_accel_radps2 * dt);
   last_ = cmd;
   base_command_.publish(tick, cmd);
 

@@ -24,6 +24,11 @@ PerceptionTask::PerceptionTask(rt::RgbdSource& camera, const robot::ArmModel& mo
       object_in_base_(object_in_base, "perception") {}
 
 bool PerceptionTask::wanted(rt::MissionState s) {
+  // While the base drives too, although nothing reads a detection then: the camera already
+  // sees the book from the start posture, so those frames are cheap tracking updates, and the
+  // track they build makes the first follow goal at search a settled one. (Without them the
+  // first goals come from fresh detections while the arm turns, and on the emulated UR5e the
+  // wrist fell into a ±0.2 rad limit cycle: docs/mission.md.)
   switch (s) {
     case rt::MissionState::kNavigate:
     case rt::MissionState::kSearch:
@@ -53,13 +58,15 @@ void PerceptionTask::init() {
 }
 
 void PerceptionTask::step(const rt::Tick& tick) {
-  rt::RgbdFrame frame;
-  if (camera_.try_next(frame) != rt::FrameStatus::kOk || frame.colour.data == nullptr) return;
+  // The mission's state first: a frame nobody wants is not even taken from the camera (the
+  // simulated camera then never renders it; a real source just overwrites its buffer).
   rt::MissionStatusMsg mission;
-  if (mission_status_.read(tick, mission) && !wanted(mission.state)) {
+  if (!mission_status_.read(tick, mission) || !wanted(mission.state)) {
     have_previous_ = false;
     return;
   }
+  rt::RgbdFrame frame;
+  if (camera_.try_next(frame) != rt::FrameStatus::kOk || frame.colour.data == nullptr) return;
   ++frames_;
   const std::int64_t t0 = setup_.stopwatch != nullptr ? setup_.stopwatch->now_ns() : 0;
 

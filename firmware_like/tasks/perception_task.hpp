@@ -55,8 +55,9 @@ class PerceptionTask final : public core::runtime::CyclicTask {
                  const core::runtime::Latest<core::runtime::MissionStatusMsg>& mission_status,
                  ObjectPoseTopic& object_pose, ObjectInBaseTopic& object_in_base);
 
-  // Frames are processed while the mission looks for or follows the object; from the approach
-  // on (the gripper fills the view, the grasp is committed) they are taken and dropped.
+  // Frames are processed while the mission looks for or follows the object (navigate to plan,
+  // and lost); in the other states they are not taken from the camera at all: from the approach
+  // on the gripper fills the view and the grasp is committed.
   static bool wanted(core::runtime::MissionState s);
 
   void init() override;

@@ -120,6 +120,9 @@ class MissionSystem {
   const core::runtime::Latest<core::runtime::GripperStatusMsg>& gripper_status_topic() const {
     return gripper_status_;
   }
+  const core::runtime::Latest<core::runtime::ArmProgressMsg>& arm_progress_topic() const {
+    return arm_progress_;
+  }
   std::uint64_t perception_frames() const;
   const std::vector<double>& perception_latencies_ms() const;
   const core::robot::ArmModel& arm_model() const { return model_; }
