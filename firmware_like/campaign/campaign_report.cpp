@@ -102,9 +102,14 @@ std::string format_report_md(const CampaignSummary& s, const ReportContext& ctx)
   md += "- trials: " + std::to_string(s.trials) + " (" + std::to_string(s.completed_trials) +
         " completed, " + std::to_string(s.failed_trials) + " failed to run)\n";
   md += "- grasp success: " + std::to_string(s.grasp_successes) + " of " +
-        std::to_string(s.trials) + ", Wilson 95 % interval [" +
+        std::to_string(s.grasp_trials) + " trials with the object, Wilson 95 % interval [" +
         fixed(100.0 * s.grasp_success_ci95_low, 2) + " %, " +
         fixed(100.0 * s.grasp_success_ci95_high, 2) + " %]\n";
+  md += "- object absent: " + std::to_string(s.absent_correct) + " of " +
+        std::to_string(s.absent_trials) + " trials reported not found with no false positive; " +
+        std::to_string(s.true_negatives) + " true negatives, " + std::to_string(s.false_positives) +
+        " false positives, " + std::to_string(s.partial_frames) +
+        " partly visible frames (not scored)\n";
   md += "- frames processed: " + std::to_string(s.frames) + "; tracking frames " +
         std::to_string(s.tracking_frames) + "; simulated time " + fixed(s.sim_time_s_total, 1) +
         " s; mean trial wall time " + fixed(s.trial_wall_time_s_mean, 2) + " s\n\n";

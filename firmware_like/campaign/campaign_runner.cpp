@@ -105,10 +105,12 @@ void write_outputs(const std::string& dir, const std::vector<TrialRecord>& recor
   } else {
     std::printf("%s", format_table(rows).c_str());
     std::printf(
-        "%llu trials (%llu failed to run); grasp success Wilson 95 %% [%.2f %%, %.2f %%]; "
-        "report: %s/report.md\n",
+        "%llu trials (%llu failed to run; %llu without the object, %llu of them reported not "
+        "found); grasp success Wilson 95 %% [%.2f %%, %.2f %%]; report: %s/report.md\n",
         static_cast<unsigned long long>(summary.trials),
         static_cast<unsigned long long>(summary.failed_trials),
+        static_cast<unsigned long long>(summary.absent_trials),
+        static_cast<unsigned long long>(summary.absent_correct),
         100.0 * summary.grasp_success_ci95_low, 100.0 * summary.grasp_success_ci95_high,
         dir.c_str());
   }

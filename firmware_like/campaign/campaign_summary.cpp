@@ -35,6 +35,7 @@ CampaignSummary summarise(const std::vector<TrialRecord>& records) {
     ++s.trials;
     wall += r.wall_time_s;
     if (!r.ok) {
+      ++s.grasp_trials;
       ++s.failed_trials;
       ++s.outcomes["failed"];
       s.failed_trial_indices.push_back(r.trial);
@@ -46,7 +47,15 @@ CampaignSummary summarise(const std::vector<TrialRecord>& records) {
     const std::string outcome = j["outcome"].get<std::string>();
     ++s.outcomes[outcome];
     s.trial_outcomes.emplace_back(r.trial, outcome);
-    if (j["grasp_success"].get<bool>()) ++s.grasp_successes;
+    const bool present = !j.contains("object_present") || j["object_present"].get<bool>();
+    if (present) {
+      ++s.grasp_trials;
+      if (j["grasp_success"].get<bool>()) ++s.grasp_successes;
+    } else {
+      ++s.absent_trials;
+      if (outcome == "lost_object" && j["perception"]["false_positives"].get<std::uint64_t>() == 0)
+        ++s.absent_correct;
+    }
     s.sim_time_s_total += j["sim_time_s"].get<double>();
     const json& p = j["perception"];
     s.frames += p["frames"].get<std::uint64_t>();
@@ -54,6 +63,7 @@ CampaignSummary summarise(const std::vector<TrialRecord>& records) {
     s.false_positives += p["false_positives"].get<std::uint64_t>();
     s.false_negatives += p["false_negatives"].get<std::uint64_t>();
     s.true_negatives += p["true_negatives"].get<std::uint64_t>();
+    if (p.contains("partial_frames")) s.partial_frames += p["partial_frames"].get<std::uint64_t>();
     s.tracking_frames += p["tracking_frames"].get<std::uint64_t>();
     s.tracking_ok_frames += p["tracking_ok_frames"].get<std::uint64_t>();
     for (const json& v : p["pose_error_mm"]) s.pose_errors_mm.push_back(v.get<double>());
@@ -62,9 +72,12 @@ CampaignSummary summarise(const std::vector<TrialRecord>& records) {
   std::sort(s.trial_outcomes.begin(), s.trial_outcomes.end());
   if (s.trials > 0) {
     s.trial_wall_time_s_mean = wall / static_cast<double>(s.trials);
-    s.grasp_success_rate = static_cast<double>(s.grasp_successes) / static_cast<double>(s.trials);
+  }
+  if (s.grasp_trials > 0) {
+    s.grasp_success_rate =
+        static_cast<double>(s.grasp_successes) / static_cast<double>(s.grasp_trials);
     std::tie(s.grasp_success_ci95_low, s.grasp_success_ci95_high) =
-        wilson_interval(s.grasp_successes, s.trials);
+        wilson_interval(s.grasp_successes, s.grasp_trials);
   }
   const auto ratio = [](std::uint64_t a, std::uint64_t b) -> std::optional<double> {
     if (b == 0) return std::nullopt;
@@ -101,6 +114,9 @@ json CampaignSummary::to_json() const {
           {"outcomes", outcomes},
           {"grasp_success_rate", opt(grasp_success_rate)},
           {"grasp_success_rate_ci95", {grasp_success_ci95_low, grasp_success_ci95_high}},
+          {"grasp_trials", grasp_trials},
+          {"absent_trials", absent_trials},
+          {"absent_correct", absent_correct},
           {"tracking_accuracy", opt(tracking_accuracy)},
           {"pose_error_mm_mean", opt(pose_error_mm_mean)},
           {"pose_error_mm_p50", opt(pose_error_mm_p50)},
@@ -116,7 +132,8 @@ json CampaignSummary::to_json() const {
            {{"true_positives", true_positives},
             {"false_positives", false_positives},
             {"false_negatives", false_negatives},
-            {"true_negatives", true_negatives}}},
+            {"true_negatives", true_negatives},
+            {"partial_frames", partial_frames}}},
           {"tracking_frames", tracking_frames},
           {"tracking_ok_frames", tracking_ok_frames},
           {"sim_time_s_total", sim_time_s_total},

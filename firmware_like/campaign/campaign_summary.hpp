@@ -1,8 +1,12 @@
 #pragma once
 // The campaign's figures, computed from the trial records (the only input, so a run, a resume
 // and a merge of shards give the same summary for the same records). Definitions:
-// - grasp_success_rate: trials with grasp_success / all trials, failed children counted as
-//   failures (an infrastructure failure is not evidence of success); Wilson 95 % interval.
+// - grasp_success_rate: trials with grasp_success / the trials with the object present (a
+//   record without "object_present" has it), failed children counted as such failures (an
+//   infrastructure failure is not evidence of success); Wilson 95 % interval.
+// - absent trials (no object at the workstation, one in ten of a randomised campaign): correct
+//   when the mission ends "lost_object" (not found) with no false positive; their frames are
+//   the true negatives precision is measured against.
 // - tracking_accuracy: Σ tracking_ok_frames / Σ tracking_frames over completed trials.
 // - precision, recall: from the pooled detection counts, TP/(TP+FP) and TP/(TP+FN).
 // - pose_error_mm_mean, _p50, _p95: over every true-positive frame of every trial.
@@ -25,6 +29,9 @@ struct CampaignSummary {
   std::uint64_t completed_trials = 0;
   std::uint64_t failed_trials = 0;
   std::uint64_t grasp_successes = 0;
+  std::uint64_t grasp_trials = 0;  // the denominator: object present, or the child failed
+  std::uint64_t absent_trials = 0;
+  std::uint64_t absent_correct = 0;
   std::map<std::string, std::uint64_t> outcomes;  // "failed" for trials whose child failed
 
   std::optional<double> grasp_success_rate;
@@ -38,7 +45,7 @@ struct CampaignSummary {
   std::optional<double> perception_fps;
 
   std::uint64_t frames = 0, true_positives = 0, false_positives = 0, false_negatives = 0,
-                true_negatives = 0, tracking_frames = 0, tracking_ok_frames = 0;
+                true_negatives = 0, partial_frames = 0, tracking_frames = 0, tracking_ok_frames = 0;
   double sim_time_s_total = 0.0;
   double trial_wall_time_s_mean = 0.0;
   std::vector<std::uint64_t> failed_trial_indices;

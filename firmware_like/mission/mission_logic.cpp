@@ -284,6 +284,9 @@ void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
       if (in.object_new && in.object.detected) {
         confirmations_ = 1;
         enter(MissionState::kDetect, MissionReason::kObjectSeen, now);
+      } else if (since_s(now) > options_.search_timeout_s) {
+        enter(MissionState::kLostObject, MissionReason::kLostTimeout, now);  // not found
+        command_hold();
       }
       break;
     case MissionState::kDetect:

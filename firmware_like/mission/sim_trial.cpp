@@ -53,18 +53,23 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
   }
   const std::uint64_t seed = opt.seed_given ? opt.seed : sc.seed;
   int redraws = 0;
+  bool present = true;
   if (opt.randomize) {
     DrawnTrial drawn = draw_possible_trial(sc, seed);
     sc = std::move(drawn.scenario);
     redraws = drawn.redraws;
+    present = !object_absent_trial(seed);
   }
   const double duration_s = opt.duration_s > 0.0 ? opt.duration_s : sc.duration_s;
 
   const auto wall0 = std::chrono::steady_clock::now();
-  world::SimCell cell(sc, seed);
-  drivers::linux::MonotonicClock wall;
+  // The mission is told where the book should be (the workstation and its observation posture);
+  // in an absent trial it is not there.
   MissionOptions mo;
   workstation_from_start(sc, mo);
+  if (!present) sc.object.x_m += kAbsentShiftM;
+  world::SimCell cell(sc, seed);
+  drivers::linux::MonotonicClock wall;
   mo.object_thickness_m = sc.object.thickness_m;
   mo.timeout_s = duration_s;
   mo.seed = seed;
@@ -130,6 +135,7 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
           {"scenario", sc.name},
           {"randomized", opt.randomize},
           {"trial_redraws", redraws},
+          {"object_present", present},
           {"sim_time_s", static_cast<double>(f) * kFrameS},
           {"wall_time_s", wall_s},
           {"outcome", outcome},
@@ -142,6 +148,7 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
             {"false_positives", s.false_positives},
             {"false_negatives", s.false_negatives},
             {"true_negatives", s.true_negatives},
+            {"partial_frames", s.partial_frames},
             {"tracking_frames", s.tracking_frames},
             {"tracking_ok_frames", s.tracking_ok_frames},
             {"pose_error_mm", s.pose_error_mm},

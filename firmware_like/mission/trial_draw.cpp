@@ -74,6 +74,10 @@ double book_instrument_gap_m(const world::Scenario& sc) {
   return nearest;
 }
 
+bool object_absent_trial(std::uint64_t seed) {
+  return campaign::splitmix64(seed ^ 0xAB5E'7B00'C0FF'EE11ULL) % kAbsentTrialPeriod == 0;
+}
+
 DrawnTrial draw_possible_trial(const world::Scenario& base, std::uint64_t seed) {
   for (int k = 0; k <= kMaxTrialRedraws; ++k) {
     const std::uint64_t s =

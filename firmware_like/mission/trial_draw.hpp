@@ -32,6 +32,16 @@ struct DrawnTrial {
   int redraws = 0;  // 0: sample_trial(base, seed) itself was possible
 };
 
+// One randomised trial in kAbsentTrialPeriod has no book at the workstation (the campaign's
+// precision needs frames where there is nothing to find: in a normal trial the book is in view
+// from the first frame to the approach). A pure function of the trial seed, independent of
+// sample_trial's draws, so a shard or `labmm sim --randomize --seed T` agree on it.
+inline constexpr std::uint64_t kAbsentTrialPeriod = 10;
+bool object_absent_trial(std::uint64_t seed);
+// Where an absent trial's book is: this far beyond its drawn rest pose along the world x, past
+// the table's far end, below every view the arm can take (the camera looks down ≥ 34°).
+inline constexpr double kAbsentShiftM = 3.0;
+
 // sample_trial(base, seed), redrawn while the book would rest inside an instrument. Throws
 // std::runtime_error after kMaxTrialRedraws (the ranges leave no room: a scenario error).
 DrawnTrial draw_possible_trial(const drivers::sim::world::Scenario& base, std::uint64_t seed);

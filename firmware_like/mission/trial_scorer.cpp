@@ -25,13 +25,16 @@ void TrialScorer::on_pose(const rt::ObjectPoseMsg& pose, rt::MissionState state)
     const Eigen::Vector3d t(pose.t_m[0], pose.t_m[1], pose.t_m[2]);
     error_mm = (t - it->camera_t_object).norm() * 1000.0;
   }
+  const bool negative = it->visible_fraction < kNegativeVisibleFraction;
   if (positive && detected) {
     ++score_.true_positives;
     score_.pose_error_mm.push_back(error_mm);
-  } else if (detected) {
-    ++score_.false_positives;
   } else if (positive) {
     ++score_.false_negatives;
+  } else if (!negative) {
+    ++score_.partial_frames;
+  } else if (detected) {
+    ++score_.false_positives;
   } else {
     ++score_.true_negatives;
   }

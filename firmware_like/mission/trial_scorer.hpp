@@ -4,6 +4,10 @@
 // published, and the truth every executive frame; it never feeds anything back.
 //   frame      a camera frame the perception task processed;
 //   positive   the object's visible fraction ≥ 0.5 in that frame (truth at its capture);
+//   negative   under 0.02 visible: the object is out of view (or absent from the cell), so a
+//              detection is a false positive and none a true negative;
+//   partial    between the two: a detection is neither right nor wrong (a third of a cover is
+//              still the cover), so the frame counts in neither precision nor recall;
 //   tracking   frames processed while the mission tracks/follows (track, choose_grasp, plan),
 //              before the gripper occludes the object (and with the object positive: one that
 //              left the view is not a tracking frame); ok = pose error ≤ 6 mm;
@@ -25,6 +29,7 @@ struct TrialScore {
   std::uint64_t false_positives = 0;
   std::uint64_t false_negatives = 0;
   std::uint64_t true_negatives = 0;
+  std::uint64_t partial_frames = 0;  // partly visible: not scored for precision and recall
   std::uint64_t tracking_frames = 0;
   std::uint64_t tracking_ok_frames = 0;
   std::vector<double> pose_error_mm;
@@ -36,6 +41,7 @@ struct TrialScore {
 class TrialScorer {
  public:
   static constexpr double kPositiveVisibleFraction = 0.5;
+  static constexpr double kNegativeVisibleFraction = 0.02;
   static constexpr double kTrackingOkMm = 6.0;
   static constexpr double kLiftM = 0.05;
   static constexpr double kHoldS = 2.0;

@@ -110,3 +110,40 @@ TEST(CampaignSummary, NoDataGivesNullsNotZeros) {
 }
 
 }  // namespace
+
+TEST(CampaignSummary, AbsentTrialsScoreNegativesNotGrasps) {
+  // Two trials with the book (one grasped), two without it: one reported not found cleanly,
+  // one "found" something (a false positive). The grasp rate is 1 of the 2 with the book.
+  const std::string clean = R"({"frames":4,"true_positives":4,"false_positives":0,)"
+                            R"("false_negatives":0,"true_negatives":0,"tracking_frames":2,)"
+                            R"("tracking_ok_frames":2,"pose_error_mm":[1,1,1,1],)"
+                            R"("latency_ms":[1,1,1,1]})";
+  std::vector<TrialRecord> recs{record(0, clean, true), record(1, clean, false)};
+  TrialRecord a = record(2,
+                         R"({"frames":5,"true_positives":0,"false_positives":0,)"
+                         R"("false_negatives":0,"true_negatives":5,"partial_frames":0,)"
+                         R"("tracking_frames":0,"tracking_ok_frames":0,"pose_error_mm":[],)"
+                         R"("latency_ms":[3,3,3,3,3]})",
+                         false);
+  a.result["object_present"] = false;
+  TrialRecord b = a;
+  b.trial = 3;
+  b.result["perception"]["false_positives"] = 1;
+  b.result["perception"]["true_negatives"] = 4;
+  b.result["perception"]["partial_frames"] = 2;
+  recs.push_back(a);
+  recs.push_back(b);
+  const CampaignSummary s = summarise(recs);
+  EXPECT_EQ(s.trials, 4U);
+  EXPECT_EQ(s.grasp_trials, 2U);
+  EXPECT_EQ(s.grasp_successes, 1U);
+  ASSERT_TRUE(s.grasp_success_rate);
+  EXPECT_DOUBLE_EQ(*s.grasp_success_rate, 0.5);
+  EXPECT_EQ(s.absent_trials, 2U);
+  EXPECT_EQ(s.absent_correct, 1U);
+  EXPECT_EQ(s.true_negatives, 9U);
+  EXPECT_EQ(s.partial_frames, 2U);
+  ASSERT_TRUE(s.precision);
+  EXPECT_DOUBLE_EQ(*s.precision, 8.0 / 9.0);
+  EXPECT_EQ(s.to_json()["absent_correct"], 1U);
+}

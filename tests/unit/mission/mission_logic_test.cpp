@@ -284,3 +284,41 @@ TEST(MissionLogic, DetectionNotConfirmedGoesBackToSearch) {
   EXPECT_EQ(h.logic.state(), MissionState::kSearch);
   EXPECT_EQ(h.reasons().back(), "detection_dropped");
 }
+
+TEST(MissionLogic, NothingFoundFromTheWorkstationEndsTheSearch) {
+  Harness h;
+  h.step();
+  h.in.nav.arrived = true;
+  h.step();
+  ASSERT_EQ(h.logic.state(), MissionState::kSearch);
+  h.run(39);  // 3.9 s of empty frames
+  EXPECT_EQ(h.logic.state(), MissionState::kSearch);
+  h.run(2);
+  EXPECT_EQ(h.logic.state(), MissionState::kLostObject);
+  EXPECT_EQ(h.reasons().back(), "lost_timeout");
+  EXPECT_EQ(h.out.arm.mode, rt::ArmCommandMode::kHold);
+}
+
+TEST(MissionLogic, SettledOverTheObjectIsTheFlangeNearItsFollowGoal) {
+  // The arm task never reports "reached" (a goal jittering with the pose noise): the grasp is
+  // chosen once the flange is within 2 mm of the goal, and not while it is 5 mm off.
+  for (const double off_m : {0.005, 0.001}) {
+    Harness h;
+    h.arm_reaches = false;
+    h.step();
+    h.in.nav.arrived = true;
+    h.step();
+    h.run(3, true);
+    ASSERT_EQ(h.logic.state(), MissionState::kTrack);
+    for (int i = 0; i < 12; ++i) {
+      h.in.progress.seq = h.out.arm.seq;
+      h.in.progress.reached = false;
+      labmm::core::robot::Pose T = ms::from_row_major(h.out.arm.T_base_flange);
+      T.translation().x() += off_m;
+      h.in.progress.T_base_flange = ms::to_row_major(T);
+      h.step(true, 0.0);
+    }
+    EXPECT_EQ(h.logic.state(), off_m > 0.002 ? MissionState::kTrack : MissionState::kChooseGrasp)
+        << off_m;
+  }
+}
