@@ -51,18 +51,50 @@ TEST(MissionSim, DefaultSceneIsGraspedLiftedAndHeld) {
   EXPECT_EQ(j["events"].back()["state"], "succeeded");
 }
 
+TEST(MissionSim, TrialOnceDrawnIntoTheBalanceIsRedrawnAndSucceeds) {
+  // Campaign seed 1, trial 19: sample_trial put the book 33 mm inside the balance, and the
+  // solver ejected it from the fingers at the lift (lost_object, dropped). It is redrawn now.
+  const nlohmann::json j = trial(12999811736474759027ULL, true);
+  std::fprintf(stderr, "redrawn trial: %s after %d redraws, %.1f s simulated\n",
+               j["outcome"].get<std::string>().c_str(), j["trial_redraws"].get<int>(),
+               j["sim_time_s"].get<double>());
+  EXPECT_GE(j["trial_redraws"].get<int>(), 1);
+  EXPECT_TRUE(j["object_present"].get<bool>());
+  EXPECT_EQ(j["outcome"], "success");
+  EXPECT_TRUE(j["grasp_success"].get<bool>());
+}
+
+TEST(MissionSim, AbsentObjectIsReportedNotFoundWithoutFalsePositives) {
+  // Campaign seed 1, trial 5 has no book at the workstation (one trial in ten).
+  const nlohmann::json j = trial(16247700015443706586ULL, true);
+  EXPECT_FALSE(j["object_present"].get<bool>());
+  EXPECT_EQ(j["outcome"], "lost_object");
+  EXPECT_EQ(j["events"].back()["reason"], "lost_timeout");
+  EXPECT_FALSE(j["grasp_success"].get<bool>());
+  const auto& p = j["perception"];
+  EXPECT_GT(p["true_negatives"].get<int>(), 90);  // 4 s of search at 30 Hz, and the drive
+  EXPECT_EQ(p["false_positives"].get<int>(), 0);
+  EXPECT_EQ(p["true_positives"].get<int>(), 0);
+  EXPECT_LT(j["sim_time_s"].get<double>(), 8.0);
+}
+
 TEST(MissionSim, RandomisedTrialsMostlySucceed) {
   const std::uint64_t n = labmm::test::case_count(1);
   if (n < 2) GTEST_SKIP() << "randomised trials run with --cases N > 1";
   int ok = 0;
+  std::uint64_t absent = 0;
   for (std::uint64_t s = 2; s <= n; ++s) {
     const nlohmann::json j = trial(s, true);
     std::fprintf(stderr, "seed %llu: %s\n", static_cast<unsigned long long>(s),
                  j["outcome"].get<std::string>().c_str());
+    if (!j["object_present"].get<bool>()) {
+      ++absent;
+      continue;
+    }
     ok += j["grasp_success"].get<bool>() ? 1 : 0;
   }
-  const double rate = static_cast<double>(ok) / static_cast<double>(n - 1);
-  std::fprintf(stderr, "success rate %.3f over %llu randomised trials\n", rate,
-               static_cast<unsigned long long>(n - 1));
+  const double rate = static_cast<double>(ok) / static_cast<double>(n - 1 - absent);
+  std::fprintf(stderr, "success rate %.3f over %llu randomised trials with the object\n", rate,
+               static_cast<unsigned long long>(n - 1 - absent));
   EXPECT_GE(rate, 0.8);
 }
