@@ -47,8 +47,9 @@ struct MissionOptions {
   double lost_time_s = 0.5;     // no detection this long while tracking: lost
   double lost_timeout_s = 4.0;  // lost this long: the mission ends (lost_object)
   // Searching this long from the workstation without a detection: the object is not there (the
-  // mission ends, lost_object). The book is seen within 0.2 s when it is in view.
-  double search_timeout_s = 4.0;
+  // mission ends, lost_object). A simulated trial uses 4 s (the book is seen within 0.2 s when it
+  // is in view); on the robot a person may still be placing it.
+  double search_timeout_s = 15.0;
 
   // Grasp: an edge grasp. The book lies on the table with its near edge over the table's front
   // edge; the fingers come in horizontally from the robot's side (approach along the object's

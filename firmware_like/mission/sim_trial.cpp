@@ -20,6 +20,9 @@ namespace rt = core::runtime;
 namespace world = drivers::sim::world;
 
 constexpr double kFrameS = 0.002;
+// The simulated book is seen within 0.2 s of the search when it is there: 4 s of nothing means
+// an absent-object trial (docs/mission.md), and keeps those trials short.
+constexpr double kSimSearchTimeoutS = 4.0;
 
 // The workstation: 15 cm behind the scene's origin (where the lab scene draws the base), so a
 // horizontal edge grasp of the book at the table's front edge leaves the arm unfolded (from the
@@ -72,6 +75,7 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
   drivers::linux::MonotonicClock wall;
   mo.object_thickness_m = sc.object.thickness_m;
   mo.timeout_s = duration_s;
+  mo.search_timeout_s = kSimSearchTimeoutS;
   mo.seed = seed;
   MissionSystem system(
       MissionBackends{cell.base_can(), cell.base_config(), cell.ur_driver_streams(),

@@ -291,7 +291,8 @@ TEST(MissionLogic, NothingFoundFromTheWorkstationEndsTheSearch) {
   h.in.nav.arrived = true;
   h.step();
   ASSERT_EQ(h.logic.state(), MissionState::kSearch);
-  h.run(39);  // 3.9 s of empty frames
+  const int releases = static_cast<int>(h.options.search_timeout_s * 10.0);
+  h.run(releases - 1);  // just short of the timeout, nothing seen
   EXPECT_EQ(h.logic.state(), MissionState::kSearch);
   h.run(2);
   EXPECT_EQ(h.logic.state(), MissionState::kLostObject);
