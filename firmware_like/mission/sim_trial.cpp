@@ -8,6 +8,7 @@
 #include "labmm/core/runtime/virtual_executive.hpp"
 #include "labmm/drivers/linux/monotonic_clock.hpp"
 #include "labmm/drivers/sim/world/sim_cell.hpp"
+#include "mission/trial_draw.hpp"
 #include "mission/trial_scorer.hpp"
 #include "wiring/mission_system.hpp"
 
@@ -19,6 +20,9 @@ namespace rt = core::runtime;
 namespace world = drivers::sim::world;
 
 constexpr double kFrameS = 0.002;
+// The simulated book is seen within 0.2 s of the search when it is there: 4 s of nothing means
+// an absent-object trial (docs/mission.md), and keeps those trials short.
+constexpr double kSimSearchTimeoutS = 4.0;
 
 // The workstation: 15 cm behind the scene's origin (where the lab scene draws the base), so a
 // horizontal edge grasp of the book at the table's front edge leaves the arm unfolded (from the
@@ -51,16 +55,27 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
     throw;
   }
   const std::uint64_t seed = opt.seed_given ? opt.seed : sc.seed;
-  if (opt.randomize) sc = world::sample_trial(sc, seed);
+  int redraws = 0;
+  bool present = true;
+  if (opt.randomize) {
+    DrawnTrial drawn = draw_possible_trial(sc, seed);
+    sc = std::move(drawn.scenario);
+    redraws = drawn.redraws;
+    present = !object_absent_trial(seed);
+  }
   const double duration_s = opt.duration_s > 0.0 ? opt.duration_s : sc.duration_s;
 
   const auto wall0 = std::chrono::steady_clock::now();
-  world::SimCell cell(sc, seed);
-  drivers::linux::MonotonicClock wall;
+  // The mission is told where the book should be (the workstation and its observation posture);
+  // in an absent trial it is not there.
   MissionOptions mo;
   workstation_from_start(sc, mo);
+  if (!present) sc.object.x_m += kAbsentShiftM;
+  world::SimCell cell(sc, seed);
+  drivers::linux::MonotonicClock wall;
   mo.object_thickness_m = sc.object.thickness_m;
   mo.timeout_s = duration_s;
+  mo.search_timeout_s = kSimSearchTimeoutS;
   mo.seed = seed;
   MissionSystem system(
       MissionBackends{cell.base_can(), cell.base_config(), cell.ur_driver_streams(),
@@ -123,6 +138,8 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
           {"seed", seed},
           {"scenario", sc.name},
           {"randomized", opt.randomize},
+          {"trial_redraws", redraws},
+          {"object_present", present},
           {"sim_time_s", static_cast<double>(f) * kFrameS},
           {"wall_time_s", wall_s},
           {"outcome", outcome},
@@ -135,6 +152,7 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
             {"false_positives", s.false_positives},
             {"false_negatives", s.false_negatives},
             {"true_negatives", s.true_negatives},
+            {"partial_frames", s.partial_frames},
             {"tracking_frames", s.tracking_frames},
             {"tracking_ok_frames", s.tracking_ok_frames},
             {"pose_error_mm", s.pose_error_mm},
