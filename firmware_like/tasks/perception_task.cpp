@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <opencv2/core/utility.hpp>
+
 #include "labmm/core/robot/forward_kinematics.hpp"
 #include "mission/pose_codec.hpp"
 
@@ -44,6 +46,11 @@ bool PerceptionTask::wanted(rt::MissionState s) {
 }
 
 void PerceptionTask::init() {
+  // The task table gives perception one core. OpenCV would otherwise fan SIFT's blurs and
+  // pyramids out over a TBB pool on every core, onto the core of the 500 Hz arm driver too, and
+  // a campaign's parallel trials would fight over those threads. (Process-wide, which is what a
+  // single-core perception task means.)
+  cv::setNumThreads(1);
   // The template's features and FLANN index are built here, once (FLANN draws from
   // cv::theRNG(), which the detector reseeds from its configured seed).
   vision::DetectorConfig config;
