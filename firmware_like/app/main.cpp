@@ -1,7 +1,7 @@
 // labmm: one process that runs the mobile manipulator, its simulation and its tools.
 // Each sub-command lives in firmware_like/commands/<name>_command.cpp.
-#include <CLI/CLI.hpp>
 #include <malloc.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
