@@ -15,11 +15,14 @@
 #include "labmm/drivers/sim/world/scenario.hpp"
 #include "labmm/drivers/sim/world/wrist_camera.hpp"
 #include "labmm/test/test_options.hpp"
+#include "look_at.hpp"
 
 namespace sw = labmm::drivers::sim::world;
 namespace v = labmm::core::vision;
 
 namespace {
+
+using labmm::test::sim::look_at;
 
 sw::Scenario noiseless() {
   sw::Scenario s;
@@ -28,22 +31,6 @@ sw::Scenario noiseless() {
   s.camera.depth_noise = false;
   s.camera.depth_dropout = 0.0;
   return s;
-}
-
-// A camera at `eye` looking at `target` (optical frame: z forward, y down-ish).
-Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double roll) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitX()).normalized();
-  if (!x.allFinite()) {
-    x = z.cross(Eigen::Vector3d::UnitY()).normalized();
-  }
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear().col(0) = x;
-  t.linear().col(1) = z.cross(x);
-  t.linear().col(2) = z;
-  t.linear() = t.linear() * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  t.translation() = eye;
-  return t;
 }
 
 struct Diff {

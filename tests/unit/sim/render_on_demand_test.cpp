@@ -18,23 +18,14 @@
 #include "labmm/drivers/sim/world/visibility_truth.hpp"
 #include "labmm/drivers/sim/world/wrist_camera.hpp"
 #include "labmm/test/test_options.hpp"
+#include "look_at.hpp"
 
 namespace sw = labmm::drivers::sim::world;
 namespace rt = labmm::core::runtime;
 
 namespace {
 
-Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double roll) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitX()).normalized();
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear().col(0) = x;
-  t.linear().col(1) = z.cross(x);
-  t.linear().col(2) = z;
-  t.linear() = t.linear() * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  t.translation() = eye;
-  return t;
-}
+using labmm::test::sim::look_at;
 
 // A random view of the book from 0.15–0.75 m, the fingers 12 cm ahead of the camera (so close
 // views have them in front of the cover).
