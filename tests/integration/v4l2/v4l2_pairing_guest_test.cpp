@@ -1,10 +1,14 @@
 // Runs inside the QEMU guest beside v4l2_qemu_guest_test: DepthPairingSource (drivers/camera)
 // on the real vivid depth stream, with real poll() waits, against a colour stream played by
 // the test (frames at a fixed rate, stamped on CLOCK_MONOTONIC when they are "grabbed", as
-// uvcvideo stamps them). Every colour frame must get the nearest depth frame within the bound,
-// the copy must hold vivid's pattern, and the waits must not slow the colour stream down.
+// uvcvideo stamps them). Every colour frame that has a depth frame within the bound must get the
+// nearest one, and no other frame any; the copy must hold vivid's pattern, and the waits must not
+// slow the colour stream down. (Whether a partner exists is the emulated guest's business: vivid's
+// timer thread runs late when the host holds the guest back, so "every frame paired" would test
+// QEMU on a loaded machine, not the pairing.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -40,9 +44,11 @@ class VividDepth final : public cam::DepthStream {
     if (st == lx::V4l2Status::kError) return cam::DepthStatus::kError;
     out = {{f.data, f.width, f.height, f.stride_bytes, 0.001}, f.stamp_ns, f.sequence};
     stamps.push_back(f.stamp_ns);
+    sequences.push_back(f.sequence);
     return cam::DepthStatus::kOk;
   }
-  std::vector<std::int64_t> stamps;  // every depth frame read, for the reference answer
+  std::vector<std::int64_t> stamps;      // every depth frame read, for the reference answer
+  std::vector<std::uint32_t> sequences;  // their V4L2 sequence numbers (a gap: a frame dropped)
 
  private:
   lx::V4l2DepthCapture cap_;
@@ -76,7 +82,10 @@ class PacedColour final : public rt::RgbdSource {
 struct PairingRun {
   int frames = 0;
   int paired = 0;
-  int nearest = 0;  // paired with the nearest depth frame read (or one as near)
+  int nearest = 0;   // paired with the nearest depth frame read (or one as near)
+  int pairable = 0;  // frames with a depth frame within the bound (the reference's count)
+  double worst_depth_interval_ms = 0.0;    // the depth stream's own longest gap
+  std::uint64_t depth_frames_dropped = 0;  // V4L2 sequence numbers never read
   double elapsed_s = 0.0;
   cam::DepthPairingStats stats;
 };
@@ -128,6 +137,7 @@ PairingRun pair(double depth_fps, double colour_fps, double max_skew_ms, int fra
       const std::int64_t dist = s > out.colour_ns ? s - out.colour_ns : out.colour_ns - s;
       if (best < 0 || dist < best) best = dist;
     }
+    if (best >= 0 && best <= pc.max_skew_ns) ++r.pairable;
     if (out.paired) {
       ++r.paired;
       const std::int64_t got = out.skew_ns < 0 ? -out.skew_ns : out.skew_ns;
@@ -135,6 +145,13 @@ PairingRun pair(double depth_fps, double colour_fps, double max_skew_ms, int fra
       EXPECT_LE(got, pc.max_skew_ns);
     } else {
       EXPECT_GT(best, pc.max_skew_ns) << "a depth frame within the bound was not paired";
+    }
+  }
+  for (std::size_t i = 1; i < d->stamps.size(); ++i) {
+    r.worst_depth_interval_ms = std::max(
+        r.worst_depth_interval_ms, static_cast<double>(d->stamps[i] - d->stamps[i - 1]) / 1e6);
+    if (d->sequences[i] > d->sequences[i - 1] + 1) {
+      r.depth_frames_dropped += d->sequences[i] - d->sequences[i - 1] - 1;
     }
   }
   return r;
@@ -146,12 +163,16 @@ TEST(V4l2PairingOnVivid, SameRateStreamsPairEveryFrameWithTheNearest) {
   // when their phases are half a frame apart.
   const PairingRun r = pair(25.0, 25.0, 24.0, frames);
   std::printf(
-      "pairing 25/25 fps: %d of %d paired, %d nearest, max |skew| %.2f ms, %llu waits, "
-      "%.2f s for %d frames\n",
-      r.paired, r.frames, r.nearest, static_cast<double>(r.stats.max_abs_skew_ns) / 1e6,
-      static_cast<unsigned long long>(r.stats.waits), r.elapsed_s, r.frames);
-  EXPECT_EQ(r.paired, r.frames);
+      "pairing 25/25 fps: %d of %d paired (%d had a partner), %d nearest, max |skew| %.2f ms, "
+      "%llu waits, %.2f s for %d frames; depth stream: longest interval %.1f ms, %llu dropped\n",
+      r.paired, r.frames, r.pairable, r.nearest, static_cast<double>(r.stats.max_abs_skew_ns) / 1e6,
+      static_cast<unsigned long long>(r.stats.waits), r.elapsed_s, r.frames,
+      r.worst_depth_interval_ms, static_cast<unsigned long long>(r.depth_frames_dropped));
+  EXPECT_EQ(r.paired, r.pairable);  // the per-frame checks above say which one was wrong
   EXPECT_EQ(r.nearest, r.paired);
+  // Not vacuous: at equal rates nearly every frame has a partner (a gap of vivid's stream in the
+  // guest costs the frames inside it; the CI machine saw 2 of 60).
+  EXPECT_GE(r.pairable * 5, r.frames * 4);
   // Waiting for a nearer depth frame never holds the colour stream back by a frame.
   EXPECT_LT(r.elapsed_s, r.frames / 25.0 * 1.25);
 }

@@ -2,6 +2,8 @@
 // frame (a 1 kHz control task, 500 and 100 Hz work on core 0; perception-, planning- and
 // mission-like load on core 1). Bounds are loose because this VM is shared: the 1 kHz task misses
 // fewer than 0.5 % of its deadlines and never goes 50 ms without running; no frame is skipped.
+// A bare sleeper probes the platform around each attempt (platform_wakeup_probe.hpp), so that a
+// host holding the VM back is not reported as a late executive, nor a late executive excused.
 // And logical execution time across real threads: the cores' exchanges equal the virtual run's.
 #include <gtest/gtest.h>
 
@@ -15,6 +17,7 @@
 #include "labmm/core/runtime/virtual_executive.hpp"
 #include "labmm/drivers/linux/wall_clock_executive.hpp"
 #include "labmm/test/test_options.hpp"
+#include "platform_wakeup_probe.hpp"
 
 namespace rt = labmm::core::runtime;
 namespace lx = labmm::drivers::linux;
@@ -86,34 +89,73 @@ double load_average() {
   return one;
 }
 
+// The 1 kHz task's bound: fewer than 0.5 % of its deadlines missed, never 50 ms without a start.
+constexpr double kMissBound = 0.005;
+constexpr std::int64_t kMaxStartGapNs = 50'000'000;
+
 bool within_bounds(const Attempt& a) {
   const double miss_ratio =
       static_cast<double>(a.control.deadline_misses) / static_cast<double>(a.control.runs);
-  return miss_ratio < 0.005 && a.control.worst_start_gap_ns < 50'000'000;
+  return miss_ratio < kMissBound && a.control.worst_start_gap_ns < kMaxStartGapNs;
 }
 }  // namespace
 
-// One retry: this VM's host occasionally stops a vCPU for ~100 ms (cyclictest alone sees it too),
-// which fails one 20 s attempt by itself; an executive that is systematically late fails both.
+namespace {
+// The 1 kHz task's slack: its deadline (the period) minus its own 50 us of work.
+constexpr std::int64_t kControlSlackNs = 950'000;
+
+// The platform's own 1 kHz wake-ups, 5 s before and 5 s after an attempt (printed).
+labmm::test::WakeupProbeResult probe(const char* when) {
+  const auto r = labmm::test::probe_platform_wakeups(5.0, kControlSlackNs,
+                                                     lx::WallClockOptions{}.fifo_priority);
+  std::printf(
+      "platform %s: a bare 1 kHz FIFO sleeper on CPU 0 woke later than its slack %llu of %llu "
+      "times (%.4f %%), worst %.3f ms, p99 %.3f ms\n",
+      when, static_cast<unsigned long long>(r.late), static_cast<unsigned long long>(r.wakeups),
+      100.0 * r.late_ratio(), static_cast<double>(r.worst_ns) / 1e6,
+      static_cast<double>(r.p99_ns) / 1e6);
+  return r;
+}
+}  // namespace
+
+// The bound is the executive's, so each attempt runs between two probes of the platform itself
+// (a bare sleeper, nothing of the executive). An attempt out of bounds while the platform alone
+// missed at least half the budget's share of wake-ups measured the host, not the executive
+// (this VM's host holds vCPUs back for milliseconds at a time; cyclictest sees the same), and
+// is repeated once; if the platform misses as much again, the bound cannot be tested on this
+// machine and the test says so. An attempt out of bounds on a platform that kept its wake-ups
+// is a failure: the executive itself is late.
 TEST(WallClockExecutive, KeepsTheOneKilohertzTaskOnTime) {
   ASSERT_GE(lx::available_cpus(), 2) << "the timing test needs 2 CPUs";
   const std::uint64_t frames = labmm::test::case_count(20) * 1000;
-  const double load_before = load_average();
-  Attempt a = run_once(frames);
   const double saturated = 3.0 * lx::available_cpus();
-  if (!within_bounds(a) && std::max(load_before, load_average()) > saturated) {
-    GTEST_SKIP() << "machine saturated (load average " << std::max(load_before, load_average())
-                 << " > " << saturated << "): the bounds would measure the other jobs";
-  }
-  if (!within_bounds(a)) {
-    std::printf("attempt 1 out of bounds; retrying once\n");
+  Attempt a;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    const double load_before = load_average();
+    const auto before = probe("before");
     a = run_once(frames);
+    if (within_bounds(a)) break;
+    const auto after = probe("after");
+    const double load = std::max(load_before, load_average());
+    if (load > saturated) {
+      GTEST_SKIP() << "machine saturated (load average " << load << " > " << saturated
+                   << "): the bounds would measure the other jobs";
+    }
+    const auto platform = labmm::test::merge(before, after);
+    const bool platform_misses = platform.late_ratio() >= kMissBound / 2;
+    if (!platform_misses) break;  // the platform kept time: the attempt's figures stand
+    if (attempt == 2) {
+      GTEST_SKIP() << "the platform itself woke a bare 1 kHz thread late in "
+                   << 100.0 * platform.late_ratio() << " % of periods around both attempts (≥ "
+                   << 50.0 * kMissBound << " %): the executive's bound cannot be tested here";
+    }
+    std::printf("attempt 1 out of bounds while the platform missed too; retrying once\n");
   }
   EXPECT_EQ(a.control.runs, frames);  // late frames run late; none is skipped
   EXPECT_EQ(a.perception_runs, frames / 10);
   EXPECT_LT(static_cast<double>(a.control.deadline_misses) / static_cast<double>(a.control.runs),
-            0.005);
-  EXPECT_LT(a.control.worst_start_gap_ns, 50'000'000);
+            kMissBound);
+  EXPECT_LT(a.control.worst_start_gap_ns, kMaxStartGapNs);
 }
 
 namespace {
