@@ -14,3 +14,12 @@ target_link_libraries(labmm_test_counting_allocator PRIVATE labmm_build)
 add_library(labmm_test_process STATIC src/child_process.cpp)
 target_include_directories(labmm_test_process PUBLIC include)
 target_link_libraries(labmm_test_process PRIVATE labmm_build)
+
+# A bare 1 kHz SCHED_FIFO sleeper that measures the platform's own wake-ups, so timing tests can
+# tell a host that holds the VM back from code that is late (docs/ARCHITECTURE.md, Tests).
+if(TARGET labmm_linux)
+  add_library(labmm_test_platform_probe STATIC src/platform_wakeup_probe.cpp)
+  target_include_directories(labmm_test_platform_probe PUBLIC include)
+  target_link_libraries(labmm_test_platform_probe PUBLIC labmm_linux PRIVATE labmm_build
+                        Threads::Threads)
+endif()

@@ -9,6 +9,8 @@
 #include <cerrno>
 #include <cstdio>
 
+#include "tcp_socket_io.hpp"
+
 namespace labmm::drivers::linux {
 
 using core::runtime::IoResult;
@@ -94,36 +96,14 @@ IoResult TcpServerStream::read_some(std::span<std::byte> out) {
   if (client_fd_ < 0) {
     return {0, IoStatus::kError};
   }
-  const ssize_t n = ::recv(client_fd_, out.data(), out.size(), MSG_DONTWAIT);
-  if (n > 0) {
-    const int one = 1;
-    ::setsockopt(client_fd_, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
-    return {static_cast<std::size_t>(n), IoStatus::kOk};
-  }
-  if (n == 0) {
-    return {0, out.empty() ? IoStatus::kWouldBlock : IoStatus::kClosed};
-  }
-  if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
-    return {0, IoStatus::kWouldBlock};
-  }
-  last_errno_ = errno;
-  return {0, errno == ECONNRESET ? IoStatus::kClosed : IoStatus::kError};
+  return tcp_read_some(client_fd_, out, last_errno_);
 }
 
 IoResult TcpServerStream::write_some(std::span<const std::byte> in) {
   if (client_fd_ < 0) {
     return {0, IoStatus::kError};
   }
-  const ssize_t n = ::send(client_fd_, in.data(), in.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
-  if (n >= 0) {
-    return {static_cast<std::size_t>(n),
-            n == 0 && !in.empty() ? IoStatus::kWouldBlock : IoStatus::kOk};
-  }
-  if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
-    return {0, IoStatus::kWouldBlock};
-  }
-  last_errno_ = errno;
-  return {0, errno == EPIPE || errno == ECONNRESET ? IoStatus::kClosed : IoStatus::kError};
+  return tcp_write_some(client_fd_, in, last_errno_);
 }
 
 }  // namespace labmm::drivers::linux

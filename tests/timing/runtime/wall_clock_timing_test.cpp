@@ -16,8 +16,8 @@
 #include "labmm/core/runtime/stand_in_task.hpp"
 #include "labmm/core/runtime/virtual_executive.hpp"
 #include "labmm/drivers/linux/wall_clock_executive.hpp"
+#include "labmm/test/platform_wakeup_probe.hpp"
 #include "labmm/test/test_options.hpp"
-#include "platform_wakeup_probe.hpp"
 
 namespace rt = labmm::core::runtime;
 namespace lx = labmm::drivers::linux;

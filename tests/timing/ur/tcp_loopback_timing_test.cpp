@@ -1,19 +1,33 @@
 // Driver against emulator over loopback TCP, wall-clock 500 Hz: the share of controller cycles
-// that found no new command must stay below 0.5 % on a noisy shared VM.
+// that found no new command must stay below 0.5 % on a noisy shared VM. An attempt out of bounds
+// is judged against the platform's own wake-ups (a bare 1 kHz SCHED_FIFO sleeper, probed right
+// after it): excused and retried once only when the platform alone missed half the budget too.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
+#include "labmm/test/platform_wakeup_probe.hpp"
 #include "labmm/test/test_options.hpp"
 #include "tcp_rig.hpp"
 
 namespace {
 
-TEST(UrTcpTiming, ServojStreamOverLoopbackMissesUnderHalfAPercent) {
+constexpr double kMissBound = 0.005;
+
+struct Attempt {
+  double miss = 1.0;
+  std::uint64_t streaming_cycles = 0;
+  bool running = false;
+  std::string halt_reason;
+};
+
+// One 10 s stream of servoj setpoints; `offset` shifts every port of the rig.
+Attempt stream_once(int offset, int frames) {
   // A 100 ms keepalive: this test measures missed cycles, and a shared VM stalls a process for
   // more than the default 20 ms now and then (the stall case has its own test).
-  labmm::test::TcpRig rig(2100, 100);
+  labmm::test::TcpRig rig(offset, 100);
   const bool rt = labmm::test::TcpRig::make_realtime(70);
   rig.start();
   bool armed = false;
@@ -21,11 +35,11 @@ TEST(UrTcpTiming, ServojStreamOverLoopbackMissesUnderHalfAPercent) {
     rig.driver->step(rig.wait_driver_slot());
     armed = rig.driver->state().control_connected;
   }
-  ASSERT_TRUE(armed) << "driver did not arm over TCP within 5 s";
+  EXPECT_TRUE(armed) << "driver did not arm over TCP within 5 s";
+  if (!armed) return {};
   const auto q0 = rig.driver->state().q_rad;
   // Read the counters only after stopping the emulator thread; here take the baseline after a
   // settling second, by counting cycles from that point on in the driver's terms.
-  const int frames = static_cast<int>(labmm::test::case_count(5000));  // 10 s
   std::uint64_t late = 0;
   std::int64_t prev = rig.now_ns();
   for (int k = 0; k < frames; ++k) {
@@ -57,10 +71,35 @@ TEST(UrTcpTiming, ServojStreamOverLoopbackMissesUnderHalfAPercent) {
               static_cast<unsigned long long>(runner.streaming_cycles()),
               static_cast<unsigned long long>(runner.stale_cycles()), miss,
               static_cast<unsigned long long>(late));
-  EXPECT_EQ(runner.state(), labmm::drivers::sim::ExternalControlRunner::State::kRunning)
-      << runner.halt_reason();
-  EXPECT_GT(runner.streaming_cycles(), static_cast<std::uint64_t>(frames) * 9 / 10);
-  EXPECT_LT(miss, 0.005);
+  return {miss, runner.streaming_cycles(),
+          runner.state() == labmm::drivers::sim::ExternalControlRunner::State::kRunning,
+          runner.halt_reason()};
+}
+
+TEST(UrTcpTiming, ServojStreamOverLoopbackMissesUnderHalfAPercent) {
+  const int frames = static_cast<int>(labmm::test::case_count(5000));  // 10 s
+  Attempt a;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    a = stream_once(2100 + 20 * attempt, frames);
+    if (a.miss < kMissBound || !a.running) break;
+    // The driver wakes half a period after the emulator's cycle: a wake-up 1 ms late misses one.
+    const auto platform = labmm::test::probe_platform_wakeups(5.0, 1'000'000, 70);
+    std::printf(
+        "platform after attempt %d: a bare 1 kHz FIFO sleeper woke over 1 ms late %llu of "
+        "%llu times (%.4f %%), worst %.3f ms\n",
+        attempt, static_cast<unsigned long long>(platform.late),
+        static_cast<unsigned long long>(platform.wakeups), 100.0 * platform.late_ratio(),
+        static_cast<double>(platform.worst_ns) / 1e6);
+    if (platform.late_ratio() < kMissBound / 2) break;  // the platform kept time: a's figures stand
+    if (attempt == 2) {
+      GTEST_SKIP() << "the platform itself woke a bare 1 kHz thread late in "
+                   << 100.0 * platform.late_ratio() << " % of periods after both attempts: the "
+                   << "driver's bound cannot be tested here";
+    }
+  }
+  EXPECT_TRUE(a.running) << a.halt_reason;
+  EXPECT_GT(a.streaming_cycles, static_cast<std::uint64_t>(frames) * 9 / 10);
+  EXPECT_LT(a.miss, kMissBound);
 }
 
 }  // namespace

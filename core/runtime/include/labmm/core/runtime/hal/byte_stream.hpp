@@ -11,7 +11,7 @@ namespace labmm::core::runtime {
 enum class IoStatus : std::uint8_t {
   kOk,          // bytes > 0 were moved
   kWouldBlock,  // nothing to read / no room to write now; try again next cycle
-  kClosed,      // the peer closed the stream (orderly)
+  kClosed,      // the peer ended the stream (closed or reset it): nothing more will come
   kError,       // the stream failed; reopen it
 };
 

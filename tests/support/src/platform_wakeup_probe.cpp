@@ -1,4 +1,4 @@
-#include "platform_wakeup_probe.hpp"
+#include "labmm/test/platform_wakeup_probe.hpp"
 
 #include <time.h>
 
