@@ -128,6 +128,49 @@ TEST(JointModel, PowerBrakeAndProtectiveStopOnOverSpeed) {
   EXPECT_TRUE(m.can_move());
 }
 
+// A plant whose joints a collision has kicked (a physics engine reports the impulse's velocity,
+// far beyond any joint's limit): records what the controller commands after it.
+class KickedPlant final : public labmm::drivers::sim::ArmPlant {
+ public:
+  void step(const Joints& qd_cmd, double dt_s, Joints& q, Joints& qd) override {
+    last_cmd = qd_cmd;
+    for (std::size_t i = 0; i < 6; ++i) {
+      q[i] += qd_cmd[i] * dt_s;
+      qd[i] = qd_cmd[i];
+    }
+    if (kick_next) {
+      qd[2] = 26.0;  // seen in bench_sim after the arm struck the table
+      kick_next = false;
+    }
+  }
+  Joints last_cmd{};
+  bool kick_next = false;
+};
+
+TEST(JointModel, NeverCommandsMoreThanTheSpeedLimitAfterACollisionKick) {
+  KickedPlant plant;
+  JointModel m(ArmModel::kUr5e, &plant);
+  m.power_on();
+  for (int i = 0; i < 200; ++i) m.step(0.002);
+  m.brake_release();
+  for (int i = 0; i < 200; ++i) m.step(0.002);
+  ASSERT_EQ(m.robot_mode(), ArmRobotMode::kRunning);
+  auto q = m.q();
+  plant.kick_next = true;
+  for (int i = 0; i < 300; ++i) {
+    q[0] += 0.001;
+    m.servoj(q, 0.03, 2000);
+    m.step(0.002);
+    for (std::size_t j = 0; j < 6; ++j) {
+      ASSERT_LE(std::abs(plant.last_cmd[j]), m.limits().qd_max_rad_s[j] + 1e-12)
+          << "cycle " << i << " joint " << j;
+    }
+  }
+  // The kick read as over-speed: a protective stop, and the arm brought to rest.
+  EXPECT_EQ(m.safety_mode(), ArmSafetyMode::kProtectiveStop);
+  for (double v : m.qd()) EXPECT_EQ(v, 0.0);
+}
+
 TEST(MemoryChannel, RefusesBeforeListenCarriesBytesAndReportsClose) {
   labmm::core::runtime::MemoryChannel ch(16);
   EXPECT_EQ(ch.client().open_step(), OpenStatus::kRefused);

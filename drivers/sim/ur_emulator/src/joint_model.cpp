@@ -159,8 +159,10 @@ void JointModel::step(double dt) {
                          : (motion_ == Motion::kSpeed ? accel_ : limits_.qdd_max_rad_s2[i]);
     const double amax = std::min(a, limits_.qdd_max_rad_s2[i]) * dt;
     double v = stopping ? 0.0 : qd_cmd[i];
-    v = std::clamp(v, -limits_.qd_max_rad_s[i], limits_.qd_max_rad_s[i]);
     v = std::clamp(v, qd_[i] - amax, qd_[i] + amax);
+    // The speed limit last: it wins over the ramp. A plant whose joint a collision kicked past the
+    // limit (the measured qd_) would otherwise be commanded to keep going nearly that fast.
+    v = std::clamp(v, -limits_.qd_max_rad_s[i], limits_.qd_max_rad_s[i]);
     if (mode_ != RobotMode::kRunning) {
       v = 0.0;  // brakes engaged
     }
