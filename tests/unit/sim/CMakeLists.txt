@@ -21,3 +21,7 @@ labmm_add_test(NAME render_on_demand_test SOURCES render_on_demand_test.cpp
 # FastSensorNoise's statistics against its models (flat frames, < 1 s).
 labmm_add_test(NAME fast_sensor_noise_test SOURCES fast_sensor_noise_test.cpp
   LABELS unit LIBS labmm_sim)
+# Bullet's allocations are counted through btAlignedAllocSetCustom: the test includes Bullet's
+# LinearMath header (float64 build flags from PkgConfig::BULLET).
+labmm_add_test(NAME bullet_step_alloc_test SOURCES bullet_step_alloc_test.cpp LABELS unit
+  LIBS labmm_sim PkgConfig::BULLET labmm_test_counting_allocator)

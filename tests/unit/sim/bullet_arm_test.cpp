@@ -2,7 +2,9 @@
 // joint angles (a wrong offset, axis or rotation order would not), and the velocity motors hold
 // the arm still against gravity.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -31,10 +33,12 @@ TEST(BulletArm, FlangeMatchesDhForwardKinematics) {
   }
 }
 
+// The motors themselves: every step solved (with the hand in free space the default path would
+// integrate the commanded zero velocity and hold the arm trivially).
 TEST(BulletArm, MotorsHoldTheArmAgainstGravity) {
   sw::Scenario s;
   const sw::CellGeometry g(s);
-  sw::BulletPhysics physics(s, g, {});
+  sw::BulletPhysics physics(s, g, {}, sw::BulletOptions{.kinematic_free_motion = false});
   labmm::drivers::sim::Joints q{};
   labmm::drivers::sim::Joints qd{};
   sw::Actuation a;
@@ -58,7 +62,8 @@ TEST(BulletArm, FingersStayCoupledWhileTheWristTurns) {
   for (std::uint64_t c = 0; c < cases; ++c) {
     sw::Scenario s;
     const sw::CellGeometry g(s);
-    sw::BulletPhysics physics(s, g, {});
+    // Odd cases solve every step (the gear constraint at work), even ones take the default path.
+    sw::BulletPhysics physics(s, g, {}, sw::BulletOptions{.kinematic_free_motion = c % 2 == 0});
     labmm::drivers::sim::Joints q{};
     labmm::drivers::sim::Joints qd{};
     sw::Actuation a;
@@ -79,6 +84,66 @@ TEST(BulletArm, FingersStayCoupledWhileTheWristTurns) {
     }
     EXPECT_LT(worst, 1e-3) << "case " << c;
     EXPECT_GT(physics.finger_position_m(0) + physics.finger_position_m(1), 0.048) << "case " << c;
+  }
+}
+
+// Free motion on the kinematic path (the default) against every sub-step solved by Bullet's
+// multibody solver (the reference): the same smooth joint-velocity commands (seeded amplitudes and
+// frequencies, accelerations up to ~3 rad/s²) and a closing hand in free space, open loop for 3 s.
+// The paths may differ by what the solver leaves unconverged (its 30 iterations let the motors sag
+// ~1 mrad against gravity) and by any torque limit the motors hit; a wrong integration order, sign
+// or finger clamp would show as a drift.
+TEST(BulletArm, KinematicFreeMotionMatchesTheMotors) {
+  labmm::core::robot::SplitMixRng rng(labmm::test::seed());
+  const auto cases = labmm::test::case_count(2);
+  for (std::uint64_t c = 0; c < cases; ++c) {
+    sw::Scenario s;
+    const sw::CellGeometry g(s);
+    sw::BulletPhysics fast(s, g, {});
+    sw::BulletPhysics reference(s, g, {}, sw::BulletOptions{.kinematic_free_motion = false});
+    std::array<double, 6> amp{};
+    std::array<double, 6> omega{};
+    for (std::size_t j = 0; j < 6; ++j) {
+      amp[j] = rng.uniform(-0.4, 0.4);
+      omega[j] = rng.uniform(1.0, 6.0);
+    }
+    labmm::drivers::sim::Joints q{};
+    labmm::drivers::sim::Joints qd{};
+    sw::Actuation a;
+    a.grip_force_n = 40.0;
+    a.finger_speed_mps = 0.1;
+    double worst_arm = 0.0;
+    double worst_finger = 0.0;
+    const int steps = 3000;
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * 1e-3;
+      a.finger_opening_m = std::max(0.01, 0.05 - 0.02 * t);  // closing at 20 mm/s to 10 mm
+      a.finger_target_m = a.finger_opening_m;
+      if (k % 2 == 0) {
+        labmm::drivers::sim::Joints cmd{};
+        for (std::size_t j = 0; j < 6; ++j) cmd[j] = amp[j] * std::sin(omega[j] * t);
+        fast.step(cmd, 0.002, q, qd);
+        reference.step(cmd, 0.002, q, qd);
+      }
+      fast.advance(k * 1'000'000LL, 0.001, a);
+      reference.advance(k * 1'000'000LL, 0.001, a);
+      for (std::size_t j = 0; j < 6; ++j) {
+        worst_arm = std::max(worst_arm, std::abs(fast.arm_q()[j] - reference.arm_q()[j]));
+      }
+      for (int f = 0; f < 2; ++f) {
+        worst_finger = std::max(
+            worst_finger, std::abs(fast.finger_position_m(f) - reference.finger_position_m(f)));
+      }
+    }
+    // The motion stays in free space, so the fast cell took the kinematic path throughout (all
+    // but its first step) and the reference never did.
+    EXPECT_GE(fast.kinematic_steps(), static_cast<std::uint64_t>(steps - 1)) << "case " << c;
+    EXPECT_EQ(reference.kinematic_steps(), 0U) << "case " << c;
+    EXPECT_LT(worst_arm, 3e-3) << "case " << c;
+    EXPECT_LT(worst_finger, 2e-4) << "case " << c;
+    EXPECT_NEAR(fast.finger_position_m(0), 0.005, 1e-4) << "case " << c;
+    std::printf("case %llu: worst joint difference %.3f mrad, finger %.4f mm\n",
+                static_cast<unsigned long long>(c), worst_arm * 1e3, worst_finger * 1e3);
   }
 }
 

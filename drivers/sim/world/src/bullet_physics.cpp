@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "labmm/core/robot/mecanum_kinematics.hpp"
@@ -39,6 +41,8 @@ constexpr double kTableFriction = 0.5;
 constexpr double kBaseAccelMps2 = 1.5;  // the Ridgeback's acceleration limits
 constexpr double kBaseAngAccelRadps2 = 3.0;
 constexpr double kContactToleranceM = 0.001;
+constexpr double kFloorHalfSizeM = 50.0;
+constexpr double kFloorHalfThicknessM = 0.5;
 // Solver iterations while no robot link (arm, Hand-E, fingers) and no free book has a contact
 // point (Bullet adds one within its contact-breaking distance, i.e. shortly before a touch): then
 // the solver's rows are only the arm's and fingers' motors, limits and gear, and they need fewer
@@ -49,6 +53,12 @@ constexpr double kContactToleranceM = 0.001;
 // The controller's position loop closes through these angles, so the mission is unaffected
 // either way (campaign of 8: 7/8 at 10, 20 and 50).
 constexpr int kFreeSolverIterations = 30;
+// The free book counts as at rest (and stops being stepped while no robot link is near it) after
+// this many sub-steps below these speeds: a book lying on the table after a drop.
+constexpr int kBookRestSteps = 200;
+constexpr double kBookRestSpeedMps = 0.002;
+constexpr double kBookRestSpinRadps = 0.02;
+constexpr double kFingerStrokeM = 0.025;
 constexpr double kHeldHysteresisM = 0.002;
 constexpr double kGearRatio = -1.0;  // Bullet: q̇A = −ratio·q̇B; −1 = equal travel
 // UR5e joint torque limits (base, shoulder, elbow 150 N·m; wrists 28 N·m).
@@ -106,6 +116,7 @@ struct BulletPhysics::Impl {
 
   const Scenario& scenario;
   const CellGeometry& geometry;
+  BulletOptions options;
   core::robot::MecanumKinematics kinematics;
 
   // Declared in construction order; destroyed in reverse (constraints and bodies first).
@@ -129,6 +140,7 @@ struct BulletPhysics::Impl {
   PlanarPose base_pose;
   core::robot::BaseTwist base_twist;
   Joints qd_cmd{};
+  std::array<double, 2> finger_qd_target{};
   Joints q{};
   Joints qd{};
   bool scripted = true;
@@ -137,7 +149,16 @@ struct BulletPhysics::Impl {
   double contact_m = 0.0;
   double latched_contact_m = 0.0;
   double opening_m = 0.0;
-  bool in_contact = true;  // the first step solves with the full iterations
+  // What the last step left in contact (see classify_contacts): a robot link (arm, Hand-E,
+  // fingers) with any contact point, and whether the book is one of those contacts or is free
+  // and still moving. The first step is a dynamic one with the full iterations.
+  bool robot_in_contact = true;
+  bool book_in_play = true;
+  int book_rest_steps = 0;
+  std::uint64_t kinematic_steps = 0;
+  std::uint64_t dynamic_steps = 0;
+  btAlignedObjectArray<btQuaternion> scratch_q;  // updateCollisionObjectWorldTransforms' buffers
+  btAlignedObjectArray<btVector3> scratch_v;
 
   btCollisionShape* keep(std::unique_ptr<btCollisionShape> s) {
     shapes.push_back(std::move(s));
@@ -299,8 +320,6 @@ struct BulletPhysics::Impl {
                            kFingerWidthM * 0.5, kFingerThicknessM * 0.5, kFingerLengthM * 0.5))),
                        kFinger, kEnv | kObject, kFingerFriction);
     }
-    btAlignedObjectArray<btQuaternion> scratch_q;
-    btAlignedObjectArray<btVector3> scratch_v;
     robot->updateCollisionObjectWorldTransforms(scratch_q, scratch_v);
 
     // Motors and limits (fixed order: arm joints, then fingers).
@@ -346,8 +365,14 @@ struct BulletPhysics::Impl {
     info.m_leastSquaresResidualThreshold = 0.0;
 
     // 1. the floor; 2. the table (top, legs); 3. the instruments; 4. the book; 5. the robot.
-    btCollisionShape* floor = keep(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0));
-    motion_states.push_back(std::make_unique<btDefaultMotionState>());
+    // The floor is a large slab, not a btStaticPlaneShape: a plane's bounding box is infinite, so
+    // the broadphase paired it with every arm link, the fingers and the book, and the narrowphase
+    // ran those pairs (none ever touching) every step. A slab's box ends at z = 0 (+ margin),
+    // below everything that is not on the floor.
+    btCollisionShape* floor = keep(std::make_unique<btBoxShape>(
+        btVector3(kFloorHalfSizeM, kFloorHalfSizeM, kFloorHalfThicknessM)));
+    motion_states.push_back(std::make_unique<btDefaultMotionState>(
+        btTransform(btQuaternion(0, 0, 0, 1), btVector3(0, 0, -kFloorHalfThicknessM))));
     btRigidBody::btRigidBodyConstructionInfo floor_info(0.0, motion_states.back().get(), floor);
     floor_info.m_friction = kTableFriction;
     statics.push_back(std::make_unique<btRigidBody>(floor_info));
@@ -414,22 +439,36 @@ struct BulletPhysics::Impl {
     world->addRigidBody(book.get(), kObject, kEnv | kRobot | kFinger);
   }
 
-  // Any contact point (within the breaking distance) of a robot link or of the book once it is
-  // free. The base box (moved kinematically, on the floor) does not count.
-  bool robot_or_book_in_contact() const {
+  // After each step: does a robot link (arm, Hand-E, fingers; not the base box, moved
+  // kinematically and colliding with the book only) have a contact point (Bullet adds one within
+  // its contact-breaking distance, i.e. shortly before a touch), and is the book in play (touched
+  // by the robot, or free and not yet at rest)? Both are functions of the state: runs stay
+  // bit-identical.
+  void classify_contacts() {
     const btCollisionObject* base = robot->getBaseCollider();
+    robot_in_contact = false;
+    bool robot_on_book = false;
     const int n = world->getDispatcher()->getNumManifolds();
     for (int i = 0; i < n; ++i) {
       const btPersistentManifold* m = world->getDispatcher()->getManifoldByIndexInternal(i);
       if (m->getNumContacts() == 0) continue;
-      for (const btCollisionObject* o : {m->getBody0(), m->getBody1()}) {
-        if (o == base) continue;
-        if ((o == book.get() && !scripted) || btMultiBodyLinkCollider::upcast(o) != nullptr) {
-          return true;
-        }
-      }
+      const btCollisionObject* a = m->getBody0();
+      const btCollisionObject* b = m->getBody1();
+      const bool robot_a = btMultiBodyLinkCollider::upcast(a) != nullptr;
+      const bool robot_b = btMultiBodyLinkCollider::upcast(b) != nullptr;
+      const bool with_book = a == book.get() || b == book.get();
+      if ((robot_a && a != base) || (robot_b && b != base)) robot_in_contact = true;
+      if ((robot_a || robot_b) && with_book && !scripted) robot_on_book = true;
     }
-    return false;
+    if (scripted) {
+      book_in_play = false;
+      book_rest_steps = 0;
+      return;
+    }
+    const bool slow = book->getLinearVelocity().length() < kBookRestSpeedMps &&
+                      book->getAngularVelocity().length() < kBookRestSpinRadps;
+    book_rest_steps = (slow && !robot_on_book) ? std::min(book_rest_steps + 1, kBookRestSteps) : 0;
+    book_in_play = robot_on_book || book_rest_steps < kBookRestSteps;
   }
 
   bool touches(const btCollisionObject* finger) const {
@@ -478,6 +517,7 @@ struct BulletPhysics::Impl {
       const double v = std::clamp((goal - qf) / 0.01, -a.finger_speed_mps * 0.5 - 0.01,
                                   a.finger_speed_mps * 0.5 + 0.01);
       finger_motors[f]->setVelocityTarget(v);
+      finger_qd_target[f] = v;
       finger_motors[f]->setMaxAppliedImpulse(std::max(a.grip_force_n, 20.0) * dt);
     }
     if (scripted) {
@@ -486,14 +526,12 @@ struct BulletPhysics::Impl {
       book->getMotionState()->setWorldTransform(bt(cover_to_box(cover)));
       rest_cover_z = cover.translation().z();
     }
-    world->getSolverInfo().m_numIterations =
-        in_contact ? scenario.physics.solver_iterations
-                   : std::min(kFreeSolverIterations, scenario.physics.solver_iterations);
-    world->stepSimulation(dt, 0, dt);
-    in_contact = robot_or_book_in_contact();
-    if (!scripted) {
-      book->getMotionState()->getWorldTransform(book->getWorldTransform());
+    if (robot_in_contact || book_in_play || !options.kinematic_free_motion) {
+      dynamic_step(dt);
+    } else {
+      kinematic_step(dt);
     }
+    classify_contacts();
 
     for (int j = 0; j < kArmLinks; ++j) {
       q[static_cast<std::size_t>(j)] = robot->getJointPos(j);
@@ -502,6 +540,52 @@ struct BulletPhysics::Impl {
     opening_m = robot->getJointPos(kArmLinks) + robot->getJointPos(kArmLinks + 1);
     update_contact(a);
     held = touches(finger_colliders[0]) && touches(finger_colliders[1]);
+  }
+
+  // A full Bullet step: the motors, limits and gear, and every contact, solved. Iterations: the
+  // scenario's (50) while the book is in play (a grasp needs them), fewer while the robot touches
+  // only static geometry (the table, an instrument).
+  void dynamic_step(double dt) {
+    world->getSolverInfo().m_numIterations =
+        book_in_play ? scenario.physics.solver_iterations
+                     : std::min(kFreeSolverIterations, scenario.physics.solver_iterations);
+    world->stepSimulation(dt, 0, dt);
+    if (!scripted) {
+      book->getMotionState()->getWorldTransform(book->getWorldTransform());
+    }
+    ++dynamic_steps;
+  }
+
+  // Free motion: no robot link within Bullet's contact-breaking distance of anything and the book
+  // on its script or at rest. Then the solved step's answer is known without solving it: the
+  // velocity motors reach their targets (the joints' torques are far from their limits in free
+  // motion: BulletArm.KinematicFreeMotionMatchesTheMotors checks the two paths side by side), the
+  // fingers reach theirs within their stroke, and nothing else moves. So the joints are integrated
+  // as Bullet's own semi-implicit step would (q += dt * qd_new), the colliders re-posed, and only
+  // the collision detection runs, which finds the next contact one step after it appears, within
+  // the breaking distance (a few mm for the links; they move < 1 mm per step).
+  void kinematic_step(double dt) {
+    for (int j = 0; j < kArmLinks; ++j) {
+      const double v = qd_cmd[static_cast<std::size_t>(j)];
+      robot->setJointVel(j, v);
+      robot->setJointPos(j, robot->getJointPos(j) + dt * v);
+    }
+    for (int f = 0; f < kFingerLinks; ++f) {
+      const int link = kArmLinks + f;
+      const double v = finger_qd_target[static_cast<std::size_t>(f)];
+      const double next = std::clamp(robot->getJointPos(link) + dt * v, 0.0, kFingerStrokeM);
+      robot->setJointVel(link, (next - robot->getJointPos(link)) / dt);
+      robot->setJointPos(link, next);
+    }
+    robot->updateCollisionObjectWorldTransforms(scratch_q, scratch_v);
+    if (scripted) {
+      book->saveKinematicState(dt);  // what stepSimulation does for a kinematic body
+    } else {
+      book->setLinearVelocity(btVector3(0, 0, 0));  // at rest: it stays where it lies
+      book->setAngularVelocity(btVector3(0, 0, 0));
+    }
+    world->performDiscreteCollisionDetection();
+    ++kinematic_steps;
   }
 
   void update_contact(const Actuation& a) {
@@ -538,8 +622,9 @@ struct BulletPhysics::Impl {
 };
 
 BulletPhysics::BulletPhysics(const Scenario& scenario, const CellGeometry& geometry,
-                             const can_wheels::BaseConfig& base)
+                             const can_wheels::BaseConfig& base, BulletOptions options)
     : impl_(std::make_unique<Impl>(scenario, geometry, base)) {
+  impl_->options = options;
   impl_->base_pose = {scenario.robot.base_x_m, scenario.robot.base_y_m,
                       scenario.robot.base_yaw_rad};
   impl_->build(0);
@@ -550,6 +635,11 @@ BulletPhysics::~BulletPhysics() {
   Impl& m = *impl_;
   for (auto& c : m.constraints) m.world->removeMultiBodyConstraint(c.get());
   for (auto& c : m.colliders) m.world->removeCollisionObject(c.get());
+  if (std::getenv("LABMM_SIM_STEP_COUNTS") != nullptr) {
+    std::fprintf(stderr, "bullet: %llu kinematic, %llu dynamic steps\n",
+                 static_cast<unsigned long long>(m.kinematic_steps),
+                 static_cast<unsigned long long>(m.dynamic_steps));
+  }
   m.world->removeMultiBody(m.robot.get());
   m.world->removeRigidBody(m.book.get());
   for (auto& b : m.statics) m.world->removeRigidBody(b.get());
@@ -607,6 +697,14 @@ double BulletPhysics::finger_position_m(int finger) const {
 
 bool BulletPhysics::finger_touches_object(int finger) const {
   return impl_->touches(impl_->finger_colliders[static_cast<std::size_t>(finger)]);
+}
+
+std::uint64_t BulletPhysics::kinematic_steps() const {
+  return impl_->kinematic_steps;
+}
+
+std::uint64_t BulletPhysics::dynamic_steps() const {
+  return impl_->dynamic_steps;
 }
 
 std::uint64_t BulletPhysics::state_hash() const {

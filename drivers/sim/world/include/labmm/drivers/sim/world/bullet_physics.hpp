@@ -22,10 +22,17 @@
 
 namespace labmm::drivers::sim::world {
 
+struct BulletOptions {
+  // Free motion (no robot link near anything, the book on its script or at rest) on the kinematic
+  // path: the joints integrated as the solved step would move them, only collision detection run.
+  // false: every sub-step is a full Bullet step (the reference the tests compare it with).
+  bool kinematic_free_motion = true;
+};
+
 class BulletPhysics final : public CellPhysics {
  public:
   BulletPhysics(const Scenario& scenario, const CellGeometry& geometry,
-                const can_wheels::BaseConfig& base);
+                const can_wheels::BaseConfig& base, BulletOptions options = {});
   ~BulletPhysics() override;
   BulletPhysics(const BulletPhysics&) = delete;
   BulletPhysics& operator=(const BulletPhysics&) = delete;
@@ -48,6 +55,10 @@ class BulletPhysics final : public CellPhysics {
   double finger_position_m(int finger) const;
   // Each finger touches the book (contact points in Bullet's manifolds).
   bool finger_touches_object(int finger) const;
+  // Sub-steps taken so far on the free-motion path (joints integrated, only collision detection
+  // run) and as full Bullet steps (see bullet_physics.cpp).
+  std::uint64_t kinematic_steps() const;
+  std::uint64_t dynamic_steps() const;
 
  private:
   struct Impl;
