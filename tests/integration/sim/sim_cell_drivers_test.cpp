@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cell_rig.hpp"
+#include "labmm/drivers/sim/world/bullet_physics.hpp"
 
 namespace {
 
@@ -118,6 +119,19 @@ TEST_P(SimCellDrivers, HandeClosesOnTheSupportedBookAndTheArmLiftsIt) {
   rig.run(250);
   EXPECT_FALSE(rig.cell.truth().object_between_fingers);
   EXPECT_NEAR(rig.cell.truth().object_lift_m, 0.0, 2e-3);
+
+  // Bullet: once the book lies still on the table with the open hand clear of it, the world is
+  // back on the free-motion path, and the book stays exactly where it came to rest.
+  if (const auto* bullet =
+          dynamic_cast<const labmm::drivers::sim::world::BulletPhysics*>(&rig.cell.physics())) {
+    const Eigen::Isometry3d rest = rig.cell.truth().world_T_object;
+    const std::uint64_t kinematic = bullet->kinematic_steps();
+    const std::uint64_t dynamic = bullet->dynamic_steps();
+    rig.run(250);  // 0.5 s
+    EXPECT_GE(bullet->kinematic_steps() - kinematic, 490U);
+    EXPECT_LE(bullet->dynamic_steps() - dynamic, 10U);
+    EXPECT_TRUE(rig.cell.truth().world_T_object.isApprox(rest, 1e-12));
+  }
 }
 
 // Friction holds the book (Bullet multiplies the pads' 1.0 by the book's μ): a 1 kg book of

@@ -12,8 +12,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 #include "labmm/core/robot/mecanum_kinematics.hpp"
@@ -635,11 +633,6 @@ BulletPhysics::~BulletPhysics() {
   Impl& m = *impl_;
   for (auto& c : m.constraints) m.world->removeMultiBodyConstraint(c.get());
   for (auto& c : m.colliders) m.world->removeCollisionObject(c.get());
-  if (std::getenv("LABMM_SIM_STEP_COUNTS") != nullptr) {
-    std::fprintf(stderr, "bullet: %llu kinematic, %llu dynamic steps\n",
-                 static_cast<unsigned long long>(m.kinematic_steps),
-                 static_cast<unsigned long long>(m.dynamic_steps));
-  }
   m.world->removeMultiBody(m.robot.get());
   m.world->removeRigidBody(m.book.get());
   for (auto& b : m.statics) m.world->removeRigidBody(b.get());

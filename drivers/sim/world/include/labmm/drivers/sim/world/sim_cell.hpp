@@ -97,6 +97,8 @@ class SimCell {
   SimulatedHande& hande() { return hande_; }
   MemoryLink& ur_link() { return link_; }
   const CellGeometry& geometry() const { return geometry_; }
+  // The engine (for tests: BulletPhysics' step counters).
+  const CellPhysics& physics() const { return *physics_; }
   const SimRgbdCamera& synthetic_camera() const { return camera_.source(); }
   // Frames due so far (captured: their ground truth is known). The name predates render on
   // demand: a frame's pixels are rendered only when camera().try_next() reads it
