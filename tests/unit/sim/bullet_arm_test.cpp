@@ -147,4 +147,37 @@ TEST(BulletArm, KinematicFreeMotionMatchesTheMotors) {
   }
 }
 
+// A velocity jump the shoulder's 150 N·m cannot make in one sub-step (0 -> 1 rad/s; the motor
+// needs ~20 ms): the free-motion rule must leave it to Bullet's torque-limited motors, or the
+// kinematic path would jump at once and lead the motors by ~10 mrad.
+TEST(BulletArm, TorqueLimitedChangesAreLeftToTheMotors) {
+  sw::Scenario s;
+  const sw::CellGeometry g(s);
+  sw::BulletPhysics fast(s, g, {});
+  sw::BulletPhysics reference(s, g, {}, sw::BulletOptions{.kinematic_free_motion = false});
+  labmm::drivers::sim::Joints q{};
+  labmm::drivers::sim::Joints qd{};
+  sw::Actuation a;
+  a.finger_opening_m = 0.05;
+  a.finger_target_m = 0.05;
+  double worst = 0.0;
+  std::uint64_t solved_before = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (k == 100) solved_before = fast.dynamic_steps();
+    if (k % 2 == 0) {
+      labmm::drivers::sim::Joints cmd{};
+      cmd[1] = k >= 100 ? -1.0 : 0.0;  // lift the upper arm, from rest, at once
+      fast.step(cmd, 0.002, q, qd);
+      reference.step(cmd, 0.002, q, qd);
+    }
+    fast.advance(k * 1'000'000LL, 0.001, a);
+    reference.advance(k * 1'000'000LL, 0.001, a);
+    worst = std::max(worst, std::abs(fast.arm_q()[1] - reference.arm_q()[1]));
+  }
+  EXPECT_GT(fast.dynamic_steps() - solved_before, 10U);  // the ramp-up was solved
+  EXPECT_GT(fast.kinematic_steps(), 250U);               // and the steady motion was not
+  EXPECT_LT(worst, 3e-3);
+  EXPECT_LT(fast.arm_q()[1], s.robot.arm_q_rad[1] - 0.2);  // it did move: ~0.3 rad
+}
+
 }  // namespace

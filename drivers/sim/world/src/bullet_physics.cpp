@@ -154,6 +154,12 @@ struct BulletPhysics::Impl {
   bool book_in_play = true;
   int book_rest_steps = 0;
   std::uint64_t kinematic_steps = 0;
+  // Per arm joint, a bound over every posture on Σ m·r of what it carries (for the
+  // velocity-product torques; see motors_reach_targets), and the arm's reach.
+  std::array<double, 6> mass_moment_bound{};
+  double reach_bound_m = 0.0;
+  std::array<double, kArmLinks + kFingerLinks> link_mass{};
+  std::array<double, kArmLinks + kFingerLinks> link_inertia_trace{};
   std::uint64_t dynamic_steps = 0;
   btAlignedObjectArray<btQuaternion> scratch_q;  // updateCollisionObjectWorldTransforms' buffers
   btAlignedObjectArray<btVector3> scratch_v;
@@ -351,6 +357,76 @@ struct BulletPhysics::Impl {
     constraints.push_back(std::move(gear));
   }
 
+  // For the free-motion rule: Σ m_k r_k over what joint j carries, each link no farther from j's
+  // axis than the chain's lengths out to it, stretched (|a| + |d| per link), the Hand-E and the
+  // fingers out to the fingertips.
+  void torque_bounds() {
+    const core::robot::DhParams& dh = geometry.arm().dh;
+    for (int j = 0; j < kArmLinks; ++j) {
+      double out = 0.0;
+      double moment = 0.0;
+      for (int k = j; k < kArmLinks; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        out += std::abs(dh.a_m[kk]) + std::abs(dh.d_m[kk]);
+        moment += robot->getLinkMass(k) * (out + (k == kArmLinks - 1 ? kTcpOffsetM : 0.0));
+      }
+      moment += kFingerLinks * kFingerMassKg * (out + kTcpOffsetM);
+      mass_moment_bound[static_cast<std::size_t>(j)] = moment;
+      if (j == 0) reach_bound_m = out + kTcpOffsetM;
+    }
+    for (int k = 0; k < kArmLinks + kFingerLinks; ++k) {
+      const btVector3 i = robot->getLinkInertia(k);
+      link_mass[static_cast<std::size_t>(k)] = robot->getLinkMass(k);
+      link_inertia_trace[static_cast<std::size_t>(k)] = i.x() + i.y() + i.z();
+    }
+  }
+
+  // The free-motion rule's second half: this sub-step's commanded velocity change is one the
+  // motors reach within their torques, so the solved step would not be torque-limited. In the
+  // present posture, per joint j (axis a_j through o_j; links k it carries, of mass m_k at c_k):
+  // M_jj <= Σ m_k |a_j × (c_k − o_j)|² + tr(I_k) (the mass matrix's diagonal, rotational part
+  // bounded by the trace), |M_ji| <= sqrt(M_jj M_ii), gravity exactly |a_j · Σ m_k (c_k − o_j) ×
+  // g|, and the velocity-product torques <= Σ m_k r_k · R · Ω² (Ω = Σ|q̇|). A harder change (a
+  // protective stop, a jump of the servo's target) is left to Bullet's motors.
+  bool motors_reach_targets(double dt) {
+    std::array<btVector3, kArmLinks + kFingerLinks> c{};
+    for (int k = 0; k < kArmLinks + kFingerLinks; ++k) {
+      c[static_cast<std::size_t>(k)] =
+          robot->getLink(k).m_collider->getWorldTransform().getOrigin();
+    }
+    const btVector3 g = world->getGravity();
+    std::array<double, 6> m_diag{};
+    std::array<double, 6> gravity{};
+    double omega = 0.0;
+    for (int j = 0; j < kArmLinks; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const btTransform& t = robot->getLink(j).m_collider->getWorldTransform();
+      const btVector3 axis = t.getBasis().getColumn(2);
+      const btVector3 origin = t.getOrigin() - t.getBasis() * bt(com[jj]);
+      double inertia = 0.0;
+      btVector3 moment(0, 0, 0);
+      for (int k = j; k < kArmLinks + kFingerLinks; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const btVector3 r = c[kk] - origin;
+        inertia += link_mass[kk] * axis.cross(r).length2() + link_inertia_trace[kk];
+        moment += link_mass[kk] * r;
+      }
+      m_diag[jj] = inertia;
+      gravity[jj] = std::abs(axis.dot(moment.cross(g)));
+      omega += std::abs(robot->getJointVel(j));
+    }
+    std::array<double, 6> accel{};
+    for (std::size_t i = 0; i < 6; ++i) {
+      accel[i] = std::abs(qd_cmd[i] - robot->getJointVel(static_cast<int>(i))) / dt;
+    }
+    for (std::size_t j = 0; j < 6; ++j) {
+      double torque = gravity[j] + mass_moment_bound[j] * reach_bound_m * omega * omega;
+      for (std::size_t i = 0; i < 6; ++i) torque += std::sqrt(m_diag[j] * m_diag[i]) * accel[i];
+      if (torque > kJointTorqueNm[j]) return false;
+    }
+    return true;
+  }
+
   void build(std::int64_t) {
     world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, &solver,
                                                        &collision_config);
@@ -404,6 +480,7 @@ struct BulletPhysics::Impl {
     world->addRigidBody(book.get(), kObject, kEnv | kRobot | kFinger);
 
     build_robot();
+    torque_bounds();
     q = scenario.robot.arm_q_rad;
     opening_m = scenario.robot.gripper_opening_m;
   }
@@ -524,7 +601,8 @@ struct BulletPhysics::Impl {
       book->getMotionState()->setWorldTransform(bt(cover_to_box(cover)));
       rest_cover_z = cover.translation().z();
     }
-    if (robot_in_contact || book_in_play || !options.kinematic_free_motion) {
+    if (robot_in_contact || book_in_play || !options.kinematic_free_motion ||
+        !motors_reach_targets(dt)) {
       dynamic_step(dt);
     } else {
       kinematic_step(dt);
