@@ -21,6 +21,7 @@
 #include "campaign/progress_bar.hpp"
 #include "campaign/trial_log.hpp"
 #include "campaign/trial_record.hpp"
+#include "mission/sim_trial.hpp"
 
 namespace labmm::firmware::campaign {
 
@@ -132,6 +133,37 @@ void add_unique(std::map<std::uint64_t, TrialRecord>& by_index, TrialRecord r,
   }
 }
 
+// What child_argv() asks `labmm sim` to run, for the fork server's in-process trial.
+mission::SimTrialOptions trial_options(const CampaignOptions& o, std::uint64_t seed) {
+  mission::SimTrialOptions t;
+  t.scenario = o.scenario;
+  t.seed = seed;
+  t.seed_given = true;
+  t.duration_s = o.duration_s.value_or(0.0);
+  t.randomize = true;
+  t.json = true;
+  return t;
+}
+
+// The fork server's parent, before its first fork: warm the caches every trial reads, then make
+// sure it is still single-threaded (a forked child has only the forking thread; a lock held by
+// another thread at that moment would stay locked in the child forever). False: exec instead.
+bool prepare_fork_server(const CampaignOptions& o, std::uint64_t first_trial) {
+  try {
+    mission::warm_sim_trial(trial_options(o, trial_seed(o.seed, first_trial)));
+  } catch (const std::exception& e) {
+    // A bad scenario: the first child says so (and exits 2) exactly as an exec'd one would.
+    std::fprintf(stderr, "labmm campaign: no warm-up (%s)\n", one_line(e.what()).c_str());
+  }
+  const std::size_t threads = process_thread_count();
+  if (threads == 1) return true;
+  std::fprintf(stderr,
+               "labmm campaign: %zu threads in the campaign process; every trial is exec'd "
+               "instead of forked\n",
+               threads);
+  return false;
+}
+
 }  // namespace
 
 std::vector<std::string> child_argv(const CampaignOptions& o, std::uint64_t seed) {
@@ -196,6 +228,8 @@ int run_campaign(const CampaignOptions& o) {
                o.shard.whole() ? "" : (", shard " + o.shard.to_string()).c_str(), todo.size(),
                static_cast<unsigned long long>(already), log_path.c_str(), o.jobs);
 
+  const bool forked =
+      o.child_command.empty() && o.fork_server && !todo.empty() && prepare_fork_server(o, todo[0]);
   InterruptGuard guard;
   ChildPool pool(o.jobs, o.trial_timeout_s);
   ProgressBar progress(wanted.size(), already, stderr);
@@ -206,7 +240,12 @@ int run_campaign(const CampaignOptions& o) {
   while ((next < todo.size() || pool.running() > 0) && !g_interrupted && !refused) {
     while (next < todo.size() && pool.has_free_slot()) {
       const std::uint64_t i = todo[next++];
-      pool.start(i, child_argv(o, trial_seed(o.seed, i)));
+      if (forked) {
+        const mission::SimTrialOptions t = trial_options(o, trial_seed(o.seed, i));
+        pool.start_forked(i, [&t] { return mission::run_sim_trial_json(t, stdout, stderr); });
+      } else {
+        pool.start(i, child_argv(o, trial_seed(o.seed, i)));
+      }
     }
     for (ChildResult& c : pool.wait(200)) {
       TrialRecord r;
@@ -255,9 +294,11 @@ int run_campaign(const CampaignOptions& o) {
   progress.finish(monotonic_s());
   const double wall_s = monotonic_s() - t0;
   if (ran > 0) {
-    std::fprintf(stderr, "labmm campaign: %llu trials in %.1f s: %.2f trials/min with %zu jobs\n",
+    std::fprintf(stderr,
+                 "labmm campaign: %llu trials in %.1f s: %.2f trials/min with %zu jobs (%s)\n",
                  static_cast<unsigned long long>(ran), wall_s,
-                 60.0 * static_cast<double>(ran) / std::max(wall_s, 1e-9), o.jobs);
+                 60.0 * static_cast<double>(ran) / std::max(wall_s, 1e-9), o.jobs,
+                 forked ? "forked" : "exec'd");
   }
 
   std::vector<TrialRecord> in_set;
@@ -278,6 +319,7 @@ int run_campaign(const CampaignOptions& o) {
                     {{"trials_run", ran},
                      {"wall_time_s", wall_s},
                      {"jobs", o.jobs},
+                     {"children", forked ? "fork" : "exec"},
                      {"trials_per_min",
                       ran > 0 ? 60.0 * static_cast<double>(ran) / std::max(wall_s, 1e-9) : 0.0}}}};
   write_outputs(o.out_dir, in_set, ctx, identity, o.json);

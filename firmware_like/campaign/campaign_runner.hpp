@@ -1,8 +1,10 @@
 #pragma once
-// `labmm campaign`: runs the trial set (or one shard of it) as child processes of the same
-// binary, `labmm sim --randomize --json --seed <trial seed>`, J at a time; appends each result
-// to DIR/trials.jsonl as it ends; then writes summary.json, report.md and the plots, and prints
-// the source's table. `--merge` joins several directories' trials.jsonl into one summary.
+// `labmm campaign`: runs the trial set (or one shard of it) as child processes, J at a time:
+// by default forked copies of the campaign itself that run the trial in-process (the fork
+// server: what `labmm sim --randomize --json --seed <trial seed>` runs, without exec'ing it);
+// appends each result to DIR/trials.jsonl as it ends; then writes summary.json, report.md and the
+// plots, and prints the source's table. `--merge` joins several directories' trials.jsonl into one
+// summary.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -29,6 +31,9 @@ struct CampaignOptions {
   double trial_timeout_s = 600.0;
   // argv prefix of a child (the sub-command and its options are appended). Empty: this binary.
   std::vector<std::string> child_command;
+  // With no child_command: fork the campaign and run the trial in the child (true), or exec
+  // this binary's `sim` for every trial (false: a fresh process each, the reference).
+  bool fork_server = true;
   bool json = false;
 };
 

@@ -1,5 +1,6 @@
 #include "campaign/child_pool.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -9,10 +10,23 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <exception>
 
 namespace labmm::firmware::campaign {
+
+std::size_t process_thread_count() {
+  DIR* d = ::opendir("/proc/self/task");
+  if (d == nullptr) return 0;
+  std::size_t n = 0;
+  while (const dirent* e = ::readdir(d)) {
+    if (e->d_name[0] != '.') ++n;
+  }
+  ::closedir(d);
+  return n;
+}
 
 double monotonic_s() {
   timespec ts{};
@@ -36,20 +50,52 @@ ChildPool::~ChildPool() {
   terminate_all(0.0);
 }
 
+bool ChildPool::open_pipes(std::uint64_t tag, int out_pipe[2], int err_pipe[2]) {
+  out_pipe[0] = out_pipe[1] = err_pipe[0] = err_pipe[1] = -1;
+  if (::pipe2(out_pipe, O_CLOEXEC) == 0 && ::pipe2(err_pipe, O_CLOEXEC) == 0) return true;
+  ChildResult fail;
+  fail.tag = tag;
+  fail.spawned = false;
+  fail.failure = std::string("pipe: ") + std::strerror(errno);
+  for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) {
+    if (fd >= 0) ::close(fd);
+  }
+  spawn_failures_.push_back(fail);
+  return false;
+}
+
+void ChildPool::become_child(pid_t parent, int out_fd, int err_fd) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(127);  // the campaign died before prctl took effect
+  ::setpgid(0, 0);
+  const int devnull = ::open("/dev/null", O_RDONLY);
+  if (devnull >= 0) ::dup2(devnull, 0);
+  ::dup2(out_fd, 1);
+  ::dup2(err_fd, 2);
+}
+
+void ChildPool::track(std::uint64_t tag, pid_t pid, int out_fd, int err_fd) {
+  ::setpgid(pid, pid);  // also from here, so the group exists before any kill below
+  // Only the campaign's ends are non-blocking: the child writes to blocking pipes.
+  ::fcntl(out_fd, F_SETFL, ::fcntl(out_fd, F_GETFL) | O_NONBLOCK);
+  ::fcntl(err_fd, F_SETFL, ::fcntl(err_fd, F_GETFL) | O_NONBLOCK);
+  Running r;
+  r.tag = tag;
+  r.pid = pid;
+  r.out_fd = out_fd;
+  r.err_fd = err_fd;
+  r.start_s = monotonic_s();
+  r.result.tag = tag;
+  running_.push_back(std::move(r));
+}
+
 void ChildPool::start(std::uint64_t tag, const std::vector<std::string>& argv) {
   ChildResult fail;
   fail.tag = tag;
   fail.spawned = false;
-  int out_pipe[2] = {-1, -1};
-  int err_pipe[2] = {-1, -1};
-  if (::pipe2(out_pipe, O_CLOEXEC) != 0 || ::pipe2(err_pipe, O_CLOEXEC) != 0) {
-    fail.failure = std::string("pipe: ") + std::strerror(errno);
-    for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) {
-      if (fd >= 0) ::close(fd);
-    }
-    spawn_failures_.push_back(fail);
-    return;
-  }
+  int out_pipe[2];
+  int err_pipe[2];
+  if (!open_pipes(tag, out_pipe, err_pipe)) return;
   // Everything the child needs is prepared before fork(): after it only async-signal-safe calls.
   std::vector<char*> args;
   args.reserve(argv.size() + 1);
@@ -65,13 +111,7 @@ void ChildPool::start(std::uint64_t tag, const std::vector<std::string>& argv) {
   }
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);  // the campaign died before prctl took effect
-    ::setpgid(0, 0);
-    const int devnull = ::open("/dev/null", O_RDONLY);
-    if (devnull >= 0) ::dup2(devnull, 0);
-    ::dup2(out_pipe[1], 1);
-    ::dup2(err_pipe[1], 2);
+    become_child(parent, out_pipe[1], err_pipe[1]);
     ::execv(args[0], args.data());
     const int e = errno;
     [[maybe_unused]] const ssize_t n = ::write(exec_pipe[1], &e, sizeof e);
@@ -88,10 +128,6 @@ void ChildPool::start(std::uint64_t tag, const std::vector<std::string>& argv) {
     spawn_failures_.push_back(fail);
     return;
   }
-  ::setpgid(pid, pid);  // also from here, so the group exists before any kill below
-  // Only the campaign's ends are non-blocking: the child writes to blocking pipes.
-  ::fcntl(out_pipe[0], F_SETFL, ::fcntl(out_pipe[0], F_GETFL) | O_NONBLOCK);
-  ::fcntl(err_pipe[0], F_SETFL, ::fcntl(err_pipe[0], F_GETFL) | O_NONBLOCK);
   int exec_errno = 0;
   ssize_t n = 0;
   do {
@@ -108,14 +144,58 @@ void ChildPool::start(std::uint64_t tag, const std::vector<std::string>& argv) {
     spawn_failures_.push_back(fail);
     return;
   }
-  Running r;
-  r.tag = tag;
-  r.pid = pid;
-  r.out_fd = out_pipe[0];
-  r.err_fd = err_pipe[0];
-  r.start_s = monotonic_s();
-  r.result.tag = tag;
-  running_.push_back(std::move(r));
+  track(tag, pid, out_pipe[0], err_pipe[0]);
+}
+
+void ChildPool::start_forked(std::uint64_t tag, const std::function<int()>& body) {
+  int out_pipe[2];
+  int err_pipe[2];
+  if (!open_pipes(tag, out_pipe, err_pipe)) return;
+  const pid_t parent = ::getpid();
+  // Whatever the campaign has buffered would otherwise be written a second time by the child.
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    become_child(parent, out_pipe[1], err_pipe[1]);
+    // exec would have done these: the campaign's interrupt handlers only set a flag of the
+    // campaign's, so the child must die of SIGTERM as a `labmm sim` would; and the campaign's
+    // descriptors (the other children's pipes, trials.jsonl and its lock) are not the trial's.
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    ::sigaction(SIGINT, &dfl, nullptr);
+    ::sigaction(SIGTERM, &dfl, nullptr);
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (::close_range(3, ~0U, 0) != 0) {  // a kernel before 5.9
+      for (long fd = 3, n = ::sysconf(_SC_OPEN_MAX); fd < n; ++fd) ::close(static_cast<int>(fd));
+    }
+    int code = 1;
+    try {
+      code = body();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "labmm campaign: trial: %s\n", e.what());
+    } catch (...) {
+      std::fprintf(stderr, "labmm campaign: trial: unknown exception\n");
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::_exit(code);
+  }
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  if (pid < 0) {
+    ChildResult fail;
+    fail.tag = tag;
+    fail.spawned = false;
+    fail.failure = std::string("fork: ") + std::strerror(errno);
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    spawn_failures_.push_back(fail);
+    return;
+  }
+  track(tag, pid, out_pipe[0], err_pipe[0]);
 }
 
 void ChildPool::drain(int& fd, std::string& into, std::size_t cap, bool keep_tail) {

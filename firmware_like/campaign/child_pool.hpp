@@ -1,12 +1,15 @@
 #pragma once
 // ChildPool: up to J child processes at once, each with its stdout and stderr on pipes, no shell
-// in between (fork + execv). The campaign is single-threaded: it polls all pipes, and each
-// finished child comes back as one ChildResult. Children run in their own process group with
-// PR_SET_PDEATHSIG, so a Ctrl-C reaches the campaign (which then ends them) and a killed
-// campaign does not leave orphans running.
+// in between: fork + execv of a program, or fork alone with a function run in the child (the
+// fork server: the child is a copy of the already-loaded, already-warmed campaign, so it skips
+// the dynamic loader and every per-process initialisation). The campaign is single-threaded:
+// it polls all pipes, and each finished child comes back as one ChildResult. Children run in
+// their own process group with PR_SET_PDEATHSIG, so a Ctrl-C reaches the campaign (which then
+// ends them) and a killed campaign does not leave orphans running.
 #include <sys/types.h>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +49,13 @@ class ChildPool {
   // Starts argv[0] (a path) with argv. A start that fails is reported by the next wait().
   void start(std::uint64_t tag, const std::vector<std::string>& argv);
 
+  // Forks without exec: the child runs `body` with stdin on /dev/null and stdout/stderr on the
+  // pool's pipes, every other descriptor closed and SIGINT/SIGTERM back to their defaults, then
+  // flushes stdio and _exit()s with body's return value (1 if it throws): no atexit handlers
+  // and no static destructors of the parent's copy run. The caller must be single-threaded
+  // (only the forking thread exists in the child: see process_thread_count()).
+  void start_forked(std::uint64_t tag, const std::function<int()>& body);
+
   // Waits up to timeout_ms for children to finish; returns those that did (possibly none).
   // Returns early (empty) when a signal interrupts the wait.
   std::vector<ChildResult> wait(int timeout_ms);
@@ -65,6 +75,11 @@ class ChildPool {
     bool timed_out = false;
     ChildResult result;
   };
+  // Pipes for stdout and stderr (the campaign's ends non-blocking); false: failure recorded.
+  bool open_pipes(std::uint64_t tag, int out_pipe[2], int err_pipe[2]);
+  // The child's side before it runs anything: process group, death signal, stdin/out/err.
+  static void become_child(pid_t parent, int out_fd, int err_fd);
+  void track(std::uint64_t tag, pid_t pid, int out_fd, int err_fd);
   static void drain(int& fd, std::string& into, std::size_t cap, bool keep_tail);
   void reap(Running& r, bool block);
 
@@ -73,6 +88,9 @@ class ChildPool {
   std::vector<Running> running_;
   std::vector<ChildResult> spawn_failures_;
 };
+
+// Threads of this process (/proc/self/task); 0 if it cannot be read. A fork server needs 1.
+std::size_t process_thread_count();
 
 // Seconds on CLOCK_MONOTONIC (the campaign's own clock for rates and timeouts).
 double monotonic_s();

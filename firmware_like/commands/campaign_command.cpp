@@ -1,6 +1,7 @@
 // `labmm campaign`: N randomised trials of the simulated mission, J child processes at a time
-// (`labmm sim --randomize --json --seed <trial seed>`), resumable, shardable, mergeable; the
-// source's table at the end. docs/campaign.md describes the files and the batch-scheduler use.
+// (forked copies of the campaign running `labmm sim --randomize --json --seed <trial seed>`'s
+// trial in-process; `--exec-children` execs that command instead), resumable, shardable, mergeable;
+// the source's table at the end. docs/campaign.md describes the files and the batch-scheduler use.
 #include <unistd.h>
 
 #include <cstdio>
@@ -28,6 +29,7 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
     std::vector<std::string> merge;
     std::string child_command;
     std::vector<std::string> child_args;
+    bool exec_children = false;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -53,6 +55,9 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--child-command", opt->child_command, "Child executable instead of this one")
       ->group("");
   cmd->add_option("--child-arg", opt->child_args, "Argument before the child's sub-command")
+      ->group("");
+  cmd->add_flag("--exec-children", opt->exec_children,
+                "Exec `labmm sim` for every trial instead of forking the campaign (the reference)")
       ->group("");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout instead of the table");
   merge->excludes("--shard")->excludes("--scenario")->excludes("--duration")->excludes("--jobs");
@@ -98,6 +103,7 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
         c.child_command.insert(c.child_command.end(), opt->child_args.begin(),
                                opt->child_args.end());
       }
+      c.fork_server = !opt->exec_children;
       c.json = opt->json;
       exit_code = campaign::run_campaign(c);
     } catch (const campaign::CampaignInputError& e) {

@@ -64,14 +64,14 @@ void add_sim_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--randomize", opt->randomize, "Draw the trial from the scenario's ranges");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
   cmd->callback([opt, &exit_code] {
+    if (opt->json) {
+      // The campaign's fork server runs this same function in its children.
+      exit_code = mission::run_sim_trial_json(*opt, stdout, stderr);
+      return;
+    }
     bool bad_input = false;
     try {
-      const nlohmann::json j = mission::run_sim_trial(*opt, bad_input, stderr);
-      if (opt->json) {
-        std::printf("%s\n", j.dump().c_str());
-      } else {
-        print_summary(j);
-      }
+      print_summary(mission::run_sim_trial(*opt, bad_input, stderr));
       exit_code = 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "labmm sim: %s\n", e.what());

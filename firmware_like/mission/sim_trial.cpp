@@ -10,6 +10,7 @@
 #include "labmm/drivers/sim/world/sim_cell.hpp"
 #include "mission/trial_draw.hpp"
 #include "mission/trial_scorer.hpp"
+#include "tasks/template_feature_cache.hpp"
 #include "wiring/mission_system.hpp"
 
 namespace labmm::firmware::mission {
@@ -44,25 +45,62 @@ void workstation_from_start(const world::Scenario& sc, MissionOptions& o) {
                         sc.table.height_m - sc.robot.mount_z_m + sc.object.thickness_m};
 }
 
-}  // namespace
+struct TrialSetup {
+  world::Scenario scenario;
+  std::uint64_t seed = 0;
+  int redraws = 0;
+  bool present = true;
+};
 
-nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::FILE* progress) {
-  world::Scenario sc;
+TrialSetup set_up_trial(const SimTrialOptions& opt, bool& bad_input) {
+  TrialSetup t;
   try {
-    sc = opt.scenario.empty() ? world::default_scenario() : config::load_scenario(opt.scenario);
+    t.scenario =
+        opt.scenario.empty() ? world::default_scenario() : config::load_scenario(opt.scenario);
   } catch (const config::ConfigError&) {
     bad_input = true;
     throw;
   }
-  const std::uint64_t seed = opt.seed_given ? opt.seed : sc.seed;
-  int redraws = 0;
-  bool present = true;
+  t.seed = opt.seed_given ? opt.seed : t.scenario.seed;
   if (opt.randomize) {
-    DrawnTrial drawn = draw_possible_trial(sc, seed);
-    sc = std::move(drawn.scenario);
-    redraws = drawn.redraws;
-    present = !object_absent_trial(seed);
+    DrawnTrial drawn = draw_possible_trial(t.scenario, t.seed);
+    t.scenario = std::move(drawn.scenario);
+    t.redraws = drawn.redraws;
+    t.present = !object_absent_trial(t.seed);
   }
+  return t;
+}
+
+}  // namespace
+
+void warm_sim_trial(const SimTrialOptions& opt) {
+  bool bad_input = false;
+  const TrialSetup t = set_up_trial(opt, bad_input);
+  // The cell loads and crops the cover texture exactly as the trial's will (its template).
+  const world::SimCell cell(t.scenario, t.seed);
+  warm_perception_template_features(cell.object_template_image(), cell.object_width_m(),
+                                    cell.object_height_m());
+}
+
+int run_sim_trial_json(const SimTrialOptions& opt, std::FILE* out, std::FILE* err) {
+  bool bad_input = false;
+  try {
+    const nlohmann::json j = run_sim_trial(opt, bad_input, err);
+    std::fprintf(out, "%s\n", j.dump().c_str());
+    std::fflush(out);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(err, "labmm sim: %s\n", e.what());
+    return bad_input ? 2 : 1;
+  }
+}
+
+nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::FILE* progress) {
+  TrialSetup setup = set_up_trial(opt, bad_input);
+  world::Scenario sc = std::move(setup.scenario);
+  const std::uint64_t seed = setup.seed;
+  const int redraws = setup.redraws;
+  const bool present = setup.present;
   const double duration_s = opt.duration_s > 0.0 ? opt.duration_s : sc.duration_s;
 
   const auto wall0 = std::chrono::steady_clock::now();

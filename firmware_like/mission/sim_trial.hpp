@@ -23,4 +23,14 @@ struct SimTrialOptions {
 // Progress lines (the mission's events) go to `progress` when it is not null.
 nlohmann::json run_sim_trial(const SimTrialOptions& options, bool& bad_input, std::FILE* progress);
 
+// `labmm sim --json` for one trial, callable in-process (the campaign's fork server runs it in a
+// forked child): the §3 document as one line on `out`, the progress and any error on `err`.
+// Returns the command's exit code: 0 done, 1 internal error, 2 bad input (a bad scenario).
+int run_sim_trial_json(const SimTrialOptions& options, std::FILE* out, std::FILE* err);
+
+// Fills the process-wide caches that a trial of `options` reads (the object template's
+// features) without running it, so that processes forked afterwards start warm. Never changes
+// a trial's result; throws what loading the scenario throws.
+void warm_sim_trial(const SimTrialOptions& options);
+
 }  // namespace labmm::firmware::mission

@@ -6,6 +6,7 @@
 
 #include "labmm/core/robot/forward_kinematics.hpp"
 #include "mission/pose_codec.hpp"
+#include "tasks/template_feature_cache.hpp"
 
 namespace labmm::firmware {
 
@@ -51,15 +52,16 @@ void PerceptionTask::init() {
   // a campaign's parallel trials would fight over those threads. (Process-wide, which is what a
   // single-core perception task means.)
   cv::setNumThreads(1);
-  // The template's features and FLANN index are built here, once (FLANN draws from
-  // cv::theRNG(), which the detector reseeds from its configured seed).
-  vision::DetectorConfig config;
-  config.seed = setup_.seed;
+  // The template's features come from the process's cache (extracted once per process, or
+  // once per campaign by the fork server's parent); the FLANN index is built here from them,
+  // per trial (FLANN draws from cv::theRNG(), which the detector reseeds from this seed).
   template_ = std::make_unique<vision::PlanarTemplate>(
       "object", setup_.object_template, setup_.object_width_m, setup_.object_height_m);
-  detector_ = std::make_unique<vision::PlanarDetector>(config);
+  detector_ = std::make_unique<vision::PlanarDetector>(perception_detector_config(setup_.seed));
+  const vision::TemplateFeatures features =
+      TemplateFeatureCache::process().features(*template_, *detector_);
   cv::theRNG().state = setup_.seed;
-  detector_->add_template(*template_);
+  detector_->add_template(*template_, features);
   tracker_ = std::make_unique<vision::PlanarTracker>(*detector_);
   latencies_ms_.reserve(setup_.latency_capacity);
 }

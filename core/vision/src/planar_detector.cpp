@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,10 +15,28 @@ namespace labmm::core::vision {
 PlanarDetector::PlanarDetector(DetectorConfig config)
     : config_(config), extractor_(config), rng_(config.seed) {}
 
+TemplateFeatures PlanarDetector::extract_template_features(const PlanarTemplate& tpl) {
+  TemplateFeatures f;
+  extractor_.extract(tpl.grey(), config_.max_template_features, f.keypoints, f.descriptors);
+  return f;
+}
+
+std::string PlanarDetector::template_extraction_key() const {
+  // %a: the threshold's exact bits, so two configurations that differ at all differ here.
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "feature=%d layers=%d contrast=%a max=%d",
+                static_cast<int>(config_.feature), config_.sift_octave_layers,
+                config_.sift_contrast_threshold, config_.max_template_features);
+  return buf;
+}
+
 int PlanarDetector::add_template(const PlanarTemplate& tpl) {
-  std::vector<cv::KeyPoint> kp;
-  cv::Mat desc;
-  extractor_.extract(tpl.grey(), config_.max_template_features, kp, desc);
+  return add_template(tpl, extract_template_features(tpl));
+}
+
+int PlanarDetector::add_template(const PlanarTemplate& tpl, const TemplateFeatures& features) {
+  std::vector<cv::KeyPoint> kp = features.keypoints;
+  cv::Mat desc = features.descriptors;
   if (config_.min_feature_image_px > 0.0 && config_.nearest_distance_m > 0.0 && !kp.empty()) {
     const double m_max =
         config_.focal_hint_px * (tpl.width_m() / tpl.width_px()) / config_.nearest_distance_m;

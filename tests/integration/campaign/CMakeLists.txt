@@ -22,3 +22,8 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
     set_tests_properties(campaign_sim_test PROPERTIES ENVIRONMENT "LABMM_BIN=$<TARGET_FILE:labmm>")
   endif()
 endif()
+# The fork server's primitive (ChildPool::start_forked) keeps the exec'd children's guarantees.
+if(TARGET labmm_firmware AND NOT LABMM_SANITIZE)
+  labmm_add_test(NAME child_pool_fork_test SOURCES child_pool_fork_test.cpp LABELS integration
+    TIMEOUT 60 LIBS labmm_firmware)
+endif()

@@ -3,6 +3,7 @@
 // matching against each template's index, a RANSAC/USAC homography, the gates, the direct
 // refinement at full resolution, and the pose. Buffers are members and reused frame to frame.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -25,12 +26,29 @@ struct FrameView {
   CameraIntrinsics camera;
 };
 
+// A template's keypoints and descriptors as the extractor finds them on its grey image, before
+// the detector's own selection (min_feature_image_px). Extracting them is most of the cost of
+// add_template (SIFT on the whole template); the search index built from them is cheap but
+// depends on the seed, so features can be cached and reused across detectors, the index not.
+struct TemplateFeatures {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;  // one row per keypoint
+};
+
 class PlanarDetector {
  public:
   explicit PlanarDetector(DetectorConfig config = {});
 
   // Returns the template's index. Features and the search index are built here, once.
   int add_template(const PlanarTemplate& tpl);
+  // The same from features already extracted (by extract_template_features of a detector with
+  // the same template_extraction_key(), on the same image): bit-identical to add_template(tpl).
+  int add_template(const PlanarTemplate& tpl, const TemplateFeatures& features);
+  // The extraction add_template(tpl) runs (deterministic with OpenCV on one thread).
+  TemplateFeatures extract_template_features(const PlanarTemplate& tpl);
+  // The configuration fields the extraction depends on, as text (not the seed, which only the
+  // index uses): equal keys and equal images give equal features.
+  std::string template_extraction_key() const;
   int template_count() const { return static_cast<int>(templates_.size()); }
   const PlanarTemplate& template_at(int i) const {
     return *templates_[static_cast<std::size_t>(i)]->tpl;
