@@ -35,6 +35,7 @@ TEST(CampaignSim, ATwoTrialCampaignOfTheRealMissionCompletes) {
   const json s = json::parse(out);
   EXPECT_EQ(s["trials"], 2);
   EXPECT_EQ(s["failed_trials"], 0) << run.err;
+  EXPECT_EQ(s["session"]["children"], "fork") << run.err;  // the fork server ran them
   for (const char* k : {"tracking_accuracy", "grasp_success_rate", "precision", "recall"}) {
     if (s[k].is_null()) continue;  // no frames of that kind in two trials
     EXPECT_GE(s[k].get<double>(), 0.0) << k;
