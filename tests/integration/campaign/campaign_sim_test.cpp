@@ -1,14 +1,18 @@
 // `labmm campaign` with its real child, `labmm sim --randomize --json --seed <trial seed>`: a
 // two-trial campaign completes, every record holds a §3 document for its own trial seed, and
 // the summary carries the figures (fractions in 0..1). Slow:
-// each trial is a whole simulated mission (about 40 s of CPU), so CI runs two.
+// each trial is a whole simulated mission (about 4 s of CPU), so CI runs two. And a campaign of
+// the fork server interrupted by SIGINT leaves no child behind and resumes.
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -52,6 +56,61 @@ TEST(CampaignSim, ATwoTrialCampaignOfTheRealMissionCompletes) {
     EXPECT_EQ(r["result"]["hash"].get<std::string>().size(), 16u);
   }
   EXPECT_EQ(lines, 2);
+  fs::remove_all(dir);
+}
+
+// Processes whose command line contains `needle` (a forked child keeps the campaign's).
+int processes_with(const std::string& needle) {
+  int n = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd;
+    try {
+      cmd = labmm::test::read_text_file(e.path() / "cmdline");
+    } catch (const std::exception&) {
+      continue;  // it ended while we looked
+    }
+    if (cmd.find(needle) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+std::vector<std::string> lines_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+
+TEST(CampaignSim, AnInterruptedForkServerCampaignLeavesNoChildAndResumes) {
+  const char* bin = std::getenv("LABMM_BIN");
+  ASSERT_NE(bin, nullptr);
+  char tmpl[] = "/tmp/labmm_campaign_fork_int_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const fs::path dir = tmpl;
+  const std::string out = (dir / "c").string();
+  const std::vector<std::string> argv = {bin,      "campaign", "--trials",   "6", "--seed", "5",
+                                         "--jobs", "2",        "--duration", "3", "--out",  out};
+  const pid_t pid = labmm::test::spawn_process(argv, dir / "out", dir / "err");
+  ASSERT_TRUE(
+      labmm::test::wait_for_text(dir / "c" / "trials.jsonl", "\n", std::chrono::seconds(240)));
+  ::kill(pid, SIGINT);
+  const labmm::test::ProcessResult r = labmm::test::finish_process(pid, dir / "out", dir / "err");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  EXPECT_EQ(processes_with(out), 0) << "a forked child outlived the campaign";
+  const std::vector<std::string> before = lines_of(dir / "c" / "trials.jsonl");
+  ASSERT_GE(before.size(), 1u);
+  ASSERT_LT(before.size(), 6u);
+
+  const labmm::test::ProcessResult resumed =
+      labmm::test::run_process(argv, dir / "out2", dir / "err2");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const std::vector<std::string> after = lines_of(dir / "c" / "trials.jsonl");
+  ASSERT_EQ(after.size(), 6u);
+  for (std::size_t i = 0; i < before.size(); ++i) EXPECT_EQ(after[i], before[i]);  // kept
+  for (const std::string& l : after) EXPECT_EQ(json::parse(l)["status"], "ok") << l.substr(0, 300);
   fs::remove_all(dir);
 }
 

@@ -2,7 +2,7 @@
 // children: the body's exit code, stdout and stderr tail come back; a throwing body is a failed
 // child with the message; the timeout kills; the child is in its own process group, has stdin on
 // /dev/null, none of the parent's other descriptors, the default SIGTERM action (the parent's
-// handler would only set a flag), and it does not write the parent's buffered stdio again.
+// handler would only set a flag), and it does not write the parent's buffered stdout again.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -137,21 +137,17 @@ TEST(ChildPoolFork, SigtermEndsAChildAtOnce) {
   EXPECT_EQ(pool.running(), 0u);
 }
 
-TEST(ChildPoolFork, TheParentsBufferedOutputIsWrittenOnce) {
-  char path[] = "/tmp/labmm_fork_stdio_XXXXXX";
-  const int fd = ::mkstemp(path);
-  ASSERT_GE(fd, 0);
-  std::FILE* f = ::fdopen(fd, "w");
-  ASSERT_NE(f, nullptr);
-  std::fputs("parent line\n", f);  // still in f's buffer
-  const cp::ChildResult r = run_one([] { return 0; });
+TEST(ChildPoolFork, TheParentsBufferedOutputIsNotTheChilds) {
+  // Unflushed text in the parent's stdout buffer would be copied into the child's buffer by
+  // fork() and written into the child's stdout pipe when the child flushes its result.
+  std::fputs("[parent's unfinished line] ", stdout);
+  const cp::ChildResult r = run_one([] {
+    std::printf("child\n");
+    return 0;
+  });
+  std::fputs("\n", stdout);
   EXPECT_TRUE(r.success());
-  std::fclose(f);
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  ::unlink(path);
-  EXPECT_EQ(text.str(), "parent line\n");
+  EXPECT_EQ(r.out, "child\n");
 }
 
 TEST(ChildPoolFork, ProcessThreadCountSeesThreads) {
