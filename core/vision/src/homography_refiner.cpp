@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -71,6 +72,77 @@ RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h
   return r;
 }
 
+bool HomographyRefiner::contrast_legacy(const cv::Mat& scene) {
+  cv::Scalar m_s;
+  cv::Scalar s_s;
+  cv::Scalar m_t;
+  cv::Scalar s_t;
+  cv::meanStdDev(scene, m_s, s_s, mask_);
+  cv::meanStdDev(warped_, m_t, s_t, mask_);
+  if (s_t[0] < 1.0 || s_s[0] < 1.0) {
+    return false;
+  }
+  const double alpha = s_s[0] / s_t[0];
+  warped_.convertTo(warped_norm_, CV_8U, alpha, m_s[0] - alpha * m_t[0]);
+  // Outside the cover the warped template is empty; fill it with the image itself, so that the
+  // coarse LK levels (whose windows reach past the cover) see no false edge there.
+  cv::bitwise_not(mask_, outside_);
+  scene.copyTo(warped_norm_, outside_);
+  return true;
+}
+
+bool HomographyRefiner::contrast_fused(const cv::Mat& scene, const cv::Rect& box) {
+  // `warped_` covers `box` of the region; the mask lies inside it. Integer sums: exact.
+  std::int64_t n = 0;
+  std::int64_t ss = 0;
+  std::int64_t ss2 = 0;
+  std::int64_t st = 0;
+  std::int64_t st2 = 0;
+  for (int y = 0; y < box.height; ++y) {
+    const auto* m = mask_.ptr<unsigned char>(box.y + y) + box.x;
+    const auto* a = scene.ptr<unsigned char>(box.y + y) + box.x;
+    const auto* w = warped_.ptr<unsigned char>(y);
+    for (int x = 0; x < box.width; ++x) {
+      const std::int64_t k = m[x] != 0 ? 1 : 0;
+      const std::int64_t va = a[x] * k;
+      const std::int64_t vw = w[x] * k;
+      n += k;
+      ss += va;
+      ss2 += va * va;
+      st += vw;
+      st2 += vw * vw;
+    }
+  }
+  if (n == 0) {
+    return false;
+  }
+  const double dn = static_cast<double>(n);
+  const double m_s = static_cast<double>(ss) / dn;
+  const double m_t = static_cast<double>(st) / dn;
+  const double s_s = std::sqrt(std::max(0.0, static_cast<double>(ss2) / dn - m_s * m_s));
+  const double s_t = std::sqrt(std::max(0.0, static_cast<double>(st2) / dn - m_t * m_t));
+  if (s_t < 1.0 || s_s < 1.0) {
+    return false;
+  }
+  const double alpha = s_s / s_t;
+  const auto fa = static_cast<float>(alpha);
+  const auto fb = static_cast<float>(m_s - alpha * m_t);
+  // Outside the cover the warped template is empty; the image itself fills it, so that the
+  // coarse LK levels (whose windows reach past the cover) see no false edge there.
+  scene.copyTo(warped_norm_);
+  for (int y = 0; y < box.height; ++y) {
+    const auto* m = mask_.ptr<unsigned char>(box.y + y) + box.x;
+    const auto* w = warped_.ptr<unsigned char>(y);
+    auto* o = warped_norm_.ptr<unsigned char>(box.y + y) + box.x;
+    for (int x = 0; x < box.width; ++x) {
+      if (m[x] != 0) {
+        o[x] = cv::saturate_cast<unsigned char>(static_cast<float>(w[x]) * fa + fb);
+      }
+    }
+  }
+  return true;
+}
+
 bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
                                 bool compute_ncc, const cv::Mat& occluded) {
   const int tw = tpl_->width_px();
@@ -105,9 +177,20 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
          std::ldexp(1.0, level + 1) <= minification * 1.2) {
     ++level;
   }
-  const cv::Matx33d to_roi(1.0, 0.0, -roi.x, 0.0, 1.0, -roi.y, 0.0, 0.0, 1.0);
-  const cv::Matx33d h_level = to_roi * h * level_to_base(level);
-  cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], warped_, h_level, roi.size(),
+  // The quadrilateral's box in region pixels (the mask below lies inside it).
+  const cv::Rect cover =
+      cv::Rect(static_cast<int>(std::floor(box.x)) - roi.x - 1,
+               static_cast<int>(std::floor(box.y)) - roi.y - 1,
+               static_cast<int>(std::ceil(box.width)) + 3, static_cast<int>(std::ceil(box.height)) + 3) &
+      cv::Rect(0, 0, roi.width, roi.height);
+  const cv::Rect warp_box = options_.warp_cover_only ? cover : cv::Rect(0, 0, roi.width, roi.height);
+  if (warp_box.width <= 0 || warp_box.height <= 0) {
+    return false;
+  }
+  const cv::Matx33d to_box(1.0, 0.0, -(roi.x + warp_box.x), 0.0, 1.0, -(roi.y + warp_box.y), 0.0,
+                           0.0, 1.0);
+  const cv::Matx33d h_level = to_box * h * level_to_base(level);
+  cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], warped_, h_level, warp_box.size(),
                       cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
   mask_.create(roi.size(), CV_8U);
   mask_.setTo(0);
@@ -126,21 +209,11 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     mask_.setTo(0, occluded(roi));
   }
   const cv::Mat scene = grey(roi);
-  cv::Scalar m_s;
-  cv::Scalar s_s;
-  cv::Scalar m_t;
-  cv::Scalar s_t;
-  cv::meanStdDev(scene, m_s, s_s, mask_);
-  cv::meanStdDev(warped_, m_t, s_t, mask_);
-  if (s_t[0] < 1.0 || s_s[0] < 1.0) {
+  // The legacy statistics read the whole region, so a box-only warp takes the fused pass.
+  const bool fused = options_.fused_contrast || options_.warp_cover_only;
+  if (!(fused ? contrast_fused(scene, warp_box) : contrast_legacy(scene))) {
     return false;
   }
-  const double alpha = s_s[0] / s_t[0];
-  warped_.convertTo(warped_norm_, CV_8U, alpha, m_s[0] - alpha * m_t[0]);
-  // Outside the cover the warped template is empty; fill it with the image itself, so that the
-  // coarse LK levels (whose windows reach past the cover) see no false edge there.
-  cv::bitwise_not(mask_, outside_);
-  scene.copyTo(warped_norm_, outside_);
 
   // Template points inside the ROI, thinned to one per image cell so a small (far) object does
   // not pile several points into one LK window.
@@ -207,9 +280,17 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   if (n < 8) {
     return false;
   }
-  const cv::Mat hm = cv::findHomography(src_, dst_, cv::RANSAC, 1.5, inlier_mask_, 500, 0.999);
-  if (hm.empty()) {
-    return false;
+  cv::Matx33d h_fit;
+  if (options_.compact_fit) {
+    if (!fit_.fit(src_, dst_, 1.5, 500, 0.999, inlier_mask_, h_fit)) {
+      return false;
+    }
+  } else {
+    const cv::Mat hm = cv::findHomography(src_, dst_, cv::RANSAC, 1.5, inlier_mask_, 500, 0.999);
+    if (hm.empty()) {
+      return false;
+    }
+    h_fit = cv::Matx33d(hm);
   }
   inlier_template_.clear();
   inlier_image_.clear();
@@ -223,9 +304,13 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   if (r.confirmed < 8) {
     return false;
   }
-  // Least squares + Levenberg–Marquardt on the inliers only.
-  cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
-  h = cv::Matx33d(hl.empty() ? hm : hl);
+  // Least squares + Levenberg–Marquardt on the inliers only (RobustHomography::fit ends so).
+  if (options_.compact_fit) {
+    h = h_fit;
+  } else {
+    const cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
+    h = hl.empty() ? h_fit : cv::Matx33d(hl);
+  }
   if (config_.trim_residuals) {
     // RANSAC's 1.5 px admits points that LK pulled part way (a window across an occluder's or a
     // highlight's edge); good points agree to ~0.2 px. Drop residuals beyond 3 robust sigmas
@@ -252,9 +337,13 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
       inlier_template_.resize(kept);
       inlier_image_.resize(kept);
       r.confirmed = static_cast<int>(kept);
-      hl = cv::findHomography(inlier_template_, inlier_image_, 0);
-      if (!hl.empty()) {
-        h = cv::Matx33d(hl);
+      if (options_.compact_fit) {
+        fit_.refine(inlier_template_, inlier_image_, h);
+      } else {
+        const cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
+        if (!hl.empty()) {
+          h = cv::Matx33d(hl);
+        }
       }
     }
   }

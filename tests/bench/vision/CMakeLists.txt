@@ -16,3 +16,6 @@ endif()
 
 # bench_redetect: one re-detection, configuration against configuration, on the same frames.
 labmm_add_benchmark(NAME bench_redetect SOURCES bench_redetect.cpp LIBS labmm_vision)
+
+# bench_tracker: the tracked-frame pose update, configuration against configuration.
+labmm_add_benchmark(NAME bench_tracker SOURCES bench_tracker.cpp LIBS labmm_vision)

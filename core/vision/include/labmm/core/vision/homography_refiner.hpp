@@ -12,8 +12,27 @@
 
 #include "labmm/core/vision/detector_config.hpp"
 #include "labmm/core/vision/planar_template.hpp"
+#include "labmm/core/vision/robust_homography.hpp"
 
 namespace labmm::core::vision {
+
+// How a pass spends its time; every field only changes cost, never what is measured, except
+// `compact_fit`, which minimises the same reprojection error with another (seeded) RANSAC.
+// The defaults are the tracker branch's; `legacy()` is the refiner as main had it at 04dd8fd
+// (the A/B peer of bench_tracker and bench_perception --baseline).
+struct RefineOptions {
+  // Warp the template over the quadrilateral's bounding box only, not over the whole LK region
+  // (its margin of 2^levels·10 px is filled with the image anyway): the same pixels. Implies
+  // `fused_contrast` (the separate statistics read the whole region).
+  bool warp_cover_only = true;
+  // Contrast statistics, gain/bias and the fill with the image in one pass over that box
+  // (cv::meanStdDev ×2, convertTo, bitwise_not and a masked copy over the whole region before).
+  bool fused_contrast = true;
+  // RobustHomography instead of cv::findHomography (RANSAC + LM, then two least-squares refits).
+  bool compact_fit = true;
+
+  static RefineOptions legacy() { return {false, false, false}; }
+};
 
 struct RefineResult {
   bool ok = false;
@@ -40,6 +59,10 @@ class HomographyRefiner {
   RefineResult refine(const cv::Mat& grey, const cv::Matx33d& h_initial, int lk_levels,
                       int iterations, bool with_ncc, const cv::Mat& occluded);
 
+  // How the passes run (the detector's and the tracker's); see RefineOptions.
+  void set_options(const RefineOptions& options) { options_ = options; }
+  const RefineOptions& options() const { return options_; }
+
   // The confirmed pairs of the last refine() (template pixels, image pixels).
   const std::vector<cv::Point2f>& template_points() const { return inlier_template_; }
   const std::vector<cv::Point2f>& image_points() const { return inlier_image_; }
@@ -48,8 +71,15 @@ class HomographyRefiner {
   bool iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
                bool compute_ncc, const cv::Mat& occluded);
 
+  // The warped template (gain/bias matched) over `box`, the image elsewhere in the region, and
+  // the statistics; false when either side is flat (nothing to align).
+  bool contrast_fused(const cv::Mat& scene, const cv::Rect& box);
+  bool contrast_legacy(const cv::Mat& scene);
+
   const PlanarTemplate* tpl_;
   DetectorConfig config_;
+  RefineOptions options_;
+  RobustHomography fit_;
   std::vector<cv::Mat> pyramid_;           // template levels 0..n (pyrDown)
   std::vector<cv::Point2f> track_points_;  // template level-0 pixels, strongest first
   // Reused buffers: the refine runs every frame, and large buffers returned to the OS each
