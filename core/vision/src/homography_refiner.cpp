@@ -208,7 +208,16 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   if (!occluded.empty() && occluded.size() == grey.size()) {
     mask_.setTo(0, occluded(roi));
   }
-  const cv::Mat scene = grey(roi);
+  // A colour image is converted over the region only (the tracker's frames: a whole-frame
+  // conversion cost ≈ 8 % of a tracked update).
+  cv::Mat scene;
+  if (grey.channels() == 1) {
+    scene = grey(roi);
+  } else {
+    cv::cvtColor(grey(roi), scene_grey_,
+                 grey.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+    scene = scene_grey_;
+  }
   // The legacy statistics read the whole region, so a box-only warp takes the fused pass.
   const bool fused = options_.fused_contrast || options_.warp_cover_only;
   if (!(fused ? contrast_fused(scene, warp_box) : contrast_legacy(scene))) {

@@ -21,6 +21,7 @@ void PlanarTracker::reset() {
   lost_frames_ = 0;
   search_step_ = 0;
   has_plane_ = false;
+  last_prediction_error_px_ = 1e9;
 }
 
 void PlanarTracker::remember_plane(const Detection& d) {
@@ -132,11 +133,11 @@ Detection PlanarTracker::sliced_search(const FrameView& frame, double full_budge
 }
 
 bool PlanarTracker::track(const FrameView& frame, Detection& out) {
-  if (frame.image.channels() == 3) {
+  // The refiner converts a colour frame over the region it reads only.
+  if (!config_.region_grey && frame.image.channels() == 3) {
     cv::cvtColor(frame.image, grey_, cv::COLOR_BGR2GRAY);
-  } else {
-    frame.image.copyTo(grey_);
   }
+  const cv::Mat& image = !config_.region_grey && frame.image.channels() == 3 ? grey_ : frame.image;
   // Constant velocity in the image: H_pred = (H_k · H_{k−1}⁻¹) · H_k.
   cv::Matx33d pred = h_;
   if (has_prev_) {
@@ -148,14 +149,32 @@ bool PlanarTracker::track(const FrameView& frame, Detection& out) {
       has_plane_ && detector_->config().depth_occlusion_mask
           ? detector_->occlusion_mask(frame, template_index_, pred, last_pose_, last_scale_)
           : no_mask_;
-  RefineResult r = refiner.refine(grey_, pred, config_.lk_levels, config_.iterations, false, occ);
+  auto passes = [&](const RefineResult& r) {
+    return r.ok && r.confirmed >= config_.min_confirmed &&
+           r.confirmed >= config_.min_confirmed_ratio * r.tried;
+  };
+  const int levels = has_prev_ && last_prediction_error_px_ < config_.settled_error_px
+                         ? std::min(config_.settled_lk_levels, config_.lk_levels)
+                         : config_.lk_levels;
+  RefineResult r = refiner.refine(image, pred, levels, config_.iterations, false, occ);
+  if (!passes(r) && levels < config_.lk_levels) {
+    // The motion changed more than the settled levels reach: the full pyramid.
+    r = refiner.refine(image, pred, config_.lk_levels, config_.iterations, false, occ);
+  }
   if (!r.ok && has_prev_) {
     // The velocity guess can overshoot when the motion reverses; retry from the last pose.
-    r = refiner.refine(grey_, h_, config_.lk_levels, config_.iterations, false, occ);
+    r = refiner.refine(image, h_, config_.lk_levels, config_.iterations, false, occ);
   }
-  if (!r.ok || r.confirmed < config_.min_confirmed ||
-      r.confirmed < config_.min_confirmed_ratio * r.tried) {
+  if (!passes(r)) {
     return false;
+  }
+  const PlanarTemplate& tpl = detector_->template_at(template_index_);
+  std::array<cv::Point2d, 4> qp{};
+  std::array<cv::Point2d, 4> qr{};
+  last_prediction_error_px_ = 1e9;
+  if (project_corners(pred, tpl.width_px(), tpl.height_px(), qp) &&
+      project_corners(r.h, tpl.width_px(), tpl.height_px(), qr)) {
+    last_prediction_error_px_ = worst_corner_distance(qp, qr);
   }
   out = Detection{};
   out.matches = r.tried;

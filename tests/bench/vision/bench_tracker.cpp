@@ -51,7 +51,12 @@ struct Variant {
 std::map<std::string, std::function<void(Variant&)>> variant_table() {
   std::map<std::string, std::function<void(Variant&)>> t;
   t["default"] = [](Variant&) {};
-  t["main"] = [](Variant& v) { v.refine = RefineOptions::legacy(); };
+  t["main"] = [](Variant& v) {
+    v.refine = RefineOptions::legacy();
+    v.tracker.settled_lk_levels = v.tracker.lk_levels;
+    v.tracker.region_grey = false;
+  };
+  t["refiner"] = [](Variant& v) { v.tracker.settled_lk_levels = v.tracker.lk_levels; };
   // One saving each, on top of main.
   t["box_warp"] = [](Variant& v) {
     v.refine = RefineOptions::legacy();
@@ -61,6 +66,8 @@ std::map<std::string, std::function<void(Variant&)>> variant_table() {
     v.refine = RefineOptions::legacy();
     v.refine.fused_contrast = true;
   };
+  t["lk1"] = [](Variant& v) { v.tracker.lk_levels = 1; };
+  t["full_grey"] = [](Variant& v) { v.tracker.region_grey = false; };
   t["fit"] = [](Variant& v) {
     v.refine = RefineOptions::legacy();
     v.refine.compact_fit = true;

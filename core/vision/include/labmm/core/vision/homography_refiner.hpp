@@ -48,7 +48,8 @@ class HomographyRefiner {
  public:
   HomographyRefiner(const PlanarTemplate& tpl, const DetectorConfig& config);
 
-  // `grey` is the full-resolution 8-bit image. `lk_levels`: pyramid levels above the image
+  // `grey` is the full-resolution 8-bit image (grey, or BGR/BGRA: then only the region the pass
+  // reads is converted). `lk_levels`: pyramid levels above the image
   // (0 = none), enough to cover the error of `h_initial` (2^levels × 7 px).
   // `with_ncc`: also measure the correlation after the last iteration (detection's gate).
   RefineResult refine(const cv::Mat& grey, const cv::Matx33d& h_initial, int lk_levels,
@@ -86,6 +87,7 @@ class HomographyRefiner {
   // frame cost more than the work (glibc trims them).
   cv::Mat warped_;
   cv::Mat warped_norm_;
+  cv::Mat scene_grey_;
   cv::Mat mask_;
   cv::Mat outside_;
   std::vector<cv::Point2f> roi_points_;

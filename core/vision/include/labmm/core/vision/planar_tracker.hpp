@@ -15,7 +15,16 @@ namespace labmm::core::vision {
 enum class TrackState : std::uint8_t { kSearching, kTracking, kLost };
 
 struct TrackerConfig {
-  int lk_levels = 2;   // covers ≈ 30 px of unpredicted motion
+  int lk_levels = 2;  // covers ≈ 30 px of unpredicted motion
+  // While the motion is smooth (the last frame's prediction missed by less than
+  // settled_error_px at every corner) LK runs settled_lk_levels levels (≈ 15 px for 1), on a
+  // region half the margin smaller; a frame whose gate fails so is refined again with
+  // lk_levels. settled_lk_levels = lk_levels: always lk_levels (main at 04dd8fd).
+  int settled_lk_levels = 1;
+  double settled_error_px = 4.0;
+  // Hand the colour frame to the refiner, which converts the region it reads only; false: the
+  // whole frame to grey first (main at 04dd8fd; ≈ 8 % of a tracked update).
+  bool region_grey = true;
   int iterations = 1;  // one LK pass per frame; the LK confirmation is the gate
   double min_confirmed_ratio = 0.5;
   int min_confirmed = 20;
@@ -80,6 +89,8 @@ class PlanarTracker {
   bool has_plane_ = false;
   ObjectPose last_pose_;
   double last_scale_ = 1.0;
+  // How far the last tracked frame's prediction was from its refined homography (max corner).
+  double last_prediction_error_px_ = 1e9;
   cv::Mat no_mask_;
   cv::Mat grey_;
 };
