@@ -45,18 +45,23 @@ double cross(const cv::Point2d& a, const cv::Point2d& b, const cv::Point2d& c) {
 }
 
 // The homography (h33 = 1) through four pairs; false for a degenerate sample: three points
-// nearly on a line, or a triangle whose orientation the map would flip (no homography of a
-// plane seen from its front does that).
+// nearly on a line, or triangles whose orientations the map would not all keep or all flip
+// (no homography does that; cv::findHomography's sample check is the same).
 bool four_point(const std::array<cv::Point2d, 4>& s, const std::array<cv::Point2d, 4>& d,
                 cv::Matx33d& h) {
   constexpr std::array<std::array<int, 3>, 4> kTriples = {
       {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}}};
+  int flipped = 0;
   for (const auto& t : kTriples) {
     const double cs = cross(s[t[0]], s[t[1]], s[t[2]]);
     const double cd = cross(d[t[0]], d[t[1]], d[t[2]]);
-    if (std::abs(cs) < 1e-4 || cs * cd <= 0.0) {
+    if (std::abs(cs) < 1e-4 || std::abs(cd) < 1e-4) {
       return false;
     }
+    flipped += cs * cd < 0.0 ? 1 : 0;
+  }
+  if (flipped != 0 && flipped != 4) {
+    return false;
   }
   Mat88 a = Mat88::zeros();
   Vec8 b = Vec8::zeros();
@@ -196,6 +201,7 @@ bool RobustHomography::gauss_newton(const std::vector<unsigned char>* use, cv::M
         break;
       }
     }
+    ok = true;  // solvable: the model is (now) a least-squares optimum or on its way there
     cv::Matx33d trial = m;
     for (int k = 0; k < 8; ++k) {
       trial.val[k] += step(k);
@@ -205,7 +211,6 @@ bool RobustHomography::gauss_newton(const std::vector<unsigned char>* use, cv::M
       const bool converged = cost - trial_cost <= 1e-14 * std::max(cost, 1e-30) ||
                              cv::norm(step, cv::NORM_INF) < 1e-12;
       m = trial;
-      ok = true;
       lambda = std::max(lambda * 0.1, 1e-9);
       jtj = Mat88::zeros();
       jtr = Vec8::zeros();
@@ -221,7 +226,7 @@ bool RobustHomography::gauss_newton(const std::vector<unsigned char>* use, cv::M
     }
   }
   hn = m;
-  return ok || cost == 0.0;
+  return ok;
 }
 
 bool RobustHomography::fit(const std::vector<cv::Point2f>& src, const std::vector<cv::Point2f>& dst,
@@ -278,17 +283,12 @@ bool RobustHomography::fit(const std::vector<cv::Point2f>& src, const std::vecto
   if (best_count < 4) {
     return false;
   }
-  // Local optimisation: least squares on the sample's inliers, whose own inliers (the refit
-  // model is better than a 4-point sample's) then get the final fit.
+  // The inliers are those of the best sample, as cv::findHomography's are: re-scoring them
+  // against the least-squares model (a "local optimisation") admitted points LK had pulled part
+  // way under an occluder and moved the corners by up to 0.1 px more (refiner_options_test).
   mask_.resize(n);
   count_inliers(best, thr2_n, &mask_);
   cv::Matx33d hn = best;
-  gauss_newton(&mask_, hn);
-  const int refit_count = count_inliers(hn, thr2_n, &mask_);
-  if (refit_count < best_count) {
-    hn = best;
-    count_inliers(hn, thr2_n, &mask_);
-  }
   gauss_newton(&mask_, hn);
   inliers.assign(mask_.begin(), mask_.end());
   h = denormalise(hn);

@@ -14,3 +14,8 @@ labmm_add_test(NAME vision_occlusion_test SOURCES occlusion_test.cpp LABELS unit
                ARGS --cases 4)
 labmm_add_test(NAME vision_region_search_test SOURCES region_search_test.cpp LABELS unit
                LIBS labmm_vision ARGS --cases 3)
+# The tracker branch: the refiner's own homography fit, and its savings measured against main's.
+labmm_add_test(NAME vision_robust_homography_test SOURCES robust_homography_test.cpp LABELS unit
+               LIBS labmm_vision ARGS --cases 200 SANITIZE)
+labmm_add_test(NAME vision_refiner_options_test SOURCES refiner_options_test.cpp LABELS unit
+               LIBS labmm_vision ARGS --cases 8)

@@ -1,9 +1,9 @@
 #pragma once
 // A robust homography fit for the refiner's point pairs (template pixels → image pixels), with
 // every buffer a member and every matrix fixed-size: RANSAC on 4-point samples from a generator
-// reseeded per call (the same pairs, the same result), one local optimisation round (refit on
-// the inliers, inliers again), and a Gauss–Newton minimisation of the squared reprojection
-// error in the image — the cost cv::findHomography's LM minimises. Why not cv::findHomography:
+// reseeded per call (the same pairs, the same result), then a Levenberg–Marquardt minimisation
+// of the squared reprojection error in the image over the best sample's inliers — the cost
+// cv::findHomography's LM minimises, on the inliers it would take. Why not cv::findHomography:
 // on the ≈ 150 LK pairs of a tracked frame, almost all inliers, its RANSAC + LM and the two
 // least-squares refits after it took 0.39 ms of a 2.0 ms pose update (bench_tracker), mostly
 // in generic cv::Mat machinery around 8×8 problems.
@@ -17,8 +17,8 @@ namespace labmm::core::vision {
 class RobustHomography {
  public:
   // RANSAC with an inlier threshold of `threshold_px` (image pixels), adaptive iteration count
-  // for `confidence`, at most `max_iterations` samples; then the local optimisation and the
-  // least-squares fit on the inliers. `inliers[i]` != 0 marks pair i. false: fewer than 4
+  // for `confidence`, at most `max_iterations` samples; then the least-squares fit on the best
+  // sample's inliers. `inliers[i]` != 0 marks pair i. false: fewer than 4
   // pairs, or no sample gave a model.
   bool fit(const std::vector<cv::Point2f>& src, const std::vector<cv::Point2f>& dst,
            double threshold_px, int max_iterations, double confidence,
