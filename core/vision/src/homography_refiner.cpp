@@ -15,6 +15,9 @@ namespace {
 
 constexpr int kWindow = 17;
 constexpr int kMaxTemplateLevel = 4;
+// Rows per band of the banded warp: short enough to follow a turned cover's outline, long
+// enough that a warpPerspective call's set-up stays small against its pixels.
+constexpr int kBandRows = 24;
 
 cv::Point2f apply(const cv::Matx33d& h, const cv::Point2f& p) {
   const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
@@ -91,26 +94,28 @@ bool HomographyRefiner::contrast_legacy(const cv::Mat& scene) {
   return true;
 }
 
-bool HomographyRefiner::contrast_fused(const cv::Mat& scene, const cv::Rect& box) {
-  // `warped_` covers `box` of the region; the mask lies inside it. Integer sums: exact.
+bool HomographyRefiner::contrast_fused(const cv::Mat& scene) {
+  // `warped_` is valid over `bands_`, which hold every mask pixel. Integer sums: exact.
   std::int64_t n = 0;
   std::int64_t ss = 0;
   std::int64_t ss2 = 0;
   std::int64_t st = 0;
   std::int64_t st2 = 0;
-  for (int y = 0; y < box.height; ++y) {
-    const auto* m = mask_.ptr<unsigned char>(box.y + y) + box.x;
-    const auto* a = scene.ptr<unsigned char>(box.y + y) + box.x;
-    const auto* w = warped_.ptr<unsigned char>(y);
-    for (int x = 0; x < box.width; ++x) {
-      const std::int64_t k = m[x] != 0 ? 1 : 0;
-      const std::int64_t va = a[x] * k;
-      const std::int64_t vw = w[x] * k;
-      n += k;
-      ss += va;
-      ss2 += va * va;
-      st += vw;
-      st2 += vw * vw;
+  for (const cv::Rect& b : bands_) {
+    for (int y = b.y; y < b.y + b.height; ++y) {
+      const auto* m = mask_.ptr<unsigned char>(y) + b.x;
+      const auto* a = scene.ptr<unsigned char>(y) + b.x;
+      const auto* w = warped_.ptr<unsigned char>(y) + b.x;
+      for (int x = 0; x < b.width; ++x) {
+        const std::int64_t k = m[x] != 0 ? 1 : 0;
+        const std::int64_t va = a[x] * k;
+        const std::int64_t vw = w[x] * k;
+        n += k;
+        ss += va;
+        ss2 += va * va;
+        st += vw;
+        st2 += vw * vw;
+      }
     }
   }
   if (n == 0) {
@@ -130,13 +135,15 @@ bool HomographyRefiner::contrast_fused(const cv::Mat& scene, const cv::Rect& box
   // Outside the cover the warped template is empty; the image itself fills it, so that the
   // coarse LK levels (whose windows reach past the cover) see no false edge there.
   scene.copyTo(warped_norm_);
-  for (int y = 0; y < box.height; ++y) {
-    const auto* m = mask_.ptr<unsigned char>(box.y + y) + box.x;
-    const auto* w = warped_.ptr<unsigned char>(y);
-    auto* o = warped_norm_.ptr<unsigned char>(box.y + y) + box.x;
-    for (int x = 0; x < box.width; ++x) {
-      if (m[x] != 0) {
-        o[x] = cv::saturate_cast<unsigned char>(static_cast<float>(w[x]) * fa + fb);
+  for (const cv::Rect& b : bands_) {
+    for (int y = b.y; y < b.y + b.height; ++y) {
+      const auto* m = mask_.ptr<unsigned char>(y) + b.x;
+      const auto* w = warped_.ptr<unsigned char>(y) + b.x;
+      auto* o = warped_norm_.ptr<unsigned char>(y) + b.x;
+      for (int x = 0; x < b.width; ++x) {
+        if (m[x] != 0) {
+          o[x] = cv::saturate_cast<unsigned char>(static_cast<float>(w[x]) * fa + fb);
+        }
       }
     }
   }
@@ -177,21 +184,6 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
          std::ldexp(1.0, level + 1) <= minification * 1.2) {
     ++level;
   }
-  // The quadrilateral's box in region pixels (the mask below lies inside it).
-  const cv::Rect cover =
-      cv::Rect(static_cast<int>(std::floor(box.x)) - roi.x - 1,
-               static_cast<int>(std::floor(box.y)) - roi.y - 1,
-               static_cast<int>(std::ceil(box.width)) + 3, static_cast<int>(std::ceil(box.height)) + 3) &
-      cv::Rect(0, 0, roi.width, roi.height);
-  const cv::Rect warp_box = options_.warp_cover_only ? cover : cv::Rect(0, 0, roi.width, roi.height);
-  if (warp_box.width <= 0 || warp_box.height <= 0) {
-    return false;
-  }
-  const cv::Matx33d to_box(1.0, 0.0, -(roi.x + warp_box.x), 0.0, 1.0, -(roi.y + warp_box.y), 0.0,
-                           0.0, 1.0);
-  const cv::Matx33d h_level = to_box * h * level_to_base(level);
-  cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], warped_, h_level, warp_box.size(),
-                      cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
   mask_.create(roi.size(), CV_8U);
   mask_.setTo(0);
   std::array<cv::Point, 4> q_roi;
@@ -208,6 +200,67 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   if (!occluded.empty() && occluded.size() == grey.size()) {
     mask_.setTo(0, occluded(roi));
   }
+  // Where the warped template is needed: under the mask only (elsewhere the LK image is the
+  // scene itself). Bands of rows, each as wide as the (convex) mask polygon is in it: a turned
+  // or tilted cover fills half to two thirds of its bounding box.
+  bands_.clear();
+  if (options_.warp_cover_only) {
+    int y_lo = roi.height;
+    int y_hi = -1;
+    for (const auto& q : q_roi) {
+      y_lo = std::min(y_lo, q.y);
+      y_hi = std::max(y_hi, q.y);
+    }
+    y_lo = std::max(0, y_lo);
+    y_hi = std::min(roi.height - 1, y_hi);
+    for (int y0 = y_lo; y0 <= y_hi; y0 += kBandRows) {
+      const int y1 = std::min(y_hi, y0 + kBandRows - 1);
+      double x_lo = 1e18;
+      double x_hi = -1e18;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const cv::Point a = q_roi[k];
+        const cv::Point b = q_roi[(k + 1) % 4];
+        // The edge clipped to the band's rows and one more on each side: the rasterised edge
+        // of a shallow side reaches half a row's run past the row's centre.
+        const double lo = y0 - 1.0;
+        const double hi = y1 + 1.0;
+        if (std::max(a.y, b.y) < lo || std::min(a.y, b.y) > hi) {
+          continue;
+        }
+        const double ya = std::clamp(static_cast<double>(std::min(a.y, b.y)), lo, hi);
+        const double yb = std::clamp(static_cast<double>(std::max(a.y, b.y)), lo, hi);
+        for (const double y : {ya, yb}) {
+          const double t = a.y == b.y ? 0.0 : (y - a.y) / static_cast<double>(b.y - a.y);
+          const double x = a.x + std::clamp(t, 0.0, 1.0) * (b.x - a.x);
+          x_lo = std::min(x_lo, a.y == b.y ? std::min(a.x, b.x) : x);
+          x_hi = std::max(x_hi, a.y == b.y ? std::max(a.x, b.x) : x);
+        }
+      }
+      if (x_hi < x_lo) {
+        continue;
+      }
+      const cv::Rect band =
+          cv::Rect(static_cast<int>(std::floor(x_lo)) - 1, y0,
+                   static_cast<int>(std::ceil(x_hi) - std::floor(x_lo)) + 3, y1 - y0 + 1) &
+          cv::Rect(0, 0, roi.width, roi.height);
+      if (band.width > 0 && band.height > 0) {
+        bands_.push_back(band);
+      }
+    }
+    if (bands_.empty()) {
+      return false;
+    }
+  } else {
+    bands_.emplace_back(0, 0, roi.width, roi.height);
+  }
+  warped_.create(roi.size(), CV_8U);
+  const cv::Matx33d to_base = h * level_to_base(level);
+  for (const cv::Rect& b : bands_) {
+    const cv::Matx33d to_band(1.0, 0.0, -(roi.x + b.x), 0.0, 1.0, -(roi.y + b.y), 0.0, 0.0, 1.0);
+    cv::Mat out = warped_(b);
+    cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], out, to_band * to_base,
+                        b.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  }
   // A colour image is converted over the region only (the tracker's frames: a whole-frame
   // conversion cost ≈ 8 % of a tracked update).
   cv::Mat scene;
@@ -218,9 +271,9 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
                  grey.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
     scene = scene_grey_;
   }
-  // The legacy statistics read the whole region, so a box-only warp takes the fused pass.
+  // The legacy statistics read the whole region, so a banded warp takes the fused pass.
   const bool fused = options_.fused_contrast || options_.warp_cover_only;
-  if (!(fused ? contrast_fused(scene, warp_box) : contrast_legacy(scene))) {
+  if (!(fused ? contrast_fused(scene) : contrast_legacy(scene))) {
     return false;
   }
 
@@ -271,7 +324,8 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   roi_next_ = roi_points_;
   cv::calcOpticalFlowPyrLK(
       warped_norm_, scene, roi_points_, roi_next_, status_, err_, cv::Size(kWindow, kWindow),
-      lk_levels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 12, 0.02),
+      lk_levels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.lk_max_iterations,
+                       options_.lk_epsilon_px),
       cv::OPTFLOW_USE_INITIAL_FLOW);
   std::size_t n = 0;
   dst_.resize(src_.size());

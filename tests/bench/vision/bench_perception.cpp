@@ -10,7 +10,8 @@
 //
 // --baseline also runs, on the same frames, labmm's pipeline as main had it at the start of
 // issue 4's third round (½-scale detection, full-resolution retry, 32 FLANN checks, 1500
-// search features) and prints its figures with a `baseline_` prefix and the ratios against
+// search features; since the tracker branch also main's refiner and tracked frames, 04dd8fd:
+// RefineOptions::legacy(), the full pyramid every frame, the whole frame to grey) and prints its figures with a `baseline_` prefix and the ratios against
 // it: the A/B comparison, side by side in one process. --no-source skips the source's method
 // (quicker runs; its figures are then meaningless). Every latency is also given in thread CPU
 // time (`*_cpu_ms_*`), the figure that a machine shared with other builds does not inflate.
@@ -111,6 +112,10 @@ TrackerConfig baseline_tracker_config() {
   TrackerConfig c;
   c.search_max_features = 1500;
   c.search_budget_fraction = 1.0;
+  // The tracked frames as main still had them at 04dd8fd (the tracker branch's savings off;
+  // the refiner's own options are set on the baseline detector's refiners below).
+  c.settled_lk_levels = c.lk_levels;
+  c.region_grey = false;
   return c;
 }
 
@@ -195,6 +200,9 @@ int main(int argc, char** argv) {
   add_benchmark_templates(assets, seed_det);
   if (baseline) {
     add_benchmark_templates(assets, base_det);
+    for (int i = 0; i < base_det.template_count(); ++i) {
+      base_det.refiner(i).set_options(RefineOptions::legacy());
+    }
   }
   PlanarTracker tracker(labmm_det);
   TrackerConfig base_tracker_config = baseline_tracker_config();

@@ -67,6 +67,9 @@ std::map<std::string, std::function<void(Variant&)>> variant_table() {
     v.refine.fused_contrast = true;
   };
   t["lk1"] = [](Variant& v) { v.tracker.lk_levels = 1; };
+  t["eps05"] = [](Variant& v) { v.refine.lk_epsilon_px = 0.05; };
+  t["eps03"] = [](Variant& v) { v.refine.lk_epsilon_px = 0.03; };
+  t["iter8"] = [](Variant& v) { v.refine.lk_max_iterations = 8; };
   t["full_grey"] = [](Variant& v) { v.tracker.region_grey = false; };
   t["fit"] = [](Variant& v) {
     v.refine = RefineOptions::legacy();

@@ -21,8 +21,9 @@ namespace labmm::core::vision {
 // The defaults are the tracker branch's; `legacy()` is the refiner as main had it at 04dd8fd
 // (the A/B peer of bench_tracker and bench_perception --baseline).
 struct RefineOptions {
-  // Warp the template over the quadrilateral's bounding box only, not over the whole LK region
-  // (its margin of 2^levels·10 px is filled with the image anyway): the same pixels. Implies
+  // Warp the template under the (shrunk) quadrilateral only, in bands of rows as wide as it is
+  // there, not over the whole LK region (its margin of 2^levels·10 px and the box's corners
+  // outside the cover are filled with the image anyway): the same pixels. Implies
   // `fused_contrast` (the separate statistics read the whole region).
   bool warp_cover_only = true;
   // Contrast statistics, gain/bias and the fill with the image in one pass over that box
@@ -31,7 +32,11 @@ struct RefineOptions {
   // RobustHomography instead of cv::findHomography (RANSAC + LM, then two least-squares refits).
   bool compact_fit = true;
 
-  static RefineOptions legacy() { return {false, false, false}; }
+  // LK's stopping rule per pyramid level: a step below lk_epsilon_px, or lk_max_iterations.
+  double lk_epsilon_px = 0.02;
+  int lk_max_iterations = 12;
+
+  static RefineOptions legacy() { return {false, false, false, 0.02, 12}; }
 };
 
 struct RefineResult {
@@ -72,9 +77,9 @@ class HomographyRefiner {
   bool iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
                bool compute_ncc, const cv::Mat& occluded);
 
-  // The warped template (gain/bias matched) over `box`, the image elsewhere in the region, and
-  // the statistics; false when either side is flat (nothing to align).
-  bool contrast_fused(const cv::Mat& scene, const cv::Rect& box);
+  // The warped template (gain/bias matched) under the mask, the image elsewhere in the region,
+  // from statistics over the mask; false when either side is flat (nothing to align).
+  bool contrast_fused(const cv::Mat& scene);
   bool contrast_legacy(const cv::Mat& scene);
 
   const PlanarTemplate* tpl_;
@@ -88,6 +93,7 @@ class HomographyRefiner {
   cv::Mat warped_;
   cv::Mat warped_norm_;
   cv::Mat scene_grey_;
+  std::vector<cv::Rect> bands_;  // where warped_ holds the template (region pixels)
   cv::Mat mask_;
   cv::Mat outside_;
   std::vector<cv::Point2f> roi_points_;
