@@ -60,12 +60,20 @@ RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h
 RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h_initial,
                                        int lk_levels, int iterations, bool with_ncc,
                                        const cv::Mat& occluded) {
+  return refine(grey, h_initial, lk_levels, iterations, with_ncc, occluded,
+                config_.max_track_points);
+}
+
+RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h_initial,
+                                       int lk_levels, int iterations, bool with_ncc,
+                                       const cv::Mat& occluded, int max_points) {
   RefineResult r;
   cv::Matx33d h = h_initial;
+  const int points = std::clamp(max_points, 8, std::max(8, config_.max_track_points));
   for (int it = 0; it < iterations; ++it) {
     const bool last = it + 1 == iterations;
     if (!iterate(grey, h, it == 0 ? lk_levels : std::min(lk_levels, 1), r, last && with_ncc,
-                 occluded)) {
+                 occluded, points)) {
       r.ok = false;
       return r;
     }
@@ -151,7 +159,7 @@ bool HomographyRefiner::contrast_fused(const cv::Mat& scene) {
 }
 
 bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
-                                bool compute_ncc, const cv::Mat& occluded) {
+                                bool compute_ncc, const cv::Mat& occluded, int max_points) {
   const int tw = tpl_->width_px();
   const int th = tpl_->height_px();
   std::array<cv::Point2f, 4> quad;
@@ -279,7 +287,7 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
 
   // Template points inside the ROI, thinned to one per image cell so a small (far) object does
   // not pile several points into one LK window.
-  const double cell = std::max(5.0, std::sqrt(area_img / std::max(1, config_.max_track_points)));
+  const double cell = std::max(5.0, std::sqrt(area_img / std::max(1, max_points)));
   const int gx = static_cast<int>(roi.width / cell) + 1;
   const int gy = static_cast<int>(roi.height / cell) + 1;
   cell_owner_.assign(static_cast<std::size_t>(gx * gy), 0);
@@ -313,7 +321,7 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     cell_owner_[c] = 1;
     roi_points_.push_back(ip);
     src_.push_back(tp);
-    if (static_cast<int>(src_.size()) >= config_.max_track_points) {
+    if (static_cast<int>(src_.size()) >= max_points) {
       break;
     }
   }

@@ -153,17 +153,19 @@ bool PlanarTracker::track(const FrameView& frame, Detection& out) {
     return r.ok && r.confirmed >= config_.min_confirmed &&
            r.confirmed >= config_.min_confirmed_ratio * r.tried;
   };
+  const int points = config_.track_points > 0 ? config_.track_points
+                                              : detector_->config().max_track_points;
   const int levels = has_prev_ && last_prediction_error_px_ < config_.settled_error_px
                          ? std::min(config_.settled_lk_levels, config_.lk_levels)
                          : config_.lk_levels;
-  RefineResult r = refiner.refine(image, pred, levels, config_.iterations, false, occ);
+  RefineResult r = refiner.refine(image, pred, levels, config_.iterations, false, occ, points);
   if (!passes(r) && levels < config_.lk_levels) {
     // The motion changed more than the settled levels reach: the full pyramid.
-    r = refiner.refine(image, pred, config_.lk_levels, config_.iterations, false, occ);
+    r = refiner.refine(image, pred, config_.lk_levels, config_.iterations, false, occ, points);
   }
   if (!r.ok && has_prev_) {
     // The velocity guess can overshoot when the motion reverses; retry from the last pose.
-    r = refiner.refine(image, h_, config_.lk_levels, config_.iterations, false, occ);
+    r = refiner.refine(image, h_, config_.lk_levels, config_.iterations, false, occ, points);
   }
   if (!passes(r)) {
     return false;

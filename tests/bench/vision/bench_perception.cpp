@@ -116,6 +116,7 @@ TrackerConfig baseline_tracker_config() {
   // the refiner's own options are set on the baseline detector's refiners below).
   c.settled_lk_levels = c.lk_levels;
   c.region_grey = false;
+  c.track_points = 0;
   return c;
 }
 

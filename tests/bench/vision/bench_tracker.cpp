@@ -55,8 +55,13 @@ std::map<std::string, std::function<void(Variant&)>> variant_table() {
     v.refine = RefineOptions::legacy();
     v.tracker.settled_lk_levels = v.tracker.lk_levels;
     v.tracker.region_grey = false;
+    v.tracker.track_points = 0;
   };
-  t["refiner"] = [](Variant& v) { v.tracker.settled_lk_levels = v.tracker.lk_levels; };
+  t["refiner"] = [](Variant& v) {
+    v.tracker.settled_lk_levels = v.tracker.lk_levels;
+    v.tracker.region_grey = false;
+    v.tracker.track_points = 0;
+  };
   // One saving each, on top of main.
   t["box_warp"] = [](Variant& v) {
     v.refine = RefineOptions::legacy();
@@ -69,6 +74,8 @@ std::map<std::string, std::function<void(Variant&)>> variant_table() {
   t["lk1"] = [](Variant& v) { v.tracker.lk_levels = 1; };
   t["eps05"] = [](Variant& v) { v.refine.lk_epsilon_px = 0.05; };
   t["eps03"] = [](Variant& v) { v.refine.lk_epsilon_px = 0.03; };
+  t["pts160"] = [](Variant& v) { v.tracker.track_points = 0; };
+  t["pts120"] = [](Variant& v) { v.tracker.track_points = 120; };
   t["iter8"] = [](Variant& v) { v.refine.lk_max_iterations = 8; };
   t["full_grey"] = [](Variant& v) { v.tracker.region_grey = false; };
   t["fit"] = [](Variant& v) {

@@ -64,6 +64,10 @@ class HomographyRefiner {
   // the correlation. Points next to an occluder otherwise follow its edge and bend the fit.
   RefineResult refine(const cv::Mat& grey, const cv::Matx33d& h_initial, int lk_levels,
                       int iterations, bool with_ncc, const cv::Mat& occluded);
+  // The same with at most `max_points` template points (> 0, ≤ DetectorConfig::max_track_points;
+  // spread over the cover as many as that allows): the tracker's, whose LK cost follows them.
+  RefineResult refine(const cv::Mat& grey, const cv::Matx33d& h_initial, int lk_levels,
+                      int iterations, bool with_ncc, const cv::Mat& occluded, int max_points);
 
   // How the passes run (the detector's and the tracker's); see RefineOptions.
   void set_options(const RefineOptions& options) { options_ = options; }
@@ -75,7 +79,7 @@ class HomographyRefiner {
 
  private:
   bool iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
-               bool compute_ncc, const cv::Mat& occluded);
+               bool compute_ncc, const cv::Mat& occluded, int max_points);
 
   // The warped template (gain/bias matched) under the mask, the image elsewhere in the region,
   // from statistics over the mask; false when either side is flat (nothing to align).

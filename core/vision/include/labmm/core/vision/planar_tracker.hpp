@@ -25,6 +25,10 @@ struct TrackerConfig {
   // Hand the colour frame to the refiner, which converts the region it reads only; false: the
   // whole frame to grey first (main at 04dd8fd; ≈ 8 % of a tracked update).
   bool region_grey = true;
+  // Template points per tracked frame (≤ DetectorConfig::max_track_points, whose 160 detection
+  // keeps; 0: those). LK's cost follows the points; bench_tracker: 100 cost 0.89× of 160 with
+  // the same tracking accuracy and mean tracked-pose error (0.768 vs 0.784 mm, seed 1).
+  int track_points = 100;
   int iterations = 1;  // one LK pass per frame; the LK confirmation is the gate
   double min_confirmed_ratio = 0.5;
   int min_confirmed = 20;
