@@ -266,8 +266,8 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   for (const cv::Rect& b : bands_) {
     const cv::Matx33d to_band(1.0, 0.0, -(roi.x + b.x), 0.0, 1.0, -(roi.y + b.y), 0.0, 0.0, 1.0);
     cv::Mat out = warped_(b);
-    cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], out, to_band * to_base,
-                        b.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], out, to_band * to_base, b.size(),
+                        cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
   }
   // A colour image is converted over the region only (the tracker's frames: a whole-frame
   // conversion cost ≈ 8 % of a tracked update).
@@ -330,11 +330,11 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     return false;
   }
   roi_next_ = roi_points_;
-  cv::calcOpticalFlowPyrLK(
-      warped_norm_, scene, roi_points_, roi_next_, status_, err_, cv::Size(kWindow, kWindow),
-      lk_levels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.lk_max_iterations,
-                       options_.lk_epsilon_px),
-      cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(warped_norm_, scene, roi_points_, roi_next_, status_, err_,
+                           cv::Size(kWindow, kWindow), lk_levels,
+                           cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                            options_.lk_max_iterations, options_.lk_epsilon_px),
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
   std::size_t n = 0;
   dst_.resize(src_.size());
   for (std::size_t i = 0; i < src_.size(); ++i) {

@@ -153,8 +153,8 @@ bool PlanarTracker::track(const FrameView& frame, Detection& out) {
     return r.ok && r.confirmed >= config_.min_confirmed &&
            r.confirmed >= config_.min_confirmed_ratio * r.tried;
   };
-  const int points = config_.track_points > 0 ? config_.track_points
-                                              : detector_->config().max_track_points;
+  const int points =
+      config_.track_points > 0 ? config_.track_points : detector_->config().max_track_points;
   const int levels = has_prev_ && last_prediction_error_px_ < config_.settled_error_px
                          ? std::min(config_.settled_lk_levels, config_.lk_levels)
                          : config_.lk_levels;

@@ -37,7 +37,8 @@ cv::Matx33d normaliser(const std::vector<cv::Point2f>& pts) {
 }
 
 cv::Point2d apply(const cv::Matx33d& t, const cv::Point2f& p) {
-  return {t(0, 0) * static_cast<double>(p.x) + t(0, 2), t(1, 1) * static_cast<double>(p.y) + t(1, 2)};
+  return {t(0, 0) * static_cast<double>(p.x) + t(0, 2),
+          t(1, 1) * static_cast<double>(p.y) + t(1, 2)};
 }
 
 double cross(const cv::Point2d& a, const cv::Point2d& b, const cv::Point2d& c) {
@@ -162,8 +163,10 @@ bool RobustHomography::gauss_newton(const std::vector<unsigned char>* use, cv::M
       if (jtj == nullptr) {
         continue;
       }
-      const std::array<double, 8> ju = {x * iw, y * iw, iw, 0.0, 0.0, 0.0, -u * x * iw, -u * y * iw};
-      const std::array<double, 8> jv = {0.0, 0.0, 0.0, x * iw, y * iw, iw, -v * x * iw, -v * y * iw};
+      const std::array<double, 8> ju = {x * iw, y * iw, iw,          0.0,
+                                        0.0,    0.0,    -u * x * iw, -u * y * iw};
+      const std::array<double, 8> jv = {0.0,    0.0, 0.0,         x * iw,
+                                        y * iw, iw,  -v * x * iw, -v * y * iw};
       for (int r = 0; r < 8; ++r) {
         const auto ur = static_cast<std::size_t>(r);
         (*jtr)(r) += ju[ur] * ru + jv[ur] * rv;

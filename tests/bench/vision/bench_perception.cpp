@@ -11,10 +11,11 @@
 // --baseline also runs, on the same frames, labmm's pipeline as main had it at the start of
 // issue 4's third round (½-scale detection, full-resolution retry, 32 FLANN checks, 1500
 // search features; since the tracker branch also main's refiner and tracked frames, 04dd8fd:
-// RefineOptions::legacy(), the full pyramid every frame, the whole frame to grey) and prints its figures with a `baseline_` prefix and the ratios against
-// it: the A/B comparison, side by side in one process. --no-source skips the source's method
-// (quicker runs; its figures are then meaningless). Every latency is also given in thread CPU
-// time (`*_cpu_ms_*`), the figure that a machine shared with other builds does not inflate.
+// RefineOptions::legacy(), the full pyramid every frame, the whole frame to grey) and prints its
+// figures with a `baseline_` prefix and the ratios against it: the A/B comparison, side by side in
+// one process. --no-source skips the source's method (quicker runs; its figures are then
+// meaningless). Every latency is also given in thread CPU time (`*_cpu_ms_*`), the figure that a
+// machine shared with other builds does not inflate.
 //
 // Figures (RESULT lines, last): see docs/vision.md.
 #include <malloc.h>

@@ -6,10 +6,11 @@
 // Renders M moving-object sequences of bench_perception's sampler once, then runs every variant
 // (its own detector and tracker) over every sequence, frame by frame: on each frame every variant
 // updates once, the order rotating frame by frame, and the whole set is replayed `repeat` times
-// (trackers reset at each sequence's start). Only frames that every variant tracked (no search attempt in any) are
-// timed, so the figure is the tracked-frame pose update and the variants see the same frames.
-// Per variant: thread-CPU p50/p90/p99 of one tracked update, the median per-frame CPU ratio
-// against the first variant, tracking accuracy (pose within 6 mm), mean and median pose error.
+// (trackers reset at each sequence's start). Only frames that every variant tracked (no search
+// attempt in any) are timed, so the figure is the tracked-frame pose update and the variants see
+// the same frames. Per variant: thread-CPU p50/p90/p99 of one tracked update, the median per-frame
+// CPU ratio against the first variant, tracking accuracy (pose within 6 mm), mean and median pose
+// error.
 // --stages also splits the first variant's tracked update into its parts (grey image, occlusion
 // mask, refinement, pose), called one after the other as PlanarTracker::track calls them.
 #include <malloc.h>
@@ -263,8 +264,8 @@ int main(int argc, char** argv) {
   }
 
   std::printf("sequences %d x %zu frames, seed %llu, %d passes, one core\n", sequences,
-              seqs.empty() ? std::size_t{0} : seqs[0].size(),
-              static_cast<unsigned long long>(seed), repeat);
+              seqs.empty() ? std::size_t{0} : seqs[0].size(), static_cast<unsigned long long>(seed),
+              repeat);
   for (const auto& r : runs) {
     std::printf(
         "%-10s tracked updates %zu: cpu p50 %.3f p90 %.3f p99 %.3f ms; tracking %d/%d within "

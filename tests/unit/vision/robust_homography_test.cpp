@@ -2,7 +2,8 @@
 // plane-induced homographies, LK-like noise (0.1–0.3 px) and gross outliers (0–45 %). It must
 // reject every gross outlier, keep at least ¾ of the true inliers, land within a fraction of a
 // pixel of the truth, return the least-squares optimum on its inliers, and reach a reprojection
-// cost no worse than cv::findHomography's (RANSAC + LM, what it replaced) on the same pairs. `--cases N` sets the number of random problems.
+// cost no worse than cv::findHomography's (RANSAC + LM, what it replaced) on the same pairs.
+// `--cases N` sets the number of random problems.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,8 +60,8 @@ double cost(const cv::Matx33d& h, const std::vector<cv::Point2f>& s,
 
 double worst_corner(const cv::Matx33d& a, const cv::Matx33d& b) {
   double worst = 0.0;
-  for (const cv::Point2f c : {cv::Point2f(0, 0), cv::Point2f(599, 0), cv::Point2f(599, 449),
-                              cv::Point2f(0, 449)}) {
+  for (const cv::Point2f c :
+       {cv::Point2f(0, 0), cv::Point2f(599, 0), cv::Point2f(599, 449), cv::Point2f(0, 449)}) {
     worst = std::max(worst, static_cast<double>(cv::norm(apply(a, c) - apply(b, c))));
   }
   return worst;
