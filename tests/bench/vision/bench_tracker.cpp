@@ -12,7 +12,8 @@
 // CPU ratio against the first variant, tracking accuracy (pose within 6 mm), mean and median pose
 // error.
 // --stages also splits the first variant's tracked update into its parts (grey image, occlusion
-// mask, refinement, pose), called one after the other as PlanarTracker::track calls them.
+// mask, refinement with lk_levels, pose), called one after the other as PlanarTracker::track
+// calls them (the full pyramid: an upper bound of the settled frames' refinement).
 #include <malloc.h>
 
 #include <cstdio>
@@ -247,8 +248,10 @@ int main(int argc, char** argv) {
           t = thread_cpu_ms();
           stage_ms[1].push_back(t - t1);
           HomographyRefiner& ref = det.refiner(ti);
+          const int pts = runs[0].v.tracker.track_points > 0 ? runs[0].v.tracker.track_points
+                                                             : det.config().max_track_points;
           const RefineResult rr = ref.refine(grey, h, runs[0].v.tracker.lk_levels,
-                                             runs[0].v.tracker.iterations, false, occ);
+                                             runs[0].v.tracker.iterations, false, occ, pts);
           t1 = thread_cpu_ms();
           stage_ms[2].push_back(t1 - t);
           if (rr.ok) {
