@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,6 +15,9 @@ namespace {
 
 constexpr int kWindow = 17;
 constexpr int kMaxTemplateLevel = 4;
+// Rows per band of the banded warp: short enough to follow a turned cover's outline, long
+// enough that a warpPerspective call's set-up stays small against its pixels.
+constexpr int kBandRows = 24;
 
 cv::Point2f apply(const cv::Matx33d& h, const cv::Point2f& p) {
   const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
@@ -56,12 +60,20 @@ RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h
 RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h_initial,
                                        int lk_levels, int iterations, bool with_ncc,
                                        const cv::Mat& occluded) {
+  return refine(grey, h_initial, lk_levels, iterations, with_ncc, occluded,
+                config_.max_track_points);
+}
+
+RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h_initial,
+                                       int lk_levels, int iterations, bool with_ncc,
+                                       const cv::Mat& occluded, int max_points) {
   RefineResult r;
   cv::Matx33d h = h_initial;
+  const int points = std::clamp(max_points, 8, std::max(8, config_.max_track_points));
   for (int it = 0; it < iterations; ++it) {
     const bool last = it + 1 == iterations;
     if (!iterate(grey, h, it == 0 ? lk_levels : std::min(lk_levels, 1), r, last && with_ncc,
-                 occluded)) {
+                 occluded, points)) {
       r.ok = false;
       return r;
     }
@@ -71,8 +83,83 @@ RefineResult HomographyRefiner::refine(const cv::Mat& grey, const cv::Matx33d& h
   return r;
 }
 
+bool HomographyRefiner::contrast_legacy(const cv::Mat& scene) {
+  cv::Scalar m_s;
+  cv::Scalar s_s;
+  cv::Scalar m_t;
+  cv::Scalar s_t;
+  cv::meanStdDev(scene, m_s, s_s, mask_);
+  cv::meanStdDev(warped_, m_t, s_t, mask_);
+  if (s_t[0] < 1.0 || s_s[0] < 1.0) {
+    return false;
+  }
+  const double alpha = s_s[0] / s_t[0];
+  warped_.convertTo(warped_norm_, CV_8U, alpha, m_s[0] - alpha * m_t[0]);
+  // Outside the cover the warped template is empty; fill it with the image itself, so that the
+  // coarse LK levels (whose windows reach past the cover) see no false edge there.
+  cv::bitwise_not(mask_, outside_);
+  scene.copyTo(warped_norm_, outside_);
+  return true;
+}
+
+bool HomographyRefiner::contrast_fused(const cv::Mat& scene) {
+  // `warped_` is valid over `bands_`, which hold every mask pixel. Integer sums: exact.
+  std::int64_t n = 0;
+  std::int64_t ss = 0;
+  std::int64_t ss2 = 0;
+  std::int64_t st = 0;
+  std::int64_t st2 = 0;
+  for (const cv::Rect& b : bands_) {
+    for (int y = b.y; y < b.y + b.height; ++y) {
+      const auto* m = mask_.ptr<unsigned char>(y) + b.x;
+      const auto* a = scene.ptr<unsigned char>(y) + b.x;
+      const auto* w = warped_.ptr<unsigned char>(y) + b.x;
+      for (int x = 0; x < b.width; ++x) {
+        const std::int64_t k = m[x] != 0 ? 1 : 0;
+        const std::int64_t va = a[x] * k;
+        const std::int64_t vw = w[x] * k;
+        n += k;
+        ss += va;
+        ss2 += va * va;
+        st += vw;
+        st2 += vw * vw;
+      }
+    }
+  }
+  if (n == 0) {
+    return false;
+  }
+  const double dn = static_cast<double>(n);
+  const double m_s = static_cast<double>(ss) / dn;
+  const double m_t = static_cast<double>(st) / dn;
+  const double s_s = std::sqrt(std::max(0.0, static_cast<double>(ss2) / dn - m_s * m_s));
+  const double s_t = std::sqrt(std::max(0.0, static_cast<double>(st2) / dn - m_t * m_t));
+  if (s_t < 1.0 || s_s < 1.0) {
+    return false;
+  }
+  const double alpha = s_s / s_t;
+  const auto fa = static_cast<float>(alpha);
+  const auto fb = static_cast<float>(m_s - alpha * m_t);
+  // Outside the cover the warped template is empty; the image itself fills it, so that the
+  // coarse LK levels (whose windows reach past the cover) see no false edge there.
+  scene.copyTo(warped_norm_);
+  for (const cv::Rect& b : bands_) {
+    for (int y = b.y; y < b.y + b.height; ++y) {
+      const auto* m = mask_.ptr<unsigned char>(y) + b.x;
+      const auto* w = warped_.ptr<unsigned char>(y) + b.x;
+      auto* o = warped_norm_.ptr<unsigned char>(y) + b.x;
+      for (int x = 0; x < b.width; ++x) {
+        if (m[x] != 0) {
+          o[x] = cv::saturate_cast<unsigned char>(static_cast<float>(w[x]) * fa + fb);
+        }
+      }
+    }
+  }
+  return true;
+}
+
 bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_levels, RefineResult& r,
-                                bool compute_ncc, const cv::Mat& occluded) {
+                                bool compute_ncc, const cv::Mat& occluded, int max_points) {
   const int tw = tpl_->width_px();
   const int th = tpl_->height_px();
   std::array<cv::Point2f, 4> quad;
@@ -105,10 +192,6 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
          std::ldexp(1.0, level + 1) <= minification * 1.2) {
     ++level;
   }
-  const cv::Matx33d to_roi(1.0, 0.0, -roi.x, 0.0, 1.0, -roi.y, 0.0, 0.0, 1.0);
-  const cv::Matx33d h_level = to_roi * h * level_to_base(level);
-  cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], warped_, h_level, roi.size(),
-                      cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
   mask_.create(roi.size(), CV_8U);
   mask_.setTo(0);
   std::array<cv::Point, 4> q_roi;
@@ -125,26 +208,86 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   if (!occluded.empty() && occluded.size() == grey.size()) {
     mask_.setTo(0, occluded(roi));
   }
-  const cv::Mat scene = grey(roi);
-  cv::Scalar m_s;
-  cv::Scalar s_s;
-  cv::Scalar m_t;
-  cv::Scalar s_t;
-  cv::meanStdDev(scene, m_s, s_s, mask_);
-  cv::meanStdDev(warped_, m_t, s_t, mask_);
-  if (s_t[0] < 1.0 || s_s[0] < 1.0) {
+  // Where the warped template is needed: under the mask only (elsewhere the LK image is the
+  // scene itself). Bands of rows, each as wide as the (convex) mask polygon is in it: a turned
+  // or tilted cover fills half to two thirds of its bounding box.
+  bands_.clear();
+  if (options_.warp_cover_only) {
+    int y_lo = roi.height;
+    int y_hi = -1;
+    for (const auto& q : q_roi) {
+      y_lo = std::min(y_lo, q.y);
+      y_hi = std::max(y_hi, q.y);
+    }
+    y_lo = std::max(0, y_lo);
+    y_hi = std::min(roi.height - 1, y_hi);
+    for (int y0 = y_lo; y0 <= y_hi; y0 += kBandRows) {
+      const int y1 = std::min(y_hi, y0 + kBandRows - 1);
+      double x_lo = 1e18;
+      double x_hi = -1e18;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const cv::Point a = q_roi[k];
+        const cv::Point b = q_roi[(k + 1) % 4];
+        // The edge clipped to the band's rows and one more on each side: the rasterised edge
+        // of a shallow side reaches half a row's run past the row's centre.
+        const double lo = y0 - 1.0;
+        const double hi = y1 + 1.0;
+        if (std::max(a.y, b.y) < lo || std::min(a.y, b.y) > hi) {
+          continue;
+        }
+        const double ya = std::clamp(static_cast<double>(std::min(a.y, b.y)), lo, hi);
+        const double yb = std::clamp(static_cast<double>(std::max(a.y, b.y)), lo, hi);
+        for (const double y : {ya, yb}) {
+          const double t = a.y == b.y ? 0.0 : (y - a.y) / static_cast<double>(b.y - a.y);
+          const double x = a.x + std::clamp(t, 0.0, 1.0) * (b.x - a.x);
+          x_lo = std::min(x_lo, a.y == b.y ? std::min(a.x, b.x) : x);
+          x_hi = std::max(x_hi, a.y == b.y ? std::max(a.x, b.x) : x);
+        }
+      }
+      if (x_hi < x_lo) {
+        continue;
+      }
+      const cv::Rect band =
+          cv::Rect(static_cast<int>(std::floor(x_lo)) - 1, y0,
+                   static_cast<int>(std::ceil(x_hi) - std::floor(x_lo)) + 3, y1 - y0 + 1) &
+          cv::Rect(0, 0, roi.width, roi.height);
+      if (band.width > 0 && band.height > 0) {
+        bands_.push_back(band);
+      }
+    }
+    if (bands_.empty()) {
+      return false;
+    }
+  } else {
+    bands_.emplace_back(0, 0, roi.width, roi.height);
+  }
+  warped_.create(roi.size(), CV_8U);
+  const cv::Matx33d to_base = h * level_to_base(level);
+  for (const cv::Rect& b : bands_) {
+    const cv::Matx33d to_band(1.0, 0.0, -(roi.x + b.x), 0.0, 1.0, -(roi.y + b.y), 0.0, 0.0, 1.0);
+    cv::Mat out = warped_(b);
+    cv::warpPerspective(pyramid_[static_cast<std::size_t>(level)], out, to_band * to_base, b.size(),
+                        cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  }
+  // A colour image is converted over the region only (the tracker's frames: a whole-frame
+  // conversion cost ≈ 8 % of a tracked update).
+  cv::Mat scene;
+  if (grey.channels() == 1) {
+    scene = grey(roi);
+  } else {
+    cv::cvtColor(grey(roi), scene_grey_,
+                 grey.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+    scene = scene_grey_;
+  }
+  // The legacy statistics read the whole region, so a banded warp takes the fused pass.
+  const bool fused = options_.fused_contrast || options_.warp_cover_only;
+  if (!(fused ? contrast_fused(scene) : contrast_legacy(scene))) {
     return false;
   }
-  const double alpha = s_s[0] / s_t[0];
-  warped_.convertTo(warped_norm_, CV_8U, alpha, m_s[0] - alpha * m_t[0]);
-  // Outside the cover the warped template is empty; fill it with the image itself, so that the
-  // coarse LK levels (whose windows reach past the cover) see no false edge there.
-  cv::bitwise_not(mask_, outside_);
-  scene.copyTo(warped_norm_, outside_);
 
   // Template points inside the ROI, thinned to one per image cell so a small (far) object does
   // not pile several points into one LK window.
-  const double cell = std::max(5.0, std::sqrt(area_img / std::max(1, config_.max_track_points)));
+  const double cell = std::max(5.0, std::sqrt(area_img / std::max(1, max_points)));
   const int gx = static_cast<int>(roi.width / cell) + 1;
   const int gy = static_cast<int>(roi.height / cell) + 1;
   cell_owner_.assign(static_cast<std::size_t>(gx * gy), 0);
@@ -178,7 +321,7 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     cell_owner_[c] = 1;
     roi_points_.push_back(ip);
     src_.push_back(tp);
-    if (static_cast<int>(src_.size()) >= config_.max_track_points) {
+    if (static_cast<int>(src_.size()) >= max_points) {
       break;
     }
   }
@@ -187,10 +330,11 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
     return false;
   }
   roi_next_ = roi_points_;
-  cv::calcOpticalFlowPyrLK(
-      warped_norm_, scene, roi_points_, roi_next_, status_, err_, cv::Size(kWindow, kWindow),
-      lk_levels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 12, 0.02),
-      cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(warped_norm_, scene, roi_points_, roi_next_, status_, err_,
+                           cv::Size(kWindow, kWindow), lk_levels,
+                           cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                            options_.lk_max_iterations, options_.lk_epsilon_px),
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
   std::size_t n = 0;
   dst_.resize(src_.size());
   for (std::size_t i = 0; i < src_.size(); ++i) {
@@ -207,9 +351,17 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   if (n < 8) {
     return false;
   }
-  const cv::Mat hm = cv::findHomography(src_, dst_, cv::RANSAC, 1.5, inlier_mask_, 500, 0.999);
-  if (hm.empty()) {
-    return false;
+  cv::Matx33d h_fit;
+  if (options_.compact_fit) {
+    if (!fit_.fit(src_, dst_, 1.5, 500, 0.999, inlier_mask_, h_fit)) {
+      return false;
+    }
+  } else {
+    const cv::Mat hm = cv::findHomography(src_, dst_, cv::RANSAC, 1.5, inlier_mask_, 500, 0.999);
+    if (hm.empty()) {
+      return false;
+    }
+    h_fit = cv::Matx33d(hm);
   }
   inlier_template_.clear();
   inlier_image_.clear();
@@ -223,9 +375,13 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
   if (r.confirmed < 8) {
     return false;
   }
-  // Least squares + Levenberg–Marquardt on the inliers only.
-  cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
-  h = cv::Matx33d(hl.empty() ? hm : hl);
+  // Least squares + Levenberg–Marquardt on the inliers only (RobustHomography::fit ends so).
+  if (options_.compact_fit) {
+    h = h_fit;
+  } else {
+    const cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
+    h = hl.empty() ? h_fit : cv::Matx33d(hl);
+  }
   if (config_.trim_residuals) {
     // RANSAC's 1.5 px admits points that LK pulled part way (a window across an occluder's or a
     // highlight's edge); good points agree to ~0.2 px. Drop residuals beyond 3 robust sigmas
@@ -252,9 +408,13 @@ bool HomographyRefiner::iterate(const cv::Mat& grey, cv::Matx33d& h, int lk_leve
       inlier_template_.resize(kept);
       inlier_image_.resize(kept);
       r.confirmed = static_cast<int>(kept);
-      hl = cv::findHomography(inlier_template_, inlier_image_, 0);
-      if (!hl.empty()) {
-        h = cv::Matx33d(hl);
+      if (options_.compact_fit) {
+        fit_.refine(inlier_template_, inlier_image_, h);
+      } else {
+        const cv::Mat hl = cv::findHomography(inlier_template_, inlier_image_, 0);
+        if (!hl.empty()) {
+          h = cv::Matx33d(hl);
+        }
       }
     }
   }
