@@ -5,10 +5,15 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
+#include "packed_texture.hpp"
 #include "plane_raster.hpp"
 
 namespace labmm::drivers::sim::world {
@@ -16,66 +21,7 @@ namespace labmm::drivers::sim::world {
 namespace {
 
 constexpr double kFarM = 20.0;  // RgbdRenderer's: no surface → 20 m
-
-// Bilinear sample of an 8-bit texture at (x, y), pixel centres at integers, as RgbdRenderer's
-// (clamped to the texture), rounded to 8 bits. The texture's layout is read once per plane.
-struct Texture {
-  const unsigned char* data;
-  std::size_t step;
-  int ch;
-  double xmax;  // w − 1
-  double ymax;
-  int x0max;  // max(0, w − 2)
-  int y0max;
-  int w1;  // w − 1
-  int h1;
-
-  explicit Texture(const cv::Mat& t)
-      : data(t.data),
-        step(t.step),
-        ch(t.channels()),
-        xmax(t.cols - 1.0),
-        ymax(t.rows - 1.0),
-        x0max(std::max(0, t.cols - 2)),
-        y0max(std::max(0, t.rows - 2)),
-        w1(t.cols - 1),
-        h1(t.rows - 1) {}
-
-  void sample(double x, double y, unsigned char* out) const {
-    x = std::clamp(x, 0.0, xmax);
-    y = std::clamp(y, 0.0, ymax);
-    const int x0 = std::min(static_cast<int>(x), x0max);
-    const int y0 = std::min(static_cast<int>(y), y0max);
-    const int x1 = std::min(x0 + 1, w1);
-    const int y1 = std::min(y0 + 1, h1);
-    // 8-bit fixed-point weights (as OpenCV's own bilinear warps use 5 bits): the result is
-    // within 1 DN of the float interpolation.
-    const int fx = static_cast<int>((x - x0) * 256.0 + 0.5);
-    const int fy = static_cast<int>((y - y0) * 256.0 + 0.5);
-    const int w00 = (256 - fx) * (256 - fy);
-    const int w01 = fx * (256 - fy);
-    const int w10 = (256 - fx) * fy;
-    const int w11 = fx * fy;
-    const unsigned char* r0 = data + static_cast<std::size_t>(y0) * step;
-    const unsigned char* r1 = data + static_cast<std::size_t>(y1) * step;
-    if (ch == 3) {
-      const unsigned char* a = r0 + 3 * x0;
-      const unsigned char* b = r0 + 3 * x1;
-      const unsigned char* c = r1 + 3 * x0;
-      const unsigned char* d = r1 + 3 * x1;
-      for (int k = 0; k < 3; ++k) {
-        out[k] = static_cast<unsigned char>(
-            (a[k] * w00 + b[k] * w01 + c[k] * w10 + d[k] * w11 + 32768) >> 16);
-      }
-      return;
-    }
-    const auto g = static_cast<unsigned char>(
-        (r0[x0] * w00 + r0[x1] * w01 + r1[x0] * w10 + r1[x1] * w11 + 32768) >> 16);
-    out[0] = g;
-    out[1] = g;
-    out[2] = g;
-  }
-};
+constexpr std::size_t kMaxCachedTextures = 64;
 
 // The row kernels below are built for AVX2 and for plain x86-64 (picked at load time); with no
 // FMA contraction and the same operations lane by lane both give the same bytes. Each value is
@@ -93,23 +39,55 @@ __attribute__((target_clones("avx2", "default"))) void background_row(float* __r
 }
 
 // The z-test of one plane over [us, ue] of a row: where its 1/Z is larger (nearer) than the
-// buffer's, it takes the pixel (1/Z, id, mask). True when it took any pixel. (GCC 12 does not
-// vectorise it: the compare-selects over three element widths stay scalar.)
-__attribute__((target_clones("avx2", "default"))) bool ztest_row(float* __restrict drow,
-                                                                 std::uint16_t* __restrict irow,
-                                                                 unsigned char* __restrict mrow,
+// buffer's, it takes the pixel (1/Z and the owner's slot). Texture and id come later, once per
+// pixel, from the owner.
+__attribute__((target_clones("avx2", "default"))) void ztest_row(float* __restrict drow,
+                                                                 std::uint16_t* __restrict orow,
                                                                  int us, int ue, double c,
-                                                                 double a0, std::uint16_t id) {
-  unsigned char any = 0;
+                                                                 double a0, std::uint16_t slot) {
   for (int u = us; u <= ue; ++u) {
     const double iz = c + a0 * u;
     const bool won = iz > static_cast<double>(drow[u]);
     drow[u] = won ? static_cast<float>(iz) : drow[u];
-    irow[u] = won ? id : irow[u];
-    mrow[u] = won ? static_cast<unsigned char>(255) : mrow[u];
-    any |= static_cast<unsigned char>(won);
+    orow[u] = won ? slot : orow[u];
   }
-  return any != 0;
+}
+
+// Texels per pixel at image point (u, v) of a plane (image → texture map m): the longer of the
+// texture steps for one pixel along u and along v; infinite where the plane is behind the camera.
+double texels_per_pixel(const cv::Matx33d& m, double sg, double u, double v) {
+  const double x = m(0, 0) * u + m(0, 1) * v + m(0, 2);
+  const double y = m(1, 0) * u + m(1, 1) * v + m(1, 2);
+  const double w = m(2, 0) * u + m(2, 1) * v + m(2, 2);
+  if (!(w * sg > 1e-300)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double tx = x / w;
+  const double ty = y / w;
+  const double xu = (m(0, 0) - tx * m(2, 0)) / w;
+  const double yu = (m(1, 0) - ty * m(2, 0)) / w;
+  const double xv = (m(0, 1) - tx * m(2, 1)) / w;
+  const double yv = (m(1, 1) - ty * m(2, 1)) / w;
+  return std::sqrt(std::max(xu * xu + yu * yu, xv * xv + yv * yv));
+}
+
+// A run's texture coordinates: texel (x, y) = (X(i), Y(i)) / W(i), the homography's rows affine
+// in i (from the run's first pixel), as 8-bit fixed point (round(256·x)), clamped to the texture
+// (RgbdRenderer's clamp), split into the top-left texel's offset and the two 8-bit weights. The
+// division and the conversions vectorise; the fetches do not (PackedTexture's blend is scalar).
+__attribute__((target_clones("avx2", "default"))) void texel_row(
+    std::int32_t* __restrict texel, std::int32_t* __restrict fx, std::int32_t* __restrict fy, int n,
+    double x0, double dx, double y0, double dy, double w0, double dw, int xmax_fx, int ymax_fx,
+    int stride) {
+  for (int i = 0; i < n; ++i) {
+    const auto di = static_cast<double>(i);
+    const double scale = 256.0 / (w0 + dw * di);
+    const int x = std::clamp(static_cast<int>((x0 + dx * di) * scale + 0.5), 0, xmax_fx);
+    const int y = std::clamp(static_cast<int>((y0 + dy * di) * scale + 0.5), 0, ymax_fx);
+    texel[i] = (y >> 8) * stride + (x >> 8);
+    fx[i] = x & 255;
+    fy[i] = y & 255;
+  }
 }
 
 // 1/Z → Z, and the jumps between neighbours of a row: jump[x] = |Z(x) − Z(x+1)| over the
@@ -183,6 +161,76 @@ void depth_to_mm(int edge_band_px, const cv::Mat& inv_depth, cv::Mat& depth_true
 
 }  // namespace
 
+const PackedTexture* FastPlaneRenderer::packed(const cv::Mat& texture) {
+  for (const auto& t : textures_) {
+    if (t->is(texture)) {
+      return t.get();
+    }
+  }
+  if (textures_.size() >= kMaxCachedTextures) {
+    textures_.clear();  // a caller that keeps swapping textures: start again (never the cell)
+  }
+  textures_.push_back(std::make_shared<const PackedTexture>(texture));
+  return textures_.back().get();
+}
+
+FastPlaneRenderer::Slot FastPlaneRenderer::slot_for(const PlaneRaster& r, const PackedTexture* t,
+                                                    std::uint16_t id) {
+  // The plane's smallest texel-to-pixel ratio over its box (the corners and the centre in front
+  // of the camera): the level that keeps it ≥ 1 texel per pixel everywhere on the plane, so no
+  // part of it is sampled coarser than the pixels (one level for the whole plane: no seams).
+  double rho = std::numeric_limits<double>::infinity();
+  const double um = 0.5 * (r.ua + r.ub);
+  const double vm = 0.5 * (r.va + r.vb);
+  for (const auto& [u, v] : {std::pair{double(r.ua), double(r.va)},
+                             {double(r.ub), double(r.va)},
+                             {double(r.ua), double(r.vb)},
+                             {double(r.ub), double(r.vb)},
+                             {um, vm}}) {
+    rho = std::min(rho, texels_per_pixel(r.hinv, r.sg, u, v));
+  }
+  int level = 0;
+  while (level + 1 < static_cast<int>(t->levels.size()) && rho >= 2.0) {
+    rho *= 0.5;
+    ++level;
+  }
+  const PackedTexture::Level& base = t->levels.front();
+  const PackedTexture::Level& l = t->levels[static_cast<std::size_t>(level)];
+  // Texel centres at integers on every level: x_l = (x₀ + ½)·s − ½, s = cols_l / cols₀.
+  const double sx = static_cast<double>(l.cols) / base.cols;
+  const double sy = static_cast<double>(l.rows) / base.rows;
+  const cv::Matx33d shrink(sx, 0.0, 0.5 * sx - 0.5, 0.0, sy, 0.5 * sy - 0.5, 0.0, 0.0, 1.0);
+  return {shrink * r.hinv, t, level, id};
+}
+
+void FastPlaneRenderer::sample_run(const Slot& s, int v, int u0, int n, unsigned char* out) {
+  const PackedTexture::Level& t = s.texture->levels[static_cast<std::size_t>(s.level)];
+  const cv::Matx33d& m = s.hinv;
+  texel_row(texel_.data(), fx_.data(), fy_.data(), n, m(0, 0) * u0 + m(0, 1) * v + m(0, 2), m(0, 0),
+            m(1, 0) * u0 + m(1, 1) * v + m(1, 2), m(1, 0), m(2, 0) * u0 + m(2, 1) * v + m(2, 2),
+            m(2, 0), (t.cols - 1) * 256, (t.rows - 1) * 256, t.stride);
+  // Bilinear blend of the three 16-bit fields at once: horizontally, rounded to 8 bits, then
+  // vertically (within 1 DN of one rounding at the end; 8-bit weights, as RgbdRenderer's float
+  // blend to ½ DN).
+  constexpr std::uint64_t kHalf = 0x0000'0080'0080'0080ULL;
+  constexpr std::uint64_t kMask = 0x0000'00FF'00FF'00FFULL;
+  const std::uint64_t* tex = t.texels.data();
+  const auto below = static_cast<std::size_t>(t.stride);
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t* p = tex + texel_[static_cast<std::size_t>(i)];
+    const auto wx = static_cast<std::uint64_t>(fx_[static_cast<std::size_t>(i)]);
+    const auto wy = static_cast<std::uint64_t>(fy_[static_cast<std::size_t>(i)]);
+    const std::uint64_t top = (((p[0] * (256U - wx) + p[1] * wx) + kHalf) >> 8U) & kMask;
+    const std::uint64_t bottom =
+        (((p[below] * (256U - wx) + p[below + 1] * wx) + kHalf) >> 8U) & kMask;
+    const std::uint64_t c = (((top * (256U - wy) + bottom * wy) + kHalf) >> 8U) & kMask;
+    unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
+    o[0] = static_cast<unsigned char>(c);
+    o[1] = static_cast<unsigned char>(c >> 16U);
+    o[2] = static_cast<unsigned char>(c >> 32U);
+  }
+}
+
 void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
                                core::vision::RenderedFrame& out) {
   const int w = scene.camera.width_px;
@@ -191,11 +239,17 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
                       scene.camera.cy_px, 0.0, 0.0, 1.0);
   const cv::Matx33d kinv = k.inv();
   out.colour.create(h, w, CV_8UC3);
-  out.colour.setTo(cv::Scalar(128, 128, 128));
   out.id.create(h, w, CV_16UC1);
-  out.id.setTo(0);
   inv_depth_.create(h, w, CV_32FC1);
-  mask_.create(h, w, CV_8UC1);
+  owner_.create(h, w, CV_16UC1);
+  owner_.setTo(0);
+  texel_.resize(static_cast<std::size_t>(w));
+  fx_.resize(static_cast<std::size_t>(w));
+  fy_.resize(static_cast<std::size_t>(w));
+  slots_.resize(scene.planes.size());
+  if (scene.planes.size() >= 0xFFFFU) {
+    throw std::invalid_argument("FastPlaneRenderer: more than 65534 planes");
+  }
 
   // Background n·X = d: 1/Z = (n·K⁻¹[u v 1]) / d, affine in (u, v); beyond 20 m (or behind)
   // it reads 20 m, as RgbdRenderer's.
@@ -210,58 +264,48 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     }
   }
 
-  for (const auto& p : scene.planes) {
+  // Pass 1, per plane in the scene's order (ties go to the earlier plane): depth and owner.
+  for (std::size_t i = 0; i < scene.planes.size(); ++i) {
+    const core::vision::TexturedPlane& p = scene.planes[i];
     PlaneRaster r;
     if (!r.setup(k, kinv, p, w, h)) {
       continue;
     }
-    const auto id = static_cast<std::uint16_t>(p.id);
-    const cv::Vec3d& a = r.a;  // 1/Z = a·[u v 1]
-    // Pass 1: depth, id and a mask of the pixels this plane wins (no texture reads).
-    cv::Mat mask = mask_(cv::Rect(r.ua, r.va, r.ub - r.ua + 1, r.vb - r.va + 1));
-    mask.setTo(0);
-    int wu0 = w;
-    int wu1 = -1;
-    int wv0 = h;
-    int wv1 = -1;
+    slots_[i] = slot_for(r, packed(p.texture), static_cast<std::uint16_t>(p.id));
+    const auto slot = static_cast<std::uint16_t>(i + 1);
     for (int v = r.va; v <= r.vb; ++v) {
       int us = 0;
       int ue = -1;
-      if (!r.row(v, us, ue)) {
-        continue;
+      if (r.row(v, us, ue)) {
+        ztest_row(inv_depth_.ptr<float>(v), owner_.ptr<std::uint16_t>(v), us, ue,
+                  r.row_inv_depth(v), r.a[0], slot);
       }
-      auto* mrow = mask_.ptr<unsigned char>(v);
-      if (!ztest_row(inv_depth_.ptr<float>(v), out.id.ptr<std::uint16_t>(v), mrow, us, ue,
-                     r.row_inv_depth(v), a[0], id)) {
-        continue;
-      }
-      // The row's first and last won pixels (the warp's box).
-      int first = us;
-      while (mrow[first] == 0) {
-        ++first;
-      }
-      int last = ue;
-      while (mrow[last] == 0) {
-        --last;
-      }
-      wu0 = std::min(wu0, first);
-      wu1 = std::max(wu1, last);
-      wv0 = std::min(wv0, v);
-      wv1 = std::max(wv1, v);
     }
-    if (wu1 < 0) {
-      continue;
+  }
+
+  // Pass 2, per row: each run of one owner gets its id and its texture (the background grey).
+  for (int v = 0; v < h; ++v) {
+    const auto* orow = owner_.ptr<std::uint16_t>(v);
+    auto* irow = out.id.ptr<std::uint16_t>(v);
+    unsigned char* crow = out.colour.ptr<unsigned char>(v);
+    int u = 0;
+    while (u < w) {
+      const std::uint16_t s = orow[u];
+      int e = u + 1;
+      while (e < w && orow[e] == s) {
+        ++e;
+      }
+      if (s == 0) {
+        std::fill(irow + u, irow + e, std::uint16_t{0});
+        std::memset(crow + 3 * static_cast<std::ptrdiff_t>(u), 128,
+                    3 * static_cast<std::size_t>(e - u));
+      } else {
+        const Slot& slot = slots_[s - 1U];
+        std::fill(irow + u, irow + e, slot.id);
+        sample_run(slot, v, u, e - u, crow + 3 * static_cast<std::ptrdiff_t>(u));
+      }
+      u = e;
     }
-    // Pass 2: the texture warped by OpenCV's vectorised bilinear warp over the won pixels' box,
-    // copied through the mask. The inverse map sends the box's pixel (x, y) to the texture.
-    const cv::Rect box(wu0, wv0, wu1 - wu0 + 1, wv1 - wv0 + 1);
-    const cv::Matx33d shift(1.0, 0.0, wu0, 0.0, 1.0, wv0, 0.0, 0.0, 1.0);
-    cv::warpPerspective(p.texture, warped_, cv::Mat(r.hinv * shift), box.size(),
-                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
-    if (warped_.channels() == 1) {
-      cv::cvtColor(warped_, warped_, cv::COLOR_GRAY2BGR);
-    }
-    warped_.copyTo(out.colour(box), mask_(box));
   }
 
   photometric(scene.photometric, out.colour);

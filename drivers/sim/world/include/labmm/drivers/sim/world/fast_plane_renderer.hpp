@@ -1,11 +1,15 @@
 #pragma once
 // The wrist camera's renderer: the same scene and the same pictures as core/vision's RgbdRenderer
 // at supersample 1 (exact plane depths at pixel centres, bilinear texture samples, nearest plane
-// wins), ~10× faster for the few large planes of the cell. Why it is faster: a plane's inverse
-// depth 1/Z = a·u + b·v + c and its texture homography's numerators are affine in the pixel, so
-// each row is filled with additions; the z-test runs on 1/Z before any division or texture read;
-// colour stays 8-bit; blur, gain and vignetting run on 8-bit images with a precomputed
-// per-pixel factor. No threads, no global state: the same scene gives the same bytes.
+// wins), many times faster for the few large planes of the cell. Why it is faster: a plane's
+// inverse depth 1/Z = a·u + b·v + c and its texture homography's numerators are affine in the
+// pixel, so each row is filled with additions; the z-test runs on 1/Z for every plane first and
+// records which plane owns each pixel, so each pixel's texel is fetched once, for the plane that
+// shows there (no warp of hidden pixels, no masked copies, no clear under the planes); colour
+// stays 8-bit; blur, gain and vignetting run on 8-bit images with a precomputed per-pixel factor.
+// No threads, no global state: the same scene gives the same bytes.
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -14,11 +18,15 @@
 
 namespace labmm::drivers::sim::world {
 
+struct PackedTexture;
+struct PlaneRaster;
+
 class FastPlaneRenderer {
  public:
   // `scene` is in the camera frame (as RgbdRenderer::render's). Uses scene.photometric's blur,
   // gain, bias and vignetting (not its noise: FastSensorNoise adds that) and scene.depth's
-  // edge band (not its noise). Buffers are reused when the sizes match.
+  // edge band (not its noise). Buffers are reused when the sizes match; each texture is packed
+  // for the sampler the first time it is seen (and kept while the renderer lives).
   void render(const core::vision::RenderScene& scene, core::vision::RenderedFrame& out);
 
   // On: render() stops after the blur and leaves gain, vignetting and bias to the caller's
@@ -26,12 +34,26 @@ class FastPlaneRenderer {
   void set_gain_in_post_process(bool on) { gain_in_post_ = on; }
 
  private:
-  void photometric(const core::vision::PhotometricModel& m, cv::Mat& colour);
+  // What the colour pass needs of a plane that passed its raster set-up.
+  struct Slot {
+    cv::Matx33d hinv;  // image → the chosen level's texels
+    const PackedTexture* texture = nullptr;
+    int level = 0;  // of texture's pre-shrunk levels
+    std::uint16_t id = 0;
+  };
 
-  cv::Mat inv_depth_;
-  cv::Mat mask_;  // CV_8UC1 pixels won by the plane being drawn
-  cv::Mat
-      warped_;  // its texture warped over their box  // CV_32FC1 1/Z of the nearest surface so far
+  void photometric(const core::vision::PhotometricModel& m, cv::Mat& colour);
+  const PackedTexture* packed(const cv::Mat& texture);
+  static Slot slot_for(const PlaneRaster& r, const PackedTexture* t, std::uint16_t id);
+  void sample_run(const Slot& s, int v, int u0, int n, unsigned char* out);
+
+  cv::Mat inv_depth_;  // CV_32FC1 1/Z of the nearest surface so far
+  cv::Mat owner_;      // CV_16UC1 the plane index + 1 owning each pixel (0: background)
+  std::vector<Slot> slots_;
+  std::vector<std::shared_ptr<const PackedTexture>> textures_;
+  std::vector<std::int32_t> texel_;  // a run's top-left texel offsets and 8-bit weights
+  std::vector<std::int32_t> fx_;
+  std::vector<std::int32_t> fy_;
   cv::Mat blurred_;
   std::vector<unsigned char> invalid_;  // a row's edge band
   cv::Mat vignette_;                    // CV_32FC3 gain × (1 − v·r²) per pixel
