@@ -1,6 +1,7 @@
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace labmm::drivers::sim::world {
@@ -35,13 +36,54 @@ inline std::uint32_t hash32(std::uint32_t i, std::uint32_t k0, std::uint32_t k1)
   return x;
 }
 
+// One round of the same hash over an index keyed multiplicatively (k0 odd): the frame's inputs
+// i·k0 + k1 are a different arithmetic progression for every frame, not a shifted copy of
+// another frame's, so one round is enough for the colour noise (the depth keeps two rounds and
+// its quantile table).
+inline std::uint32_t hash32_once(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
+  std::uint32_t x = i * k0 + k1;
+  x ^= x >> 16U;
+  x *= 0x7FEB352DU;
+  x ^= x >> 15U;
+  x *= 0x846CA68BU;
+  x ^= x >> 16U;
+  return x;
+}
+
+// A standard normal deviate from 32 random bits without a table: the sum of the word's eight
+// nibbles (Irwin–Hall of eight uniforms on 0..15: mean 60, variance 8·(16² − 1)/12 = 170),
+// centred and scaled to unit variance. Mean and variance are exact; the shape is the normal's
+// to a kurtosis of 2.85 (3 for the normal), cut at ±4.6σ, in steps of 0.077σ (far below the
+// 1 DN rounding that follows). Why not the quantile table: GCC emulates a table gather with
+// eight scalar loads per vector, which cost most of the pass.
+inline float nibble_normal(std::uint32_t h) {
+  std::uint32_t x = (h & 0x0F0F0F0FU) + ((h >> 4U) & 0x0F0F0F0FU);  // four bytes ≤ 30
+  x += x >> 16U;                                                    // two bytes ≤ 60
+  x += x >> 8U;                                                     // one byte ≤ 120
+  constexpr float kInvSd = 0.07669649888473704F;                    // 1 / √170
+  return static_cast<float>(static_cast<int>(x & 0xFFU) - 60) * kInvSd;
+}
+
+// √a for a ≥ 0 in plain float operations (they vectorise; std::sqrt's errno path does not): the
+// exponent-halving guess (within 4 %), then two Newton steps (0.08 %, then ~1 ulp). a below
+// 10⁻³⁰ (no noise at all) is taken as 10⁻³⁰: σ ~ 10⁻¹⁵ DN.
+inline float sqrt_positive(float a) {
+  const std::int32_t bits = std::max(std::bit_cast<std::int32_t>(a), 0x0DA24260);  // 1e-30f
+  const float x = std::bit_cast<float>(bits);
+  float y = std::bit_cast<float>((bits >> 1) + 0x1FBD1DF5);
+  y = 0.5F * (y + x / y);
+  y = 0.5F * (y + x / y);
+  return y;
+}
+
 // One row of colour values (3 per pixel): photometric then noise. `r2_row` is the row's
-// (y − cy)² / r²max, `first` the row's first value's index in the image.
+// (y − cy)² / r²max, `first` the row's first value's index in the image. σ = √(read² + shot·level)
+// per value (a vector square root, correctly rounded in every clone: no table gather either; its
+// square root is sqrt_positive's, as std::sqrt with errno keeps GCC from vectorising).
 __attribute__((target_clones("avx2", "default"))) void colour_row(
     std::uint8_t* __restrict row, int n, const float* __restrict column_r2, float r2_row,
-    float gain, float vignetting, float bias, const float* __restrict sigma,
-    const float* __restrict quantiles, std::uint32_t first, std::uint32_t k0, std::uint32_t k1) {
-  // __restrict: a byte store may alias any table, which keeps GCC from gathering from them.
+    float gain, float vignetting, float bias, float read2, float shot, std::uint32_t first,
+    std::uint32_t k0, std::uint32_t k1) {
   for (int i = 0; i < n; ++i) {
     const float factor = gain * (1.0F - vignetting * (column_r2[i] + r2_row));
     const float s = static_cast<float>(row[i]) * factor + bias;
@@ -49,8 +91,10 @@ __attribute__((target_clones("avx2", "default"))) void colour_row(
     // (float compare-selects keep GCC from vectorising; |s| < 2^31 by far, so the conversion is
     // exact where it matters).
     const int level = std::clamp(static_cast<int>(s + 0.5F), 0, 255);
-    const std::uint32_t h = hash32(first + static_cast<std::uint32_t>(i), k0, k1);
-    const float v = static_cast<float>(level) + sigma[level] * quantiles[h & 0xFFFU];
+    const float l = static_cast<float>(level);
+    const float sigma = sqrt_positive(read2 + shot * l);
+    const float v =
+        l + sigma * nibble_normal(hash32_once(first + static_cast<std::uint32_t>(i), k0, k1));
     row[i] = static_cast<std::uint8_t>(std::clamp(static_cast<int>(v + 0.5F), 0, 255));
   }
 }
@@ -96,11 +140,6 @@ const std::array<float, 4096>& normal_quantiles() {
 }
 
 FastSensorNoise::FastSensorNoise(const NoiseLevels& levels) : levels_(levels) {
-  for (std::size_t v = 0; v < colour_sigma_.size(); ++v) {
-    colour_sigma_[v] =
-        static_cast<float>(std::sqrt(levels.read_noise_dn * levels.read_noise_dn +
-                                     levels.shot_noise_gain * static_cast<double>(v)));
-  }
   (void)normal_quantiles();
 }
 
@@ -131,13 +170,15 @@ void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t se
   }
   const double cy = (h - 1) * 0.5;
   const double r2max = (w - 1) * 0.5 * (w - 1) * 0.5 + cy * cy;
+  const auto read2 = static_cast<float>(levels_.read_noise_dn * levels_.read_noise_dn);
+  const auto shot = static_cast<float>(levels_.shot_noise_gain);
   for (int y = 0; y < h; ++y) {
     const auto r2_row = static_cast<float>((y - cy) * (y - cy) / r2max);
     colour_row(frame.colour.ptr<std::uint8_t>(y), w * 3, column_r2_.data(), r2_row,
                static_cast<float>(levels_.gain), static_cast<float>(levels_.vignetting),
-               static_cast<float>(levels_.bias), colour_sigma_.data(), q,
+               static_cast<float>(levels_.bias), read2, shot,
                static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(w * 3),
-               static_cast<std::uint32_t>(kc), static_cast<std::uint32_t>(kc >> 32U));
+               static_cast<std::uint32_t>(kc) | 1U, static_cast<std::uint32_t>(kc >> 32U));
   }
   if (!levels_.depth_noise && levels_.depth_dropout <= 0.0) {
     return;

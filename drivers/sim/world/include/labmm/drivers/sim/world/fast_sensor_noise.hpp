@@ -9,10 +9,12 @@
 // The generator is counter-based: every value's random bits are a hash of (the frame's seed, the
 // value's index in the image), so no value depends on the one before, the loops have no serial
 // dependency and vectorise (built for AVX2 and for plain x86-64, picked at load time; both give
-// the same bytes: no FMA contraction, the same float operations lane by lane). A normal deviate is
-// read from a 4096-entry table of the standard normal's quantiles (12 bits of the hash); the
-// distribution differs from the normal only beyond ±3.4σ (the table's ends). Deterministic for a
-// given seed, whatever the pixels' order of evaluation.
+// the same bytes: no FMA contraction, the same float operations lane by lane). Colour: one round
+// of a 32-bit hash per value, keyed multiplicatively, whose eight nibbles sum to a normal deviate
+// (Irwin–Hall of 8: exact mean and variance, kurtosis 2.85, cut at ±4.6σ; no table, so no
+// gathers). Depth: two rounds; a normal deviate from a 4096-entry table of the standard normal's
+// quantiles (12 bits; it differs from the normal only beyond ±3.4σ) and 20 bits for the dropout.
+// Deterministic for a given seed, whatever the pixels' order of evaluation.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -51,8 +53,7 @@ class FastSensorNoise {
   void build_vignette(int width, int height);
 
   NoiseLevels levels_;
-  std::array<float, 256> colour_sigma_{};  // σ per 8-bit level
-  std::vector<float> column_r2_;           // (x − cx)² / r²max per colour value of a row
+  std::vector<float> column_r2_;  // (x − cx)² / r²max per colour value of a row
   int vignette_w_ = 0;
   int vignette_h_ = 0;
 };
