@@ -143,3 +143,33 @@ TEST(FastPlaneRenderer, MatchesTheReferenceRendererFromRandomViews) {
     expect_close(cam, ("case " + std::to_string(i)).c_str());
   }
 }
+
+TEST(FastPlaneRenderer, TheVectorAndThePlainBlendGiveTheSameBytes) {
+  const sw::Scenario s = noiseless();
+  const sw::CellGeometry g(s);
+  sw::WristCamera cam(s, g, 7);
+  std::mt19937_64 rng(labmm::test::seed());
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::uint64_t cases = labmm::test::case_count(4);
+  sw::FastPlaneRenderer vector;
+  sw::FastPlaneRenderer plain;
+  plain.set_vector_blend(false);
+  for (std::uint64_t i = 0; i < cases; ++i) {
+    sw::WristCamera::Pose p = default_pose(s);
+    const Eigen::Vector3d target = p.world_T_object.translation();
+    // From close (the cover magnified) to far (minified: the pre-shrunk levels).
+    const Eigen::Vector3d eye =
+        target + Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.15 + 0.5 * (u(rng) + 1.0));
+    p.world_T_camera = look_at(eye, target, 0.5 * u(rng));
+    p.world_T_tcp = p.world_T_camera;
+    p.world_T_tcp.translation() += p.world_T_camera.linear() * Eigen::Vector3d(0.0, 0.03, 0.12);
+    cam.capture(p, static_cast<std::int64_t>(i));
+    v::RenderedFrame a;
+    v::RenderedFrame b;
+    vector.render(cam.source().view(), a);
+    plain.render(cam.source().view(), b);
+    EXPECT_GT(cv::countNonZero(a.id == sw::WristCamera::kObjectId), 1000) << "case " << i;
+    EXPECT_EQ(cv::norm(a.colour, b.colour, cv::NORM_INF), 0.0) << "case " << i;
+    EXPECT_EQ(cv::norm(a.id, b.id, cv::NORM_INF), 0.0) << "case " << i;
+  }
+}

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include <immintrin.h>
 #include <opencv2/imgproc.hpp>
 
 #include "packed_texture.hpp"
@@ -51,6 +52,86 @@ __attribute__((target_clones("avx2", "default"))) void ztest_row(float* __restri
     drow[u] = won ? static_cast<float>(iz) : drow[u];
     orow[u] = won ? slot : orow[u];
   }
+}
+
+// Bilinear blend of pixels [i0, n) of a run, the three 16-bit fields of a texel at once:
+// horizontally, rounded to 8 bits, then vertically (within 1 DN of one rounding at the end;
+// 8-bit weights, as RgbdRenderer's float blend to ½ DN).
+void blend_scalar(const PackedTexture::Level& t, const std::int32_t* texel, const std::int32_t* fx,
+                  const std::int32_t* fy, int i0, int n, unsigned char* out) {
+  constexpr std::uint64_t kHalf = 0x0000'0080'0080'0080ULL;
+  constexpr std::uint64_t kMask = 0x0000'00FF'00FF'00FFULL;
+  const std::uint64_t* tex = t.texels.data();
+  const auto below = static_cast<std::size_t>(t.stride);
+  for (int i = i0; i < n; ++i) {
+    const std::uint64_t* p = tex + texel[i];
+    const auto wx = static_cast<std::uint64_t>(fx[i]);
+    const auto wy = static_cast<std::uint64_t>(fy[i]);
+    const std::uint64_t top = (((p[0] * (256U - wx) + p[1] * wx) + kHalf) >> 8U) & kMask;
+    const std::uint64_t bottom =
+        (((p[below] * (256U - wx) + p[below + 1] * wx) + kHalf) >> 8U) & kMask;
+    const std::uint64_t c = (((top * (256U - wy) + bottom * wy) + kHalf) >> 8U) & kMask;
+    unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
+    o[0] = static_cast<unsigned char>(c);
+    o[1] = static_cast<unsigned char>(c >> 16U);
+    o[2] = static_cast<unsigned char>(c >> 32U);
+  }
+}
+
+// The same blend, eight pixels at a time with AVX2 gathers of B, G, R, 0 texels (the scalar
+// multiplies were the run's cost: six per pixel). The same integer operations per channel as
+// blend_scalar, so both give the same bytes. Each step stores 28 bytes for 8 pixels' 24 (the last
+// 4 are the next pixel's, rewritten after), so it stops 2 pixels before the run's end; returns
+// the first pixel it left to blend_scalar.
+// x' = (a·(256 − w) + b·w + 128) >> 8 on 16-bit channels.
+__attribute__((target("avx2"), always_inline)) inline __m256i lerp(__m256i a, __m256i b,
+                                                                   __m256i w) {
+  const __m256i full = _mm256_set1_epi16(256);
+  const __m256i half = _mm256_set1_epi16(128);
+  const __m256i s =
+      _mm256_add_epi16(_mm256_mullo_epi16(a, _mm256_sub_epi16(full, w)), _mm256_mullo_epi16(b, w));
+  return _mm256_srli_epi16(_mm256_add_epi16(s, half), 8);
+}
+
+__attribute__((target("avx2"))) int blend_avx2(const PackedTexture::Level& t,
+                                               const std::int32_t* texel, const std::int32_t* fx,
+                                               const std::int32_t* fy, int n, unsigned char* out) {
+  const auto* tex = reinterpret_cast<const int*>(t.bgrx.data());
+  const __m256i below = _mm256_set1_epi32(t.stride);
+  const __m256i one = _mm256_set1_epi32(1);
+  const __m256i zero = _mm256_setzero_si256();
+  // B G R x of four pixels → B G R of four pixels in the lane's first 12 bytes.
+  const __m256i pack3 = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0,
+                                         1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  int i = 0;
+  for (; i + 10 <= n; i += 8) {
+    const __m256i off = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(texel + i));
+    const __m256i a = _mm256_i32gather_epi32(tex, off, 4);
+    const __m256i b = _mm256_i32gather_epi32(tex, _mm256_add_epi32(off, one), 4);
+    const __m256i off2 = _mm256_add_epi32(off, below);
+    const __m256i c = _mm256_i32gather_epi32(tex, off2, 4);
+    const __m256i d = _mm256_i32gather_epi32(tex, _mm256_add_epi32(off2, one), 4);
+    // Each pixel's weight in its four 16-bit channels: (w | w << 16) per pixel, then pixel
+    // pairs as unpack{lo,hi}_epi8 order them (pixels 0, 1 | 2, 3 per 128-bit lane).
+    const __m256i wx32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fx + i));
+    const __m256i wy32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fy + i));
+    const __m256i wx2 = _mm256_or_si256(wx32, _mm256_slli_epi32(wx32, 16));
+    const __m256i wy2 = _mm256_or_si256(wy32, _mm256_slli_epi32(wy32, 16));
+    const __m256i wxl = _mm256_unpacklo_epi32(wx2, wx2);
+    const __m256i wxh = _mm256_unpackhi_epi32(wx2, wx2);
+    const __m256i wyl = _mm256_unpacklo_epi32(wy2, wy2);
+    const __m256i wyh = _mm256_unpackhi_epi32(wy2, wy2);
+    const __m256i top_l = lerp(_mm256_unpacklo_epi8(a, zero), _mm256_unpacklo_epi8(b, zero), wxl);
+    const __m256i top_h = lerp(_mm256_unpackhi_epi8(a, zero), _mm256_unpackhi_epi8(b, zero), wxh);
+    const __m256i bot_l = lerp(_mm256_unpacklo_epi8(c, zero), _mm256_unpacklo_epi8(d, zero), wxl);
+    const __m256i bot_h = lerp(_mm256_unpackhi_epi8(c, zero), _mm256_unpackhi_epi8(d, zero), wxh);
+    const __m256i px = _mm256_packus_epi16(lerp(top_l, bot_l, wyl), lerp(top_h, bot_h, wyh));
+    const __m256i bgr = _mm256_shuffle_epi8(px, pack3);
+    unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(o), _mm256_castsi256_si128(bgr));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 12), _mm256_extracti128_si256(bgr, 1));
+  }
+  return i;
 }
 
 // Texels per pixel at image point (u, v) of a plane (image → texture map m): the longer of the
@@ -209,26 +290,10 @@ void FastPlaneRenderer::sample_run(const Slot& s, int v, int u0, int n, unsigned
   texel_row(texel_.data(), fx_.data(), fy_.data(), n, m(0, 0) * u0 + m(0, 1) * v + m(0, 2), m(0, 0),
             m(1, 0) * u0 + m(1, 1) * v + m(1, 2), m(1, 0), m(2, 0) * u0 + m(2, 1) * v + m(2, 2),
             m(2, 0), (t.cols - 1) * 256, (t.rows - 1) * 256, t.stride);
-  // Bilinear blend of the three 16-bit fields at once: horizontally, rounded to 8 bits, then
-  // vertically (within 1 DN of one rounding at the end; 8-bit weights, as RgbdRenderer's float
-  // blend to ½ DN).
-  constexpr std::uint64_t kHalf = 0x0000'0080'0080'0080ULL;
-  constexpr std::uint64_t kMask = 0x0000'00FF'00FF'00FFULL;
-  const std::uint64_t* tex = t.texels.data();
-  const auto below = static_cast<std::size_t>(t.stride);
-  for (int i = 0; i < n; ++i) {
-    const std::uint64_t* p = tex + texel_[static_cast<std::size_t>(i)];
-    const auto wx = static_cast<std::uint64_t>(fx_[static_cast<std::size_t>(i)]);
-    const auto wy = static_cast<std::uint64_t>(fy_[static_cast<std::size_t>(i)]);
-    const std::uint64_t top = (((p[0] * (256U - wx) + p[1] * wx) + kHalf) >> 8U) & kMask;
-    const std::uint64_t bottom =
-        (((p[below] * (256U - wx) + p[below + 1] * wx) + kHalf) >> 8U) & kMask;
-    const std::uint64_t c = (((top * (256U - wy) + bottom * wy) + kHalf) >> 8U) & kMask;
-    unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
-    o[0] = static_cast<unsigned char>(c);
-    o[1] = static_cast<unsigned char>(c >> 16U);
-    o[2] = static_cast<unsigned char>(c >> 32U);
-  }
+  static const bool kAvx2 = __builtin_cpu_supports("avx2") != 0;
+  const int done =
+      kAvx2 && vector_blend_ ? blend_avx2(t, texel_.data(), fx_.data(), fy_.data(), n, out) : 0;
+  blend_scalar(t, texel_.data(), fx_.data(), fy_.data(), done, n, out);
 }
 
 void FastPlaneRenderer::render(const core::vision::RenderScene& scene,

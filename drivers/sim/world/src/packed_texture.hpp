@@ -20,7 +20,8 @@ namespace labmm::drivers::sim::world {
 struct PackedTexture {
   struct Level {
     std::vector<std::uint64_t> texels;
-    int stride = 0;  // texels per row (cols + 1)
+    std::vector<std::uint32_t> bgrx;  // the same texels as B, G, R, 0 bytes (for vector gathers)
+    int stride = 0;                   // texels per row (cols + 1)
     int cols = 0;
     int rows = 0;
   };
@@ -90,6 +91,12 @@ struct PackedTexture {
       r[l.cols] = r[l.cols - 1];
     }
     std::copy(row(l, l.rows - 1), row(l, l.rows - 1) + l.stride, row(l, l.rows));
+    l.bgrx.clear();
+    l.bgrx.reserve(l.texels.size());
+    for (const std::uint64_t t : l.texels) {
+      l.bgrx.push_back(static_cast<std::uint32_t>((t & 0xFFU) | ((t >> 8U) & 0xFF00U) |
+                                                  ((t >> 16U) & 0xFF0000U)));
+    }
   }
 };
 

@@ -33,6 +33,10 @@ class FastPlaneRenderer {
   // post-process (FastSensorNoise folds them into its pass over the same pixels).
   void set_gain_in_post_process(bool on) { gain_in_post_ = on; }
 
+  // Off: the texel blend runs the plain x86-64 code even where AVX2 is there (for the test that
+  // both give the same bytes).
+  void set_vector_blend(bool on) { vector_blend_ = on; }
+
  private:
   // What the colour pass needs of a plane that passed its raster set-up.
   struct Slot {
@@ -63,6 +67,7 @@ class FastPlaneRenderer {
   int vignette_w_ = 0;
   int vignette_h_ = 0;
   bool gain_in_post_ = false;
+  bool vector_blend_ = true;
 };
 
 }  // namespace labmm::drivers::sim::world
