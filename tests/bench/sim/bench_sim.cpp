@@ -1,6 +1,7 @@
 // bench_sim: how much faster than real time the simulated cell runs on one core.
 //   physics-only   SimCell's devices + physics, no camera
 //   render-only    the wrist camera's frames (renderer + noise and depth models), per frame
+//   camera         one frame as the wrist camera makes it (renderer, gain in the noise pass, noise)
 //   full           devices + physics + 30 Hz 640×480 RGB-D frames = sim_realtime_factor
 // The arm moves (a servoj wave through the real UrDriver) and the base drives, so the physics has
 // work to do; the drivers' own time is excluded (only the clock's sleeps, which step the world,
@@ -213,6 +214,7 @@ int main(int argc, char** argv) {
   // side with the serial generator it replaced.
   std::vector<double> noise_ms;
   std::vector<double> serial_noise_ms;
+  double camera_ms_p50 = 0.0;
   {
     sw::SimCell cell(s, 7);
     for (int i = 0; i < 60; ++i) {
@@ -245,8 +247,19 @@ int main(int argc, char** argv) {
     n.depth_dropout = s.camera.depth_dropout;
     n.depth_scale_bias = s.camera.depth_scale_bias;
     sw::FastSensorNoise counter(n);
+    sw::FastSensorNoise counter_for_camera(n);
     SerialNoise serial(n);
     fast.set_gain_in_post_process(true);
+    // The camera's frame as the wrist camera makes it: the renderer with gain, vignetting and
+    // bias left to the noise pass, then the noise pass (the figure the 20x needs at <= 1.5 ms).
+    std::vector<double> camera_ms;
+    for (int i = 0; i < 31; ++i) {
+      const auto t0 = Clock::now();
+      fast.render(view, out);
+      counter_for_camera.apply(out, static_cast<std::uint64_t>(i));
+      camera_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    camera_ms_p50 = median(camera_ms);
     fast.render(view, out);
     const labmm::core::vision::RenderedFrame clean = out;
     labmm::core::vision::RenderedFrame work;
@@ -280,6 +293,7 @@ int main(int argc, char** argv) {
   std::printf("RESULT sim_serial_noise_ms_p50 %.2f ms\n", median(serial_noise_ms));
   std::printf("RESULT sim_noise_ms_p50 %.2f ms\n", median(noise_ms));
   std::printf("RESULT sim_noise_speedup %.1f x\n", median(serial_noise_ms) / median(noise_ms));
+  std::printf("RESULT sim_camera_frame_ms_p50 %.2f ms\n", camera_ms_p50);
   std::printf("RESULT sim_realtime_factor %.1f x\n", full_rtf);
   return 0;
 }
