@@ -23,6 +23,8 @@ namespace {
 
 constexpr double kFarM = 20.0;  // RgbdRenderer's: no surface → 20 m
 constexpr std::size_t kMaxCachedTextures = 64;
+// Texels per pixel beyond which a plane is sampled from a pre-shrunk level (see slot_for).
+constexpr double kShrinkAbove = 4.0;
 
 // The row kernels below are built for AVX2 and for plain x86-64 (picked at load time); with no
 // FMA contraction and the same operations lane by lane both give the same bytes. Each value is
@@ -258,8 +260,12 @@ const PackedTexture* FastPlaneRenderer::packed(const cv::Mat& texture) {
 FastPlaneRenderer::Slot FastPlaneRenderer::slot_for(const PlaneRaster& r, const PackedTexture* t,
                                                     std::uint16_t id) {
   // The plane's smallest texel-to-pixel ratio over its box (the corners and the centre in front
-  // of the camera): the level that keeps it ≥ 1 texel per pixel everywhere on the plane, so no
-  // part of it is sampled coarser than the pixels (one level for the whole plane: no seams).
+  // of the camera) picks one level for the whole plane (no seams): the full texture up to
+  // kShrinkAbove texels per pixel, then the level that keeps ≥ kShrinkAbove / 2 everywhere.
+  // Why not shrink from 2: RgbdRenderer point-samples the full texture, and so did the camera
+  // the perception figures were measured on; with the cover (~2.4 texels per pixel from the
+  // start pose) area-averaged at level 1, the campaign's pose error rose (12 trials, seed 3:
+  // mean 0.224 → 0.242 mm, p95 0.32 → 0.38 mm), at a CPU saving within the run-to-run noise.
   double rho = std::numeric_limits<double>::infinity();
   const double um = 0.5 * (r.ua + r.ub);
   const double vm = 0.5 * (r.va + r.vb);
@@ -271,7 +277,7 @@ FastPlaneRenderer::Slot FastPlaneRenderer::slot_for(const PlaneRaster& r, const 
     rho = std::min(rho, texels_per_pixel(r.hinv, r.sg, u, v));
   }
   int level = 0;
-  while (level + 1 < static_cast<int>(t->levels.size()) && rho >= 2.0) {
+  while (level + 1 < static_cast<int>(t->levels.size()) && rho >= kShrinkAbove) {
     rho *= 0.5;
     ++level;
   }
