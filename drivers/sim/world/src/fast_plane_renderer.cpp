@@ -5,10 +5,16 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
+#include <immintrin.h>
 #include <opencv2/imgproc.hpp>
 
+#include "packed_texture.hpp"
 #include "plane_raster.hpp"
 
 namespace labmm::drivers::sim::world {
@@ -16,66 +22,9 @@ namespace labmm::drivers::sim::world {
 namespace {
 
 constexpr double kFarM = 20.0;  // RgbdRenderer's: no surface → 20 m
-
-// Bilinear sample of an 8-bit texture at (x, y), pixel centres at integers, as RgbdRenderer's
-// (clamped to the texture), rounded to 8 bits. The texture's layout is read once per plane.
-struct Texture {
-  const unsigned char* data;
-  std::size_t step;
-  int ch;
-  double xmax;  // w − 1
-  double ymax;
-  int x0max;  // max(0, w − 2)
-  int y0max;
-  int w1;  // w − 1
-  int h1;
-
-  explicit Texture(const cv::Mat& t)
-      : data(t.data),
-        step(t.step),
-        ch(t.channels()),
-        xmax(t.cols - 1.0),
-        ymax(t.rows - 1.0),
-        x0max(std::max(0, t.cols - 2)),
-        y0max(std::max(0, t.rows - 2)),
-        w1(t.cols - 1),
-        h1(t.rows - 1) {}
-
-  void sample(double x, double y, unsigned char* out) const {
-    x = std::clamp(x, 0.0, xmax);
-    y = std::clamp(y, 0.0, ymax);
-    const int x0 = std::min(static_cast<int>(x), x0max);
-    const int y0 = std::min(static_cast<int>(y), y0max);
-    const int x1 = std::min(x0 + 1, w1);
-    const int y1 = std::min(y0 + 1, h1);
-    // 8-bit fixed-point weights (as OpenCV's own bilinear warps use 5 bits): the result is
-    // within 1 DN of the float interpolation.
-    const int fx = static_cast<int>((x - x0) * 256.0 + 0.5);
-    const int fy = static_cast<int>((y - y0) * 256.0 + 0.5);
-    const int w00 = (256 - fx) * (256 - fy);
-    const int w01 = fx * (256 - fy);
-    const int w10 = (256 - fx) * fy;
-    const int w11 = fx * fy;
-    const unsigned char* r0 = data + static_cast<std::size_t>(y0) * step;
-    const unsigned char* r1 = data + static_cast<std::size_t>(y1) * step;
-    if (ch == 3) {
-      const unsigned char* a = r0 + 3 * x0;
-      const unsigned char* b = r0 + 3 * x1;
-      const unsigned char* c = r1 + 3 * x0;
-      const unsigned char* d = r1 + 3 * x1;
-      for (int k = 0; k < 3; ++k) {
-        out[k] = static_cast<unsigned char>(
-            (a[k] * w00 + b[k] * w01 + c[k] * w10 + d[k] * w11 + 32768) >> 16);
-      }
-      return;
-    }
-    const auto g = static_cast<unsigned char>(
-        (r0[x0] * w00 + r0[x1] * w01 + r1[x0] * w10 + r1[x1] * w11 + 32768) >> 16);
-    out[0] = g;
-    out[1] = g;
-    out[2] = g;
-  }
-};
+constexpr std::size_t kMaxCachedTextures = 64;
+// Texels per pixel beyond which a plane is sampled from a pre-shrunk level (see slot_for).
+constexpr double kShrinkAbove = 4.0;
 
 // The row kernels below are built for AVX2 and for plain x86-64 (picked at load time); with no
 // FMA contraction and the same operations lane by lane both give the same bytes. Each value is
@@ -93,23 +42,135 @@ __attribute__((target_clones("avx2", "default"))) void background_row(float* __r
 }
 
 // The z-test of one plane over [us, ue] of a row: where its 1/Z is larger (nearer) than the
-// buffer's, it takes the pixel (1/Z, id, mask). True when it took any pixel. (GCC 12 does not
-// vectorise it: the compare-selects over three element widths stay scalar.)
-__attribute__((target_clones("avx2", "default"))) bool ztest_row(float* __restrict drow,
-                                                                 std::uint16_t* __restrict irow,
-                                                                 unsigned char* __restrict mrow,
+// buffer's, it takes the pixel (1/Z and the owner's slot). Texture and id come later, once per
+// pixel, from the owner.
+__attribute__((target_clones("avx2", "default"))) void ztest_row(float* __restrict drow,
+                                                                 std::uint16_t* __restrict orow,
                                                                  int us, int ue, double c,
-                                                                 double a0, std::uint16_t id) {
-  unsigned char any = 0;
+                                                                 double a0, std::uint16_t slot) {
   for (int u = us; u <= ue; ++u) {
     const double iz = c + a0 * u;
     const bool won = iz > static_cast<double>(drow[u]);
     drow[u] = won ? static_cast<float>(iz) : drow[u];
-    irow[u] = won ? id : irow[u];
-    mrow[u] = won ? static_cast<unsigned char>(255) : mrow[u];
-    any |= static_cast<unsigned char>(won);
+    orow[u] = won ? slot : orow[u];
   }
-  return any != 0;
+}
+
+// Bilinear blend of pixels [i0, n) of a run, the three 16-bit fields of a texel at once:
+// horizontally, rounded to 8 bits, then vertically (within 1 DN of one rounding at the end;
+// 8-bit weights, as RgbdRenderer's float blend to ½ DN).
+void blend_scalar(const PackedTexture::Level& t, const std::int32_t* texel, const std::int32_t* fx,
+                  const std::int32_t* fy, int i0, int n, unsigned char* out) {
+  constexpr std::uint64_t kHalf = 0x0000'0080'0080'0080ULL;
+  constexpr std::uint64_t kMask = 0x0000'00FF'00FF'00FFULL;
+  const std::uint64_t* tex = t.texels.data();
+  const auto below = static_cast<std::size_t>(t.stride);
+  for (int i = i0; i < n; ++i) {
+    const std::uint64_t* p = tex + texel[i];
+    const auto wx = static_cast<std::uint64_t>(fx[i]);
+    const auto wy = static_cast<std::uint64_t>(fy[i]);
+    const std::uint64_t top = (((p[0] * (256U - wx) + p[1] * wx) + kHalf) >> 8U) & kMask;
+    const std::uint64_t bottom =
+        (((p[below] * (256U - wx) + p[below + 1] * wx) + kHalf) >> 8U) & kMask;
+    const std::uint64_t c = (((top * (256U - wy) + bottom * wy) + kHalf) >> 8U) & kMask;
+    unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
+    o[0] = static_cast<unsigned char>(c);
+    o[1] = static_cast<unsigned char>(c >> 16U);
+    o[2] = static_cast<unsigned char>(c >> 32U);
+  }
+}
+
+// The same blend, eight pixels at a time with AVX2 gathers of B, G, R, 0 texels (the scalar
+// multiplies were the run's cost: six per pixel). The same integer operations per channel as
+// blend_scalar, so both give the same bytes. Each step stores 28 bytes for 8 pixels' 24 (the last
+// 4 are the next pixel's, rewritten after), so it stops 2 pixels before the run's end; returns
+// the first pixel it left to blend_scalar.
+// x' = (a·(256 − w) + b·w + 128) >> 8 on 16-bit channels.
+__attribute__((target("avx2"), always_inline)) inline __m256i lerp(__m256i a, __m256i b,
+                                                                   __m256i w) {
+  const __m256i full = _mm256_set1_epi16(256);
+  const __m256i half = _mm256_set1_epi16(128);
+  const __m256i s =
+      _mm256_add_epi16(_mm256_mullo_epi16(a, _mm256_sub_epi16(full, w)), _mm256_mullo_epi16(b, w));
+  return _mm256_srli_epi16(_mm256_add_epi16(s, half), 8);
+}
+
+__attribute__((target("avx2"))) int blend_avx2(const PackedTexture::Level& t,
+                                               const std::int32_t* texel, const std::int32_t* fx,
+                                               const std::int32_t* fy, int n, unsigned char* out) {
+  const auto* tex = reinterpret_cast<const int*>(t.bgrx.data());
+  const __m256i below = _mm256_set1_epi32(t.stride);
+  const __m256i one = _mm256_set1_epi32(1);
+  const __m256i zero = _mm256_setzero_si256();
+  // B G R x of four pixels → B G R of four pixels in the lane's first 12 bytes.
+  const __m256i pack3 = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0,
+                                         1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  int i = 0;
+  for (; i + 10 <= n; i += 8) {
+    const __m256i off = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(texel + i));
+    const __m256i a = _mm256_i32gather_epi32(tex, off, 4);
+    const __m256i b = _mm256_i32gather_epi32(tex, _mm256_add_epi32(off, one), 4);
+    const __m256i off2 = _mm256_add_epi32(off, below);
+    const __m256i c = _mm256_i32gather_epi32(tex, off2, 4);
+    const __m256i d = _mm256_i32gather_epi32(tex, _mm256_add_epi32(off2, one), 4);
+    // Each pixel's weight in its four 16-bit channels: (w | w << 16) per pixel, then pixel
+    // pairs as unpack{lo,hi}_epi8 order them (pixels 0, 1 | 2, 3 per 128-bit lane).
+    const __m256i wx32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fx + i));
+    const __m256i wy32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fy + i));
+    const __m256i wx2 = _mm256_or_si256(wx32, _mm256_slli_epi32(wx32, 16));
+    const __m256i wy2 = _mm256_or_si256(wy32, _mm256_slli_epi32(wy32, 16));
+    const __m256i wxl = _mm256_unpacklo_epi32(wx2, wx2);
+    const __m256i wxh = _mm256_unpackhi_epi32(wx2, wx2);
+    const __m256i wyl = _mm256_unpacklo_epi32(wy2, wy2);
+    const __m256i wyh = _mm256_unpackhi_epi32(wy2, wy2);
+    const __m256i top_l = lerp(_mm256_unpacklo_epi8(a, zero), _mm256_unpacklo_epi8(b, zero), wxl);
+    const __m256i top_h = lerp(_mm256_unpackhi_epi8(a, zero), _mm256_unpackhi_epi8(b, zero), wxh);
+    const __m256i bot_l = lerp(_mm256_unpacklo_epi8(c, zero), _mm256_unpacklo_epi8(d, zero), wxl);
+    const __m256i bot_h = lerp(_mm256_unpackhi_epi8(c, zero), _mm256_unpackhi_epi8(d, zero), wxh);
+    const __m256i px = _mm256_packus_epi16(lerp(top_l, bot_l, wyl), lerp(top_h, bot_h, wyh));
+    const __m256i bgr = _mm256_shuffle_epi8(px, pack3);
+    unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(o), _mm256_castsi256_si128(bgr));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 12), _mm256_extracti128_si256(bgr, 1));
+  }
+  return i;
+}
+
+// Texels per pixel at image point (u, v) of a plane (image → texture map m): the longer of the
+// texture steps for one pixel along u and along v; infinite where the plane is behind the camera.
+double texels_per_pixel(const cv::Matx33d& m, double sg, double u, double v) {
+  const double x = m(0, 0) * u + m(0, 1) * v + m(0, 2);
+  const double y = m(1, 0) * u + m(1, 1) * v + m(1, 2);
+  const double w = m(2, 0) * u + m(2, 1) * v + m(2, 2);
+  if (!(w * sg > 1e-300)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double tx = x / w;
+  const double ty = y / w;
+  const double xu = (m(0, 0) - tx * m(2, 0)) / w;
+  const double yu = (m(1, 0) - ty * m(2, 0)) / w;
+  const double xv = (m(0, 1) - tx * m(2, 1)) / w;
+  const double yv = (m(1, 1) - ty * m(2, 1)) / w;
+  return std::sqrt(std::max(xu * xu + yu * yu, xv * xv + yv * yv));
+}
+
+// A run's texture coordinates: texel (x, y) = (X(i), Y(i)) / W(i), the homography's rows affine
+// in i (from the run's first pixel), as 8-bit fixed point (round(256·x)), clamped to the texture
+// (RgbdRenderer's clamp), split into the top-left texel's offset and the two 8-bit weights. The
+// division and the conversions vectorise; the fetches do not (PackedTexture's blend is scalar).
+__attribute__((target_clones("avx2", "default"))) void texel_row(
+    std::int32_t* __restrict texel, std::int32_t* __restrict fx, std::int32_t* __restrict fy, int n,
+    double x0, double dx, double y0, double dy, double w0, double dw, int xmax_fx, int ymax_fx,
+    int stride) {
+  for (int i = 0; i < n; ++i) {
+    const auto di = static_cast<double>(i);
+    const double scale = 256.0 / (w0 + dw * di);
+    const int x = std::clamp(static_cast<int>((x0 + dx * di) * scale + 0.5), 0, xmax_fx);
+    const int y = std::clamp(static_cast<int>((y0 + dy * di) * scale + 0.5), 0, ymax_fx);
+    texel[i] = (y >> 8) * stride + (x >> 8);
+    fx[i] = x & 255;
+    fy[i] = y & 255;
+  }
 }
 
 // 1/Z → Z, and the jumps between neighbours of a row: jump[x] = |Z(x) − Z(x+1)| over the
@@ -183,6 +244,64 @@ void depth_to_mm(int edge_band_px, const cv::Mat& inv_depth, cv::Mat& depth_true
 
 }  // namespace
 
+const PackedTexture* FastPlaneRenderer::packed(const cv::Mat& texture) {
+  for (const auto& t : textures_) {
+    if (t->is(texture)) {
+      return t.get();
+    }
+  }
+  if (textures_.size() >= kMaxCachedTextures) {
+    textures_.clear();  // a caller that keeps swapping textures: start again (never the cell)
+  }
+  textures_.push_back(std::make_shared<const PackedTexture>(texture));
+  return textures_.back().get();
+}
+
+FastPlaneRenderer::Slot FastPlaneRenderer::slot_for(const PlaneRaster& r, const PackedTexture* t,
+                                                    std::uint16_t id) {
+  // The plane's smallest texel-to-pixel ratio over its box (the corners and the centre in front
+  // of the camera) picks one level for the whole plane (no seams): the full texture up to
+  // kShrinkAbove texels per pixel, then the level that keeps ≥ kShrinkAbove / 2 everywhere.
+  // Why not shrink from 2: RgbdRenderer point-samples the full texture, and so did the camera
+  // the perception figures were measured on; with the cover (~2.4 texels per pixel from the
+  // start pose) area-averaged at level 1, the campaign's pose error rose (12 trials, seed 3:
+  // mean 0.224 → 0.242 mm, p95 0.32 → 0.38 mm), at a CPU saving within the run-to-run noise.
+  double rho = std::numeric_limits<double>::infinity();
+  const double um = 0.5 * (r.ua + r.ub);
+  const double vm = 0.5 * (r.va + r.vb);
+  for (const auto& [u, v] : {std::pair{double(r.ua), double(r.va)},
+                             {double(r.ub), double(r.va)},
+                             {double(r.ua), double(r.vb)},
+                             {double(r.ub), double(r.vb)},
+                             {um, vm}}) {
+    rho = std::min(rho, texels_per_pixel(r.hinv, r.sg, u, v));
+  }
+  int level = 0;
+  while (level + 1 < static_cast<int>(t->levels.size()) && rho >= kShrinkAbove) {
+    rho *= 0.5;
+    ++level;
+  }
+  const PackedTexture::Level& base = t->levels.front();
+  const PackedTexture::Level& l = t->levels[static_cast<std::size_t>(level)];
+  // Texel centres at integers on every level: x_l = (x₀ + ½)·s − ½, s = cols_l / cols₀.
+  const double sx = static_cast<double>(l.cols) / base.cols;
+  const double sy = static_cast<double>(l.rows) / base.rows;
+  const cv::Matx33d shrink(sx, 0.0, 0.5 * sx - 0.5, 0.0, sy, 0.5 * sy - 0.5, 0.0, 0.0, 1.0);
+  return {shrink * r.hinv, t, level, id};
+}
+
+void FastPlaneRenderer::sample_run(const Slot& s, int v, int u0, int n, unsigned char* out) {
+  const PackedTexture::Level& t = s.texture->levels[static_cast<std::size_t>(s.level)];
+  const cv::Matx33d& m = s.hinv;
+  texel_row(texel_.data(), fx_.data(), fy_.data(), n, m(0, 0) * u0 + m(0, 1) * v + m(0, 2), m(0, 0),
+            m(1, 0) * u0 + m(1, 1) * v + m(1, 2), m(1, 0), m(2, 0) * u0 + m(2, 1) * v + m(2, 2),
+            m(2, 0), (t.cols - 1) * 256, (t.rows - 1) * 256, t.stride);
+  static const bool kAvx2 = __builtin_cpu_supports("avx2") != 0;
+  const int done =
+      kAvx2 && vector_blend_ ? blend_avx2(t, texel_.data(), fx_.data(), fy_.data(), n, out) : 0;
+  blend_scalar(t, texel_.data(), fx_.data(), fy_.data(), done, n, out);
+}
+
 void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
                                core::vision::RenderedFrame& out) {
   const int w = scene.camera.width_px;
@@ -191,11 +310,17 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
                       scene.camera.cy_px, 0.0, 0.0, 1.0);
   const cv::Matx33d kinv = k.inv();
   out.colour.create(h, w, CV_8UC3);
-  out.colour.setTo(cv::Scalar(128, 128, 128));
   out.id.create(h, w, CV_16UC1);
-  out.id.setTo(0);
   inv_depth_.create(h, w, CV_32FC1);
-  mask_.create(h, w, CV_8UC1);
+  owner_.create(h, w, CV_16UC1);
+  owner_.setTo(0);
+  texel_.resize(static_cast<std::size_t>(w));
+  fx_.resize(static_cast<std::size_t>(w));
+  fy_.resize(static_cast<std::size_t>(w));
+  slots_.resize(scene.planes.size());
+  if (scene.planes.size() >= 0xFFFFU) {
+    throw std::invalid_argument("FastPlaneRenderer: more than 65534 planes");
+  }
 
   // Background n·X = d: 1/Z = (n·K⁻¹[u v 1]) / d, affine in (u, v); beyond 20 m (or behind)
   // it reads 20 m, as RgbdRenderer's.
@@ -210,58 +335,48 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     }
   }
 
-  for (const auto& p : scene.planes) {
+  // Pass 1, per plane in the scene's order (ties go to the earlier plane): depth and owner.
+  for (std::size_t i = 0; i < scene.planes.size(); ++i) {
+    const core::vision::TexturedPlane& p = scene.planes[i];
     PlaneRaster r;
     if (!r.setup(k, kinv, p, w, h)) {
       continue;
     }
-    const auto id = static_cast<std::uint16_t>(p.id);
-    const cv::Vec3d& a = r.a;  // 1/Z = a·[u v 1]
-    // Pass 1: depth, id and a mask of the pixels this plane wins (no texture reads).
-    cv::Mat mask = mask_(cv::Rect(r.ua, r.va, r.ub - r.ua + 1, r.vb - r.va + 1));
-    mask.setTo(0);
-    int wu0 = w;
-    int wu1 = -1;
-    int wv0 = h;
-    int wv1 = -1;
+    slots_[i] = slot_for(r, packed(p.texture), static_cast<std::uint16_t>(p.id));
+    const auto slot = static_cast<std::uint16_t>(i + 1);
     for (int v = r.va; v <= r.vb; ++v) {
       int us = 0;
       int ue = -1;
-      if (!r.row(v, us, ue)) {
-        continue;
+      if (r.row(v, us, ue)) {
+        ztest_row(inv_depth_.ptr<float>(v), owner_.ptr<std::uint16_t>(v), us, ue,
+                  r.row_inv_depth(v), r.a[0], slot);
       }
-      auto* mrow = mask_.ptr<unsigned char>(v);
-      if (!ztest_row(inv_depth_.ptr<float>(v), out.id.ptr<std::uint16_t>(v), mrow, us, ue,
-                     r.row_inv_depth(v), a[0], id)) {
-        continue;
-      }
-      // The row's first and last won pixels (the warp's box).
-      int first = us;
-      while (mrow[first] == 0) {
-        ++first;
-      }
-      int last = ue;
-      while (mrow[last] == 0) {
-        --last;
-      }
-      wu0 = std::min(wu0, first);
-      wu1 = std::max(wu1, last);
-      wv0 = std::min(wv0, v);
-      wv1 = std::max(wv1, v);
     }
-    if (wu1 < 0) {
-      continue;
+  }
+
+  // Pass 2, per row: each run of one owner gets its id and its texture (the background grey).
+  for (int v = 0; v < h; ++v) {
+    const auto* orow = owner_.ptr<std::uint16_t>(v);
+    auto* irow = out.id.ptr<std::uint16_t>(v);
+    unsigned char* crow = out.colour.ptr<unsigned char>(v);
+    int u = 0;
+    while (u < w) {
+      const std::uint16_t s = orow[u];
+      int e = u + 1;
+      while (e < w && orow[e] == s) {
+        ++e;
+      }
+      if (s == 0) {
+        std::fill(irow + u, irow + e, std::uint16_t{0});
+        std::memset(crow + 3 * static_cast<std::ptrdiff_t>(u), 128,
+                    3 * static_cast<std::size_t>(e - u));
+      } else {
+        const Slot& slot = slots_[s - 1U];
+        std::fill(irow + u, irow + e, slot.id);
+        sample_run(slot, v, u, e - u, crow + 3 * static_cast<std::ptrdiff_t>(u));
+      }
+      u = e;
     }
-    // Pass 2: the texture warped by OpenCV's vectorised bilinear warp over the won pixels' box,
-    // copied through the mask. The inverse map sends the box's pixel (x, y) to the texture.
-    const cv::Rect box(wu0, wv0, wu1 - wu0 + 1, wv1 - wv0 + 1);
-    const cv::Matx33d shift(1.0, 0.0, wu0, 0.0, 1.0, wv0, 0.0, 0.0, 1.0);
-    cv::warpPerspective(p.texture, warped_, cv::Mat(r.hinv * shift), box.size(),
-                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
-    if (warped_.channels() == 1) {
-      cv::cvtColor(warped_, warped_, cv::COLOR_GRAY2BGR);
-    }
-    warped_.copyTo(out.colour(box), mask_(box));
   }
 
   photometric(scene.photometric, out.colour);
