@@ -20,14 +20,7 @@ std::uint64_t mix64(std::uint64_t z) {
 // value's index, keyed before each round: 32-bit multiplies vectorise (vpmulld), 64-bit ones do
 // not on AVX2. Keying twice, not once, keeps two frames' noise fields from being shifted copies
 // of each other (with a single additive key, frame b = frame a shifted by some index).
-inline std::uint32_t hash32(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
-  std::uint32_t x = i ^ k0;
-  x ^= x >> 16U;
-  x *= 0x7FEB352DU;
-  x ^= x >> 15U;
-  x *= 0x846CA68BU;
-  x ^= x >> 16U;
-  x ^= k1;
+inline std::uint32_t mix32(std::uint32_t x) {
   x ^= x >> 16U;
   x *= 0x7FEB352DU;
   x ^= x >> 15U;
@@ -36,18 +29,17 @@ inline std::uint32_t hash32(std::uint32_t i, std::uint32_t k0, std::uint32_t k1)
   return x;
 }
 
+// The depth noise's hash: the two rounds, each keyed.
+inline std::uint32_t hash32(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
+  return mix32(mix32(i ^ k0) ^ k1);
+}
+
 // One round of the same hash over an index keyed multiplicatively (k0 odd): the frame's inputs
 // i·k0 + k1 are a different arithmetic progression for every frame, not a shifted copy of
 // another frame's, so one round is enough for the colour noise (the depth keeps two rounds and
 // its quantile table).
 inline std::uint32_t hash32_once(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
-  std::uint32_t x = i * k0 + k1;
-  x ^= x >> 16U;
-  x *= 0x7FEB352DU;
-  x ^= x >> 15U;
-  x *= 0x846CA68BU;
-  x ^= x >> 16U;
-  return x;
+  return mix32(i * k0 + k1);
 }
 
 // A standard normal deviate from 32 random bits without a table: the sum of the word's eight
