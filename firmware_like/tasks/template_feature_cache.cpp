@@ -4,6 +4,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "labmm/core/runtime/fnv1a_hasher.hpp"
+
 namespace labmm::firmware {
 
 namespace vision = core::vision;
@@ -39,15 +41,11 @@ void warm_perception_template_features(const cv::Mat& image, double width_m, dou
 }
 
 std::uint64_t image_content_hash(const cv::Mat& image) {
-  std::uint64_t h = 1469598103934665603ULL;
-  const auto add = [&h](const unsigned char* p, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
-  };
-  const int shape[3] = {image.rows, image.cols, image.type()};
-  add(reinterpret_cast<const unsigned char*>(shape), sizeof shape);
+  core::runtime::Fnv1aHasher h;
+  for (const int v : {image.rows, image.cols, image.type()}) h.add(static_cast<std::uint64_t>(v));
   const std::size_t row_bytes = static_cast<std::size_t>(image.cols) * image.elemSize();
-  for (int r = 0; r < image.rows; ++r) add(image.ptr(r), row_bytes);
-  return h;
+  for (int r = 0; r < image.rows; ++r) h.add_bytes(image.ptr(r), row_bytes);
+  return h.value();
 }
 
 TemplateFeatureCache& TemplateFeatureCache::process() {

@@ -60,7 +60,8 @@ core::vision::DetectorConfig perception_detector_config(std::uint64_t seed);
 // reproducible on one thread). A fork server calls it before forking its trials.
 void warm_perception_template_features(const cv::Mat& image, double width_m, double height_m);
 
-// FNV-1a over the image's size, type and pixels (row by row: a ROI's padding is not content).
+// FNV-1a (core/runtime's hasher) over the image's size, type and pixels (row by row: a ROI's
+// padding is not content).
 std::uint64_t image_content_hash(const cv::Mat& image);
 
 }  // namespace labmm::firmware

@@ -3,40 +3,19 @@
 // bit-identical detections and tracks to add_template(tpl), which extracts them itself.
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <cmath>
 
 #include <opencv2/core/utility.hpp>
 
-#include "labmm/core/vision/benchmark_assets.hpp"
-#include "labmm/core/vision/planar_tracker.hpp"
-#include "labmm/core/vision/rgbd_renderer.hpp"
-#include "labmm/core/vision/scene_sampler.hpp"
 #include "labmm/test/test_options.hpp"
+#include "sequence_digest.hpp"
 
 namespace v = labmm::core::vision;
 
 namespace {
 
-struct Hash {
-  std::uint64_t h = 1469598103934665603ULL;
-  void add(double x) {
-    unsigned char b[sizeof(double)];
-    std::memcpy(b, &x, sizeof(x));
-    for (const unsigned char c : b) h = (h ^ c) * 1099511628211ULL;
-  }
-};
-
-struct TrialRun {
-  std::uint64_t hash = 0;
-  int detected = 0;
-};
-
-TrialRun run_once(const v::BenchmarkAssets& assets, std::uint64_t seed, bool given_features) {
-  const v::CameraIntrinsics camera;
-  v::SamplerConfig cfg;
-  cfg.sequence_frames = 6;
-  const v::SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors,
-                                cfg);
+labmm::test::SequenceDigest run_once(const v::BenchmarkAssets& assets, std::uint64_t seed,
+                                     bool given_features) {
   v::DetectorConfig config;
   config.seed = seed;
   v::PlanarDetector detector(config);
@@ -55,28 +34,7 @@ TrialRun run_once(const v::BenchmarkAssets& assets, std::uint64_t seed, bool giv
       detector.add_template(tpl);
     }
   }
-  v::PlanarTracker tracker(detector);
-  v::RgbdRenderer renderer;
-  v::RenderedFrame frame;
-  v::SeededRng rng(seed);
-  TrialRun run;
-  Hash hash;
-  for (const v::SampledScene& sc : sampler.sample_sequence(rng)) {
-    renderer.render(sc.scene, frame);
-    const v::TrackUpdate u = tracker.update({frame.colour, frame.depth_mm, 0.001, camera});
-    run.detected += u.detection.detected ? 1 : 0;
-    hash.add(u.detection.detected ? 1.0 : 0.0);
-    hash.add(static_cast<double>(u.detection.inliers));
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        hash.add(u.detection.h(r, c));
-        hash.add(u.detection.pose.r(r, c));
-      }
-      hash.add(u.detection.pose.t_m[r]);
-    }
-  }
-  run.hash = hash.h;
-  return run;
+  return labmm::test::digest_sequence(assets, detector, seed);
 }
 
 }  // namespace
@@ -87,8 +45,8 @@ TEST(TemplateFeatures, GivenFeaturesGiveTheSameDetectionsAsExtractingThem) {
   ASSERT_TRUE(assets.ok()) << assets.missing;
   for (std::uint64_t c = 0; c < static_cast<std::uint64_t>(labmm::test::case_count(2)); ++c) {
     const std::uint64_t seed = labmm::test::seed() + c;
-    const TrialRun own = run_once(assets, seed, false);
-    const TrialRun given = run_once(assets, seed, true);
+    const labmm::test::SequenceDigest own = run_once(assets, seed, false);
+    const labmm::test::SequenceDigest given = run_once(assets, seed, true);
     EXPECT_GT(own.detected, 0) << "seed " << seed;  // the comparison covers detections
     EXPECT_EQ(own.detected, given.detected) << "seed " << seed;
     EXPECT_EQ(own.hash, given.hash) << "seed " << seed;
