@@ -18,7 +18,6 @@
 // machine shared with other builds does not inflate.
 //
 // Figures (RESULT lines, last): see docs/vision.md.
-#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -180,18 +179,9 @@ int main(int argc, char** argv) {
   if (sequences < 0) {
     sequences = std::max(2, frames / 60);
   }
-  // One core, and no returning of large buffers to the OS between frames (glibc's dynamic mmap
-  // threshold otherwise makes every frame pay for fresh pages).
-  cv::setNumThreads(1);
-  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
-  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
-
-  const BenchmarkAssets assets = load_benchmark_assets();
-  if (!assets.ok()) {
-    std::fprintf(stderr, "bench_perception: cannot read opencv-doc image %s (install opencv-doc)\n",
-                 assets.missing.c_str());
-    return 2;
-  }
+  labmm::bench::run_like_the_perception_task();
+  BenchmarkAssets assets;
+  if (!labmm::bench::load_assets("bench_perception", assets)) return 2;
   const CameraIntrinsics camera;
   SceneSampler sampler(camera, assets.objects, assets.backgrounds, assets.distractors);
 

@@ -10,7 +10,6 @@
 // PlanarDetector::detect (a single image: the ½-scale attempt and, on a miss, the full-resolution
 // retry). `search`: one bounded attempt as the tracker runs it without a track (the whole frame at
 // the detector's scale).
-#include <malloc.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -111,16 +110,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  cv::setNumThreads(1);
-  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
-  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
-
-  const BenchmarkAssets assets = load_benchmark_assets();
-  if (!assets.ok()) {
-    std::fprintf(stderr, "bench_redetect: cannot read opencv-doc image %s\n",
-                 assets.missing.c_str());
-    return 2;
-  }
+  labmm::bench::run_like_the_perception_task();
+  BenchmarkAssets assets;
+  if (!labmm::bench::load_assets("bench_redetect", assets)) return 2;
   const auto table = variant_table();
   std::vector<Variant> variants;
   std::stringstream ss(variants_arg);

@@ -4,22 +4,45 @@
 // latency is measured with. Thread CPU time is the figure that survives a shared machine: it
 // leaves out the time the thread waited for a core, which wall time on 2 cores loaded by other
 // builds inflates 2–3×; wall time is what an idle core would show.
+#include <malloc.h>
 #include <time.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
+#include "labmm/core/vision/benchmark_assets.hpp"
 #include "labmm/core/vision/detection.hpp"
 #include "labmm/core/vision/planar_template.hpp"
 #include "labmm/core/vision/quad_gate.hpp"
 #include "labmm/core/vision/scene_sampler.hpp"
 
 namespace labmm::bench {
+
+// The process as the perception task runs: one core (no OpenCV worker pool), and large buffers
+// kept in the heap between frames (glibc's dynamic mmap threshold otherwise makes every frame pay
+// for fresh pages). labmm's main() sets the same thresholds.
+inline void run_like_the_perception_task() {
+  cv::setNumThreads(1);
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+}
+
+// The benchmark scenes' images into `assets`; false (with the missing file named on stderr,
+// under the benchmark's name) when opencv-doc is not installed.
+inline bool load_assets(const char* bench, core::vision::BenchmarkAssets& assets) {
+  assets = core::vision::load_benchmark_assets();
+  if (assets.ok()) return true;
+  std::fprintf(stderr, "%s: cannot read opencv-doc image %s (install opencv-doc)\n", bench,
+               assets.missing.c_str());
+  return false;
+}
 
 inline double percentile(std::vector<double> v, double p) {
   if (v.empty()) {

@@ -14,7 +14,6 @@
 // --stages also splits the first variant's tracked update into its parts (grey image, occlusion
 // mask, refinement with lk_levels, pose), called one after the other as PlanarTracker::track
 // calls them (the full pyramid: an upper bound of the settled frames' refinement).
-#include <malloc.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -140,16 +139,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  cv::setNumThreads(1);
-  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
-  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
-
-  const BenchmarkAssets assets = load_benchmark_assets();
-  if (!assets.ok()) {
-    std::fprintf(stderr, "bench_tracker: cannot read opencv-doc image %s\n",
-                 assets.missing.c_str());
-    return 2;
-  }
+  labmm::bench::run_like_the_perception_task();
+  BenchmarkAssets assets;
+  if (!labmm::bench::load_assets("bench_tracker", assets)) return 2;
   const auto table = variant_table();
   std::vector<Run> runs;
   std::stringstream ss(names);
