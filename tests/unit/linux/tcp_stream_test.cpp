@@ -81,14 +81,30 @@ rt::IoStatus read_status_when_ready(rt::ByteStream& s) {
   return r.status;
 }
 
-TEST(TcpStreams, CarryBytesBothWaysWithoutBlocking) {
-  lx::TcpServerStream server("127.0.0.1", test_port(0));
-  lx::TcpClientStream client("127.0.0.1", test_port(0));
-  ASSERT_TRUE(eventually([&] {
+// Both ends of a loopback connection stepped until connected.
+bool connect(lx::TcpServerStream& server, lx::TcpClientStream& client) {
+  return eventually([&] {
     server.open_step();
     return client.open_step() == rt::OpenStatus::kConnected &&
            server.open_step() == rt::OpenStatus::kConnected;
-  }));
+  });
+}
+
+// `client` connected to a plain listener on `port` whose accepted end then resets the connection.
+bool connect_then_reset_by_server(lx::TcpClientStream& client, std::uint16_t port) {
+  const int listener = raw_listener(port);
+  const bool connected =
+      eventually([&] { return client.open_step() == rt::OpenStatus::kConnected; });
+  const int peer = connected ? ::accept(listener, nullptr, nullptr) : -1;
+  if (peer >= 0) reset_and_close(peer);
+  ::close(listener);
+  return peer >= 0;
+}
+
+TEST(TcpStreams, CarryBytesBothWaysWithoutBlocking) {
+  lx::TcpServerStream server("127.0.0.1", test_port(0));
+  lx::TcpClientStream client("127.0.0.1", test_port(0));
+  ASSERT_TRUE(connect(server, client));
   std::array<std::byte, 64> buf{};
   EXPECT_EQ(server.read_some(buf).status, rt::IoStatus::kWouldBlock);  // nothing sent yet
   EXPECT_EQ(server.read_some({}).status, rt::IoStatus::kWouldBlock);   // an empty read is no EOF
@@ -104,11 +120,7 @@ TEST(TcpStreams, CarryBytesBothWaysWithoutBlocking) {
 TEST(TcpStreams, AnOrderlyCloseIsClosedAfterThePendingBytes) {
   lx::TcpServerStream server("127.0.0.1", test_port(1));
   lx::TcpClientStream client("127.0.0.1", test_port(1));
-  ASSERT_TRUE(eventually([&] {
-    server.open_step();
-    return client.open_step() == rt::OpenStatus::kConnected &&
-           server.open_step() == rt::OpenStatus::kConnected;
-  }));
+  ASSERT_TRUE(connect(server, client));
   EXPECT_EQ(client.write_some(bytes("last")).bytes, 4U);
   client.close();
   std::array<std::byte, 64> buf{};
@@ -118,13 +130,8 @@ TEST(TcpStreams, AnOrderlyCloseIsClosedAfterThePendingBytes) {
 }
 
 TEST(TcpStreams, TheClientReportsAServerResetAsClosed) {
-  const int listener = raw_listener(test_port(2));
   lx::TcpClientStream client("127.0.0.1", test_port(2));
-  ASSERT_TRUE(eventually([&] { return client.open_step() == rt::OpenStatus::kConnected; }));
-  const int peer = ::accept(listener, nullptr, nullptr);
-  ASSERT_GE(peer, 0);
-  reset_and_close(peer);
-  ::close(listener);
+  ASSERT_TRUE(connect_then_reset_by_server(client, test_port(2)));
   EXPECT_EQ(read_status_when_ready(client), rt::IoStatus::kClosed);
   EXPECT_EQ(client.last_errno(), ECONNRESET);
 }
@@ -140,13 +147,8 @@ TEST(TcpStreams, TheServerReportsAClientResetAsClosed) {
 }
 
 TEST(TcpStreams, WritingToAResetPeerIsClosedNotASignal) {
-  const int listener = raw_listener(test_port(4));
   lx::TcpClientStream client("127.0.0.1", test_port(4));
-  ASSERT_TRUE(eventually([&] { return client.open_step() == rt::OpenStatus::kConnected; }));
-  const int peer = ::accept(listener, nullptr, nullptr);
-  ASSERT_GE(peer, 0);
-  reset_and_close(peer);
-  ::close(listener);
+  ASSERT_TRUE(connect_then_reset_by_server(client, test_port(4)));
   // The RST may arrive after the first write is queued: writes end in kClosed (EPIPE or
   // ECONNRESET), and the process is still here (MSG_NOSIGNAL).
   rt::IoResult r;
