@@ -3,10 +3,16 @@
 //   render-only    the wrist camera's frames (renderer + noise and depth models), per frame
 //   camera         one frame as the wrist camera makes it (renderer, gain in the noise pass, noise)
 //   full           devices + physics + 30 Hz 640×480 RGB-D frames = sim_realtime_factor
-// The arm moves (a servoj wave through the real UrDriver) and the base drives, so the physics has
-// work to do; the drivers' own time is excluded (only the clock's sleeps, which step the world,
-// are timed). Every frame is read (try_next), so every frame is rendered. Usage: bench_sim
-// [--seconds S] [--engine kinematic|bullet] [--physics-only]
+// The arm moves (a servoj wave through the real UrDriver) and the base drives (CAN), so the world
+// has work to do; the drivers' own time is excluded (only the clock's sleeps, which step the
+// world, are timed). Every frame is read (try_next), so every frame is rendered. Two motions, each
+// for physics-only and full, so that both of Bullet's paths are measured:
+//   clear     the base drives back from the table and returns while the arm waves: nothing
+//             touches, as in the mission's drive and reach (sim_realtime_factor)
+//   contact   the base sweeps the waving arm into the table's instruments, as this bench did
+//             before: the solver runs in ~45 % of the sub-steps (…_contact). The mission's grasp,
+//             lift and hold (fingers on the book: ~4 s of its 18 s) solve every sub-step.
+// Usage: bench_sim [--seconds S] [--engine kinematic|bullet] [--physics-only]
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -21,6 +27,7 @@
 
 #include "labmm/core/vision/rgbd_renderer.hpp"
 #include "labmm/drivers/can_wheels/base_controller.hpp"
+#include "labmm/drivers/sim/world/bullet_physics.hpp"
 #include "labmm/drivers/sim/world/fast_plane_renderer.hpp"
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/drivers/sim/world/sim_cell.hpp"
@@ -45,9 +52,16 @@ struct RunFigures {
   double sim_s = 0.0;
   double world_wall_s = 0.0;
   std::uint64_t frames = 0;
+  double solved_fraction = 0.0;  // of Bullet's sub-steps: contact or limit, the solver ran
 };
 
-RunFigures run(const sw::Scenario& s, double seconds, bool camera) {
+// How the base drives while the arm waves.
+enum class Motion {
+  kClear,    // the mission's kind of motion: nothing touches (the free-motion path)
+  kContact,  // the arm swept into the instruments: Bullet solves contact in many sub-steps
+};
+
+RunFigures run(const sw::Scenario& s, double seconds, bool camera, Motion motion) {
   sw::SimCell cell(s, 7);
   cell.set_camera_enabled(camera);
   labmm::drivers::ur::UrDriver ur({}, cell.ur_driver_streams());
@@ -78,7 +92,17 @@ RunFigures run(const sw::Scenario& s, double seconds, bool camera) {
       ur.set_setpoint(sp);
     }
     if (k % 10 == 0) {
-      base.set_command({now, 0.1 * std::sin(0.3 * static_cast<double>(now) * 1e-9), 0.05, 0.05});
+      const double tb = static_cast<double>(now) * 1e-9;
+      if (motion == Motion::kClear) {
+        // Back from the table and forth to the start, sideways and turning a little either way
+        // (x ≤ 0: the arm never reaches over the table top further than at the start).
+        base.set_command({now, -0.1 * std::sin(0.3 * tb), 0.05 * std::sin(0.2 * tb),
+                          0.05 * std::sin(0.25 * tb)});
+      } else {
+        // Sideways and turning one way: from ~7 s the base sweeps the arm into the table's
+        // instruments (≈ 45 % of the sub-steps then solve contact), as this bench did before.
+        base.set_command({now, 0.1 * std::sin(0.3 * tb), 0.05, 0.05});
+      }
       base.step(now);
     }
     const auto t0 = Clock::now();
@@ -90,6 +114,10 @@ RunFigures run(const sw::Scenario& s, double seconds, bool camera) {
   }
   f.sim_s = static_cast<double>(cell.clock().now_ns()) * 1e-9;
   f.frames = cell.camera_renders();
+  if (const auto* b = dynamic_cast<const sw::BulletPhysics*>(&cell.physics())) {
+    const auto all = static_cast<double>(b->kinematic_steps() + b->dynamic_steps());
+    f.solved_fraction = all > 0.0 ? static_cast<double>(b->dynamic_steps()) / all : 0.0;
+  }
   return f;
 }
 
@@ -184,7 +212,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double seconds = 10.0;
+  double seconds = 16.0;  // one period of the arm's wave
   std::string engine = "bullet";  // the default scene's engine
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
@@ -196,13 +224,23 @@ int main(int argc, char** argv) {
   s.physics.engine =
       engine == "bullet" ? sw::PhysicsEngine::kBullet : sw::PhysicsEngine::kKinematic;
 
-  const RunFigures physics = run(s, seconds, false);
-  if (physics_only) {
+  const RunFigures physics = run(s, seconds, false, Motion::kClear);
+  const RunFigures physics_contact = run(s, seconds, false, Motion::kContact);
+  const auto print_physics = [&] {
     std::printf("RESULT sim_physics_realtime_factor %.1f x\n",
                 physics.sim_s / physics.world_wall_s);
+    std::printf("RESULT sim_physics_solved_steps %.1f %%\n", 100.0 * physics.solved_fraction);
+    std::printf("RESULT sim_physics_realtime_factor_contact %.1f x\n",
+                physics_contact.sim_s / physics_contact.world_wall_s);
+    std::printf("RESULT sim_physics_solved_steps_contact %.1f %%\n",
+                100.0 * physics_contact.solved_fraction);
+  };
+  if (physics_only) {
+    print_physics();
     return 0;
   }
-  const RunFigures full = run(s, seconds, true);
+  const RunFigures full = run(s, seconds, true, Motion::kClear);
+  const RunFigures full_contact = run(s, seconds, true, Motion::kContact);
 
   // Render-only: the camera's frames from the start pose, one at a time.
   std::vector<double> frame_ms;
@@ -278,13 +316,12 @@ int main(int argc, char** argv) {
           std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
   }
-  const double physics_rtf = physics.sim_s / physics.world_wall_s;
   const double full_rtf = full.sim_s / full.world_wall_s;
   const double render_ms =
       median(frame_ms) - 33.0 * 1e3 * physics.world_wall_s / (physics.sim_s * 1e3);
   std::fprintf(stderr, "engine %s, %.1f s simulated, %llu frames\n", engine.c_str(), full.sim_s,
                static_cast<unsigned long long>(full.frames));
-  std::printf("RESULT sim_physics_realtime_factor %.1f x\n", physics_rtf);
+  print_physics();
   std::printf("RESULT sim_render_ms_per_frame_p50 %.2f ms\n", render_ms);
   std::printf("RESULT sim_render_only_realtime_factor %.1f x\n", 1000.0 / (30.0 * render_ms));
   std::printf("RESULT sim_reference_renderer_ms_p50 %.2f ms\n", median(reference_ms));
@@ -294,6 +331,8 @@ int main(int argc, char** argv) {
   std::printf("RESULT sim_noise_ms_p50 %.2f ms\n", median(noise_ms));
   std::printf("RESULT sim_noise_speedup %.1f x\n", median(serial_noise_ms) / median(noise_ms));
   std::printf("RESULT sim_camera_frame_ms_p50 %.2f ms\n", camera_ms_p50);
+  std::printf("RESULT sim_realtime_factor_contact %.1f x\n",
+              full_contact.sim_s / full_contact.world_wall_s);
   std::printf("RESULT sim_realtime_factor %.1f x\n", full_rtf);
   return 0;
 }
