@@ -7,7 +7,66 @@
 namespace labmm::drivers::sim::world {
 
 namespace {
+
 constexpr double kFarM = 20.0;  // as FastPlaneRenderer's background
+
+// What wins a pixel, as far as the truth cares: the target, a plane of the hider's id, another
+// plane, or the background. Ties go to the earlier plane through the z-test alone (a later plane
+// must be strictly nearer), so the marks need not be plane indices.
+constexpr std::uint8_t kBackground = 0;
+constexpr std::uint8_t kTarget = 1;
+constexpr std::uint8_t kHider = 2;
+constexpr std::uint8_t kOther = 3;
+
+// The row kernels are built for AVX2 and plain x86-64 (picked at load time); the same operations
+// lane by lane in both, and the renderer's expressions (c + a0·u in double, compared with the
+// stored float), so the truth agrees with the rendered ids bit for bit.
+
+// The background's 1/Z over [us, ue] of a row (20 m where farther or behind), nothing won yet.
+__attribute__((target_clones("avx2", "default"))) void background_span(float* __restrict iz_row,
+                                                                       std::uint8_t* __restrict won,
+                                                                       int us, int ue, double c,
+                                                                       double a0, double far) {
+  for (int u = us; u <= ue; ++u) {
+    const double iz = c + a0 * u;
+    iz_row[u] = static_cast<float>(iz > far ? iz : far);
+    won[u] = kBackground;
+  }
+}
+
+// One plane's z-test over [us, ue]: nearer (larger 1/Z) than what is there takes the pixel.
+__attribute__((target_clones("avx2", "default"))) void ztest_span(float* __restrict iz_row,
+                                                                  std::uint8_t* __restrict won,
+                                                                  int us, int ue, double c,
+                                                                  double a0, std::uint8_t mark) {
+  for (int u = us; u <= ue; ++u) {
+    const double iz = c + a0 * u;
+    const bool nearer = iz > static_cast<double>(iz_row[u]);
+    iz_row[u] = nearer ? static_cast<float>(iz) : iz_row[u];
+    won[u] = nearer ? mark : won[u];
+  }
+}
+
+// The target's pixels over [us, ue], and whether a hider won any.
+__attribute__((target_clones("avx2", "default"))) int count_span(const std::uint8_t* __restrict won,
+                                                                 int us, int ue, int& hiders) {
+  int target = 0;
+  int hider = 0;
+  for (int u = us; u <= ue; ++u) {
+    target += won[u] == kTarget ? 1 : 0;
+    hider += won[u] == kHider ? 1 : 0;
+  }
+  hiders += hider;
+  return target;
+}
+
+// Whether the plane with 1/Z = c + a0·u is clearly farther than the target (1/Z = tc + ta0·u) at
+// u. The margin covers the float the renderer stores 1/Z in (relative error 6·10⁻⁸).
+bool behind(double c, double a0, double tc, double ta0, int u) {
+  constexpr double kMargin = 1e-5;
+  return c + a0 * u < (tc + ta0 * u) * (1.0 - kMargin);
+}
+
 }  // namespace
 
 Visibility VisibilityTruth::measure(const core::vision::RenderScene& view, std::size_t target,
@@ -26,10 +85,14 @@ Visibility VisibilityTruth::measure(const core::vision::RenderScene& view, std::
   // decides ties, as in the renderer).
   struct Other {
     PlaneRaster r;
-    std::size_t index;
+    std::uint8_t mark;
+    int us = 0;  // this row's span of it within the target's
+    int ue = -1;
+    double c = 0.0;  // this row's 1/Z at u = 0
   };
   Other others[64];  // the cell has ~30 planes; more are ignored (never in the cell)
   std::size_t n_others = 0;
+  std::size_t live[64];
   for (std::size_t i = 0; i < view.planes.size() && n_others < 64; ++i) {
     Other& o = others[n_others];
     if (!o.r.setup(k, kinv, view.planes[i], w, h)) {
@@ -38,59 +101,61 @@ Visibility VisibilityTruth::measure(const core::vision::RenderScene& view, std::
     if (o.r.ub < t.ua || o.r.ua > t.ub || o.r.vb < t.va || o.r.va > t.vb) {
       continue;
     }
-    o.index = i;
+    o.mark = i == target ? kTarget : view.planes[i].id == hider_id ? kHider : kOther;
     ++n_others;
   }
   inv_depth_.resize(static_cast<std::size_t>(w));
   winner_.resize(static_cast<std::size_t>(w));
   const cv::Vec3d bg = kinv.t() * view.background_normal;
   const double d = view.background_d;
+  const bool bg_seen = std::abs(d) > 1e-12;
+  // The renderer's background: c + a0·u with c and a0 divided by d first.
+  const double bg_a0 = bg_seen ? bg[0] / d : 0.0;
   const double far = 1.0 / kFarM;
+  int hiders = 0;
   for (int v = t.va; v <= t.vb; ++v) {
     int cs = 0;
     int ce = -1;
     if (!t.row(v, cs, ce)) {
       continue;
     }
-    for (int u = cs; u <= ce; ++u) {
-      // The renderer's background: c + a0·u with c and a0 divided by d first.
-      const double iz = std::abs(d) > 1e-12 ? (bg[1] * v + bg[2]) / d + bg[0] / d * u : 0.0;
-      inv_depth_[static_cast<std::size_t>(u)] = static_cast<float>(iz > far ? iz : far);
-      winner_[static_cast<std::size_t>(u)] = 0;
-    }
+    const double tc = t.row_inv_depth(v);
+    const double bc = bg_seen ? (bg[1] * v + bg[2]) / d : 0.0;
+    // The planes that can win some of the span: a plane behind the target over the whole span
+    // wins none of it (its 1/Z and the target's are affine in u, so the span's ends decide):
+    // the table and the distractors under the book, mostly.
+    std::size_t n_live = 0;
     for (std::size_t j = 0; j < n_others; ++j) {
-      const PlaneRaster& r = others[j].r;
-      if (v < r.va || v > r.vb) {
+      Other& o = others[j];
+      o.us = 0;
+      o.ue = -1;
+      if (v < o.r.va || v > o.r.vb || !o.r.row(v, o.us, o.ue)) {
         continue;
       }
-      int us = 0;
-      int ue = -1;
-      if (!r.row(v, us, ue)) {
+      o.us = std::max(o.us, cs);
+      o.ue = std::min(o.ue, ce);
+      o.c = o.r.row_inv_depth(v);
+      if (o.ue < o.us || (o.mark != kTarget && behind(o.c, o.r.a[0], tc, t.a[0], o.us) &&
+                          behind(o.c, o.r.a[0], tc, t.a[0], o.ue))) {
         continue;
       }
-      us = std::max(us, cs);
-      ue = std::min(ue, ce);
-      const auto mark = static_cast<std::uint16_t>(others[j].index + 1);
-      const double c = r.row_inv_depth(v);
-      for (int u = us; u <= ue; ++u) {
-        const double iz = c + r.a[0] * u;
-        auto& best = inv_depth_[static_cast<std::size_t>(u)];
-        if (iz > static_cast<double>(best)) {
-          best = static_cast<float>(iz);
-          winner_[static_cast<std::size_t>(u)] = mark;
-        }
-      }
+      live[n_live++] = j;
     }
-    const auto target_mark = static_cast<std::uint16_t>(target + 1);
-    for (int u = cs; u <= ce; ++u) {
-      const std::uint16_t m = winner_[static_cast<std::size_t>(u)];
-      if (m == target_mark) {
-        ++out.target_px;
-      } else if (m != 0 && view.planes[m - 1U].id == hider_id) {
-        out.hidden_by_id = true;
-      }
+    // Only the target left, in front of the background (max(affine, far) is convex, so the ends
+    // decide again): it wins the whole span.
+    if (n_live == 1 && behind(std::max(bc + bg_a0 * cs, far), 0.0, tc, t.a[0], cs) &&
+        behind(std::max(bc + bg_a0 * ce, far), 0.0, tc, t.a[0], ce)) {
+      out.target_px += ce - cs + 1;
+      continue;
     }
+    background_span(inv_depth_.data(), winner_.data(), cs, ce, bc, bg_a0, far);
+    for (std::size_t l = 0; l < n_live; ++l) {
+      const Other& o = others[live[l]];
+      ztest_span(inv_depth_.data(), winner_.data(), o.us, o.ue, o.c, o.r.a[0], o.mark);
+    }
+    out.target_px += count_span(winner_.data(), cs, ce, hiders);
   }
+  out.hidden_by_id = hiders > 0;
   return out;
 }
 

@@ -5,7 +5,8 @@
 // nearer-plane-wins rule) with no texture, so it counts exactly the pixels the rendered id image
 // would give the target, and finds whether a plane of another given id (the fingers) wins a pixel
 // whose ray meets the target's rectangle. Cost: the target's pixels × the planes that overlap it
-// (~0.1–0.3 ms), against a whole frame's render.
+// (vectorised row kernels: ~0.05 ms for a cover that fills half the image), against a whole
+// frame's render.
 #include <cstdint>
 #include <vector>
 
@@ -24,8 +25,8 @@ class VisibilityTruth {
   Visibility measure(const core::vision::RenderScene& view, std::size_t target, int hider_id);
 
  private:
-  std::vector<float> inv_depth_;       // one row of the target's interval
-  std::vector<std::uint16_t> winner_;  // plane index + 1; 0 = background
+  std::vector<float> inv_depth_;      // one row of the target's interval
+  std::vector<std::uint8_t> winner_;  // what won each pixel of the row (visibility_truth.cpp)
 };
 
 }  // namespace labmm::drivers::sim::world
