@@ -48,10 +48,32 @@ struct Clock {
 };
 namespace sw = labmm::drivers::sim::world;
 
+// What one Clock::now() adds to an interval it bounds: on this VM a thread-CPU clock read is a
+// system call (~1.3 µs; the vDSO serves only the wall clocks), and the world step it brackets
+// every 2 ms costs a few µs in free motion, so the reads would be ~20 % of the physics-only
+// figure. Measured here, in this process (the median of 15 rounds of 2000 back-to-back reads),
+// and subtracted from each timed step: an interval holds one read's worth (the end of the first,
+// the start of the second).
+double clock_read_s() {
+  std::vector<double> per_read;
+  for (int round = 0; round < 15; ++round) {
+    constexpr int kReads = 2000;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < kReads; ++i) {
+      (void)Clock::now();
+    }
+    const auto t1 = Clock::now();
+    per_read.push_back(std::chrono::duration<double>(t1 - t0).count() / (kReads + 1));
+  }
+  std::sort(per_read.begin(), per_read.end());
+  return per_read[per_read.size() / 2];
+}
+
 struct RunFigures {
   double sim_s = 0.0;
   double world_wall_s = 0.0;
   std::uint64_t frames = 0;
+  std::int64_t timed_steps = 0;  // intervals timed (each bounded by two clock reads)
   double solved_fraction = 0.0;  // of Bullet's sub-steps: contact or limit, the solver ran
 };
 
@@ -61,7 +83,8 @@ enum class Motion {
   kContact,  // the arm swept into the instruments: Bullet solves contact in many sub-steps
 };
 
-RunFigures run(const sw::Scenario& s, double seconds, bool camera, Motion motion) {
+RunFigures run(const sw::Scenario& s, double seconds, bool camera, Motion motion,
+               double clock_read) {
   sw::SimCell cell(s, 7);
   cell.set_camera_enabled(camera);
   labmm::drivers::ur::UrDriver ur({}, cell.ur_driver_streams());
@@ -111,7 +134,9 @@ RunFigures run(const sw::Scenario& s, double seconds, bool camera, Motion motion
     labmm::core::runtime::RgbdFrame image;
     (void)cell.camera().try_next(image);
     f.world_wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    ++f.timed_steps;
   }
+  f.world_wall_s -= clock_read * static_cast<double>(f.timed_steps);
   f.sim_s = static_cast<double>(cell.clock().now_ns()) * 1e-9;
   f.frames = cell.camera_renders();
   if (const auto* b = dynamic_cast<const sw::BulletPhysics*>(&cell.physics())) {
@@ -212,7 +237,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double seconds = 16.0;  // one period of the arm's wave
+  double seconds = 16.0;          // one period of the arm's wave
   std::string engine = "bullet";  // the default scene's engine
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
@@ -224,9 +249,11 @@ int main(int argc, char** argv) {
   s.physics.engine =
       engine == "bullet" ? sw::PhysicsEngine::kBullet : sw::PhysicsEngine::kKinematic;
 
-  const RunFigures physics = run(s, seconds, false, Motion::kClear);
-  const RunFigures physics_contact = run(s, seconds, false, Motion::kContact);
+  const double clock_read = clock_read_s();
+  const RunFigures physics = run(s, seconds, false, Motion::kClear, clock_read);
+  const RunFigures physics_contact = run(s, seconds, false, Motion::kContact, clock_read);
   const auto print_physics = [&] {
+    std::printf("RESULT sim_clock_read_us %.2f us\n", clock_read * 1e6);
     std::printf("RESULT sim_physics_realtime_factor %.1f x\n",
                 physics.sim_s / physics.world_wall_s);
     std::printf("RESULT sim_physics_solved_steps %.1f %%\n", 100.0 * physics.solved_fraction);
@@ -239,8 +266,8 @@ int main(int argc, char** argv) {
     print_physics();
     return 0;
   }
-  const RunFigures full = run(s, seconds, true, Motion::kClear);
-  const RunFigures full_contact = run(s, seconds, true, Motion::kContact);
+  const RunFigures full = run(s, seconds, true, Motion::kClear, clock_read);
+  const RunFigures full_contact = run(s, seconds, true, Motion::kContact, clock_read);
 
   // Render-only: the camera's frames from the start pose, one at a time.
   std::vector<double> frame_ms;
