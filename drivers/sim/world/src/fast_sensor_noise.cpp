@@ -1,12 +1,27 @@
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 
+// GCC 12's AVX-512 headers start some intrinsics from a self-initialised "undefined" vector,
+// which -Wuninitialized reports where they inline (a known false positive of those headers).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+
 #include <algorithm>
-#include <bit>
 #include <cmath>
 
 namespace labmm::drivers::sim::world {
 
 namespace {
+
+// The 16-point distribution a nibble picks: ±{2, 5, 7, 15, 16, 22, 30, 50}. Chosen (a search
+// over integers ≤ 63, so that two sums of two fit a signed byte) for the sum of four: mean 0,
+// variance 2221.5, kurtosis 3 + (3.0044 − 3)/4 = 3.001, P(|z| > 2) 0.0454 and P(|z| > 3)
+// 0.00272 (the normal's 0.0455, 0.0027), CDF within 0.0034 of Φ with continuity correction
+// (the Irwin–Hall sum of eight nibbles used before: 0.0035 and kurtosis 2.85, from 32 bits).
+constexpr std::array<std::int8_t, 16> kNormalTable = {-50, -30, -22, -16, -15, -7, -5, -2,
+                                                      2,   5,   7,   15,  16,  22,  30, 50};
 
 // SplitMix64's finaliser: derives the frame's two 32-bit keys from its 64-bit seed.
 std::uint64_t mix64(std::uint64_t z) {
@@ -16,98 +31,224 @@ std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31U);
 }
 
-// Two rounds of a 32-bit integer hash (xorshift-multiply, "lowbias32"'s constants) over the
-// value's index, keyed before each round: 32-bit multiplies vectorise (vpmulld), 64-bit ones do
-// not on AVX2. Keying twice, not once, keeps two frames' noise fields from being shifted copies
-// of each other (with a single additive key, frame b = frame a shifted by some index).
-inline std::uint32_t mix32(std::uint32_t x) {
+// One round of a 32-bit integer hash (xorshift-multiply, "lowbias32"'s constants) over an index
+// keyed multiplicatively (k0 odd): the inputs i·k0 + k1 are a different arithmetic progression
+// for every frame, not a shifted copy of another frame's (with a single additive key, frame b
+// would be frame a shifted by some index). 32-bit multiplies vectorise (vpmulld).
+constexpr std::uint32_t kMix1 = 0x7FEB352DU;
+constexpr std::uint32_t kMix2 = 0x846CA68BU;
+inline std::uint32_t hash32_once(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
+  std::uint32_t x = i * k0 + k1;
   x ^= x >> 16U;
-  x *= 0x7FEB352DU;
+  x *= kMix1;
   x ^= x >> 15U;
-  x *= 0x846CA68BU;
+  x *= kMix2;
   x ^= x >> 16U;
   return x;
 }
 
-// The depth noise's hash: the two rounds, each keyed.
-inline std::uint32_t hash32(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
-  return mix32(mix32(i ^ k0) ^ k1);
+// The normal deviate of 16 random bits, in units of 1 / kNormalSumSd (|n| ≤ 200).
+inline int normal16(std::uint32_t bits) {
+  return kNormalTable[bits & 0xFU] + kNormalTable[(bits >> 4U) & 0xFU] +
+         kNormalTable[(bits >> 8U) & 0xFU] + kNormalTable[(bits >> 12U) & 0xFU];
 }
 
-// One round of the same hash over an index keyed multiplicatively (k0 odd): the frame's inputs
-// i·k0 + k1 are a different arithmetic progression for every frame, not a shifted copy of
-// another frame's, so one round is enough for the colour noise (the depth keeps two rounds and
-// its quantile table).
-inline std::uint32_t hash32_once(std::uint32_t i, std::uint32_t k0, std::uint32_t k1) {
-  return mix32(i * k0 + k1);
+// vpmulhrsw of one lane: round(a·b / 2^15), halves up.
+inline int mulhrs(int a, int b) { return (a * b + 0x4000) >> 15; }
+
+// Everything a colour row needs besides its pixels.
+struct ColourRow {
+  const std::int16_t* column_c;  // the factor's column part per value of the row
+  int a_row;                     // the factor's row part
+  int bias_q;                    // bias · 2^ps + the half for rounding
+  int ps;                        // photometric shift
+  const std::int16_t* sigma_q;   // σ(level) / kNormalSumSd · 2^(8 + g)
+  int g;                         // noise shift
+  std::uint32_t first;           // the row's first value's index in the image
+  std::uint32_t k0;
+  std::uint32_t k1;
+};
+
+// One colour value, as every lane of the vector path computes it (16-bit lanes: the casts to
+// int16 are the lanes' wrap-around, which the shifts' choice keeps from happening).
+inline std::uint8_t colour_value(std::uint8_t in, int i, std::uint32_t pair_hash,
+                                 const ColourRow& r) {
+  // Photometric: level = round(in · factor + bias) in 2^-ps DN steps, saturating in 16 bits
+  // (saturation still clamps to 0 or 255 below, as the shifts keep 255 < 32767 >> ps).
+  const auto f = static_cast<std::int16_t>(r.a_row - r.column_c[i]);
+  const int scaled = mulhrs(in * 128, f);
+  const int t = std::clamp(scaled + r.bias_q, -32768, 32767) >> r.ps;
+  const int level = std::clamp(t, 0, 255);
+  // Noise: the value's half of its pair's hash (even index: low half).
+  const std::uint32_t bits = (r.first + static_cast<std::uint32_t>(i)) & 1U
+                                 ? pair_hash >> 16U
+                                 : pair_hash & 0xFFFFU;
+  const int noise = mulhrs(normal16(bits) * 128, r.sigma_q[level]);
+  const int half = r.g > 0 ? 1 << (r.g - 1) : 0;
+  return static_cast<std::uint8_t>(std::clamp(level + ((noise + half) >> r.g), 0, 255));
 }
 
-// A standard normal deviate from 32 random bits without a table: the sum of the word's eight
-// nibbles (Irwin–Hall of eight uniforms on 0..15: mean 60, variance 8·(16² − 1)/12 = 170),
-// centred and scaled to unit variance. Mean and variance are exact; the shape is the normal's
-// to a kurtosis of 2.85 (3 for the normal), cut at ±4.6σ, in steps of 0.077σ (far below the
-// 1 DN rounding that follows). Why not the quantile table: GCC emulates a table gather with
-// eight scalar loads per vector, which cost most of the pass.
-inline float nibble_normal(std::uint32_t h) {
-  std::uint32_t x = (h & 0x0F0F0F0FU) + ((h >> 4U) & 0x0F0F0F0FU);  // four bytes ≤ 30
-  x += x >> 16U;                                                    // two bytes ≤ 60
-  x += x >> 8U;                                                     // one byte ≤ 120
-  constexpr float kInvSd = 0.07669649888473704F;                    // 1 / √170
-  return static_cast<float>(static_cast<int>(x & 0xFFU) - 60) * kInvSd;
-}
-
-// √a for a ≥ 0 in plain float operations (they vectorise; std::sqrt's errno path does not): the
-// exponent-halving guess (within 4 %), then two Newton steps (0.08 %, then ~1 ulp). a below
-// 10⁻³⁰ (no noise at all) is taken as 10⁻³⁰: σ ~ 10⁻¹⁵ DN.
-inline float sqrt_positive(float a) {
-  const std::int32_t bits = std::max(std::bit_cast<std::int32_t>(a), 0x0DA24260);  // 1e-30f
-  const float x = std::bit_cast<float>(bits);
-  float y = std::bit_cast<float>((bits >> 1) + 0x1FBD1DF5);
-  y = 0.5F * (y + x / y);
-  y = 0.5F * (y + x / y);
-  return y;
-}
-
-// One row of colour values (3 per pixel): photometric then noise. `r2_row` is the row's
-// (y − cy)² / r²max, `first` the row's first value's index in the image. σ = √(read² + shot·level)
-// per value (a vector square root, correctly rounded in every clone: no table gather either; its
-// square root is sqrt_positive's, as std::sqrt with errno keeps GCC from vectorising).
-__attribute__((target_clones("avx2", "default"))) void colour_row(
-    std::uint8_t* __restrict row, int n, const float* __restrict column_r2, float r2_row,
-    float gain, float vignetting, float bias, float read2, float shot, std::uint32_t first,
-    std::uint32_t k0, std::uint32_t k1) {
-  for (int i = 0; i < n; ++i) {
-    const float factor = gain * (1.0F - vignetting * (column_r2[i] + r2_row));
-    const float s = static_cast<float>(row[i]) * factor + bias;
-    // Rounded to 8 bits (the camera's image before its noise), half up; clamped as integers
-    // (float compare-selects keep GCC from vectorising; |s| < 2^31 by far, so the conversion is
-    // exact where it matters).
-    const int level = std::clamp(static_cast<int>(s + 0.5F), 0, 255);
-    const float l = static_cast<float>(level);
-    const float sigma = sqrt_positive(read2 + shot * l);
-    const float v =
-        l + sigma * nibble_normal(hash32_once(first + static_cast<std::uint32_t>(i), k0, k1));
-    row[i] = static_cast<std::uint8_t>(std::clamp(static_cast<int>(v + 0.5F), 0, 255));
+// Values [from, to) of a colour row, one at a time (any x86-64, and the vector path's edges).
+void colour_span(std::uint8_t* row, int from, int to, const ColourRow& r) {
+  for (int i = from; i < to; ++i) {
+    const std::uint32_t pair = (r.first + static_cast<std::uint32_t>(i)) >> 1U;
+    row[i] = colour_value(row[i], i, hash32_once(pair, r.k0, r.k1), r);
   }
 }
 
-// One row of depth: the renderer's 0 (edge band, out of range) stays 0; elsewhere the true depth
-// with its scale bias and σ_Z = k·Z² (k = 0: no noise), dropped when 20 further bits of the hash
-// fall below `drop_below` (dropout · 2^20), kept within 100..10000 mm, rounded half up.
-__attribute__((target_clones("avx2", "default"))) void depth_row(
-    std::uint16_t* __restrict out, const float* __restrict z_true, int n, float scale, float k,
-    std::uint32_t drop_below, const float* __restrict quantiles, std::uint32_t first,
-    std::uint32_t k0, std::uint32_t k1) {
-  for (int i = 0; i < n; ++i) {
-    const std::uint32_t h = hash32(first + static_cast<std::uint32_t>(i), k0, k1);
-    float z = z_true[i] * scale;
-    z = z + z * z * k * quantiles[h & 0xFFFU];
-    const int mm = static_cast<int>(z * 1000.0F + 0.5F);  // z < 20 m: no overflow
-    // & not &&: no branches in the loop (it vectorises).
-    const bool keep = (out[i] != 0) & ((h >> 12U) >= drop_below) & (mm >= 100) & (mm <= 10000);
-    out[i] = static_cast<std::uint16_t>(keep ? mm : 0);
+// Everything a depth row needs besides its pixels.
+struct DepthRow {
+  float scale;              // 1 + scale bias
+  float k_sd;               // σ_Z / Z² per unit of the table normal: k / kNormalSumSd
+  std::uint32_t drop_below;  // dropout · 2^16
+  std::uint32_t first;
+  std::uint32_t k0;
+  std::uint32_t k1;
+};
+
+// One depth pixel: the renderer's 0 (edge band, out of range) stays 0; elsewhere the true depth
+// with its scale bias and σ_Z = k·Z², dropped when the hash's upper 16 bits fall below
+// `drop_below`, kept within 100..10000 mm, rounded half up. The float operations in this order,
+// with no contraction, in both paths.
+inline std::uint16_t depth_value(std::uint16_t measured, float z_true, std::uint32_t h,
+                                 const DepthRow& r) {
+  const float kn = static_cast<float>(normal16(h & 0xFFFFU)) * r.k_sd;
+  const float z = z_true * r.scale;
+  const float zn = z + (z * z) * kn;
+  const int mm = static_cast<int>(zn * 1000.0F + 0.5F);  // z < 20 m: no overflow
+  const bool keep = (measured != 0) & ((h >> 16U) >= r.drop_below) & (mm >= 100) & (mm <= 10000);
+  return static_cast<std::uint16_t>(keep ? mm : 0);
+}
+
+void depth_span(std::uint16_t* out, const float* z_true, int from, int to, const DepthRow& r) {
+  for (int i = from; i < to; ++i) {
+    const std::uint32_t h = hash32_once(r.first + static_cast<std::uint32_t>(i), r.k0, r.k1);
+    out[i] = depth_value(out[i], z_true[i], h, r);
   }
 }
+
+// ---- AVX-512 (F + BW): the same operations, 32 colour values or 16 depth pixels per step ----
+
+#define LABMM_AVX512 __attribute__((target("avx512f,avx512bw")))
+
+LABMM_AVX512 inline __m512i hash_lanes(__m512i x) {
+  x = _mm512_xor_si512(x, _mm512_srli_epi32(x, 16));
+  x = _mm512_mullo_epi32(x, _mm512_set1_epi32(static_cast<int>(kMix1)));
+  x = _mm512_xor_si512(x, _mm512_srli_epi32(x, 15));
+  x = _mm512_mullo_epi32(x, _mm512_set1_epi32(static_cast<int>(kMix2)));
+  return _mm512_xor_si512(x, _mm512_srli_epi32(x, 16));
+}
+
+// normal16 of both halves of each 32-bit lane, as 16-bit lanes (low half first): the nibbles
+// pick table bytes with vpshufb, vpmaddubsw adds them in pairs of bytes.
+LABMM_AVX512 inline __m512i normal_pairs(__m512i h, __m512i table) {
+  const __m512i nibble = _mm512_set1_epi8(0x0F);
+  const __m512i lo = _mm512_and_si512(h, nibble);
+  const __m512i hi = _mm512_and_si512(_mm512_srli_epi32(h, 4), nibble);
+  const __m512i sum = _mm512_add_epi8(_mm512_shuffle_epi8(table, lo),
+                                      _mm512_shuffle_epi8(table, hi));
+  return _mm512_maddubs_epi16(_mm512_set1_epi8(1), sum);
+}
+
+LABMM_AVX512 __m512i table_lanes() {
+  return _mm512_broadcast_i32x4(
+      _mm_loadu_si128(reinterpret_cast<const __m128i*>(kNormalTable.data())));
+}
+
+// The colour row from `from` (its value index even) in steps of 32; returns where it stopped.
+LABMM_AVX512 int colour_avx512(std::uint8_t* row, int from, int n, const ColourRow& r) {
+  const __m512i table = table_lanes();
+  const __m512i a_row = _mm512_set1_epi16(static_cast<std::int16_t>(r.a_row));
+  const __m512i bias = _mm512_set1_epi16(static_cast<std::int16_t>(r.bias_q));
+  const __m128i ps = _mm_cvtsi32_si128(r.ps);
+  const __m128i g = _mm_cvtsi32_si128(r.g);
+  const __m512i half = _mm512_set1_epi16(static_cast<std::int16_t>(r.g > 0 ? 1 << (r.g - 1) : 0));
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i top = _mm512_set1_epi16(255);
+  const __m512i bit6 = _mm512_set1_epi16(64);
+  const __m512i bit7 = _mm512_set1_epi16(128);
+  __m512i sigma[8];
+  for (int k = 0; k < 8; ++k) {
+    sigma[k] = _mm512_loadu_si512(r.sigma_q + 32 * k);
+  }
+  // The 16 pairs' hash inputs, (pair + j)·k0 + k1, advanced by 16·k0 per step.
+  const std::uint32_t pair0 = (r.first + static_cast<std::uint32_t>(from)) >> 1U;
+  __m512i key = _mm512_add_epi32(
+      _mm512_mullo_epi32(_mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(pair0)),
+                                          _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
+                                                            12, 13, 14, 15)),
+                         _mm512_set1_epi32(static_cast<int>(r.k0))),
+      _mm512_set1_epi32(static_cast<int>(r.k1)));
+  const __m512i step = _mm512_set1_epi32(static_cast<int>(16U * r.k0));
+  int i = from;
+  for (; i + 32 <= n; i += 32) {
+    const __m512i in =
+        _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + i)));
+    const __m512i f = _mm512_sub_epi16(a_row, _mm512_loadu_si512(r.column_c + i));
+    const __m512i scaled = _mm512_mulhrs_epi16(_mm512_slli_epi16(in, 7), f);
+    const __m512i t = _mm512_sra_epi16(_mm512_adds_epi16(scaled, bias), ps);
+    const __m512i level = _mm512_min_epi16(_mm512_max_epi16(t, zero), top);
+    // σ by level: four 64-entry word tables, then the level's bits 6 and 7 pick one.
+    const __m512i s0 = _mm512_permutex2var_epi16(sigma[0], level, sigma[1]);
+    const __m512i s1 = _mm512_permutex2var_epi16(sigma[2], level, sigma[3]);
+    const __m512i s2 = _mm512_permutex2var_epi16(sigma[4], level, sigma[5]);
+    const __m512i s3 = _mm512_permutex2var_epi16(sigma[6], level, sigma[7]);
+    const __mmask32 m6 = _mm512_test_epi16_mask(level, bit6);
+    const __mmask32 m7 = _mm512_test_epi16_mask(level, bit7);
+    const __m512i s = _mm512_mask_blend_epi16(m7, _mm512_mask_blend_epi16(m6, s0, s1),
+                                              _mm512_mask_blend_epi16(m6, s2, s3));
+    const __m512i normal = normal_pairs(hash_lanes(key), table);
+    key = _mm512_add_epi32(key, step);
+    const __m512i noise = _mm512_mulhrs_epi16(_mm512_slli_epi16(normal, 7), s);
+    const __m512i v = _mm512_add_epi16(level, _mm512_sra_epi16(_mm512_add_epi16(noise, half), g));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(row + i),
+                        _mm512_cvtusepi16_epi8(_mm512_max_epi16(v, zero)));
+  }
+  return i;
+}
+
+// The depth row from `from` in steps of 16; returns where it stopped.
+LABMM_AVX512 int depth_avx512(std::uint16_t* out, const float* z_true, int from, int n,
+                              const DepthRow& r) {
+  const __m512i table = table_lanes();
+  const __m512 scale = _mm512_set1_ps(r.scale);
+  const __m512 k_sd = _mm512_set1_ps(r.k_sd);
+  const __m512 thousand = _mm512_set1_ps(1000.0F);
+  const __m512 half = _mm512_set1_ps(0.5F);
+  const __m512i drop = _mm512_set1_epi32(static_cast<int>(r.drop_below));
+  const __m512i lo_mm = _mm512_set1_epi32(100);
+  const __m512i hi_mm = _mm512_set1_epi32(10000);
+  const std::uint32_t index0 = r.first + static_cast<std::uint32_t>(from);
+  __m512i key = _mm512_add_epi32(
+      _mm512_mullo_epi32(_mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(index0)),
+                                          _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
+                                                            12, 13, 14, 15)),
+                         _mm512_set1_epi32(static_cast<int>(r.k0))),
+      _mm512_set1_epi32(static_cast<int>(r.k1)));
+  const __m512i step = _mm512_set1_epi32(static_cast<int>(16U * r.k0));
+  int i = from;
+  for (; i + 16 <= n; i += 16) {
+    const __m512i h = hash_lanes(key);
+    key = _mm512_add_epi32(key, step);
+    // The low half's deviate, sign-extended from its 16-bit lane.
+    const __m512i pairs = normal_pairs(h, table);
+    const __m512i normal = _mm512_srai_epi32(_mm512_slli_epi32(pairs, 16), 16);
+    const __m512 kn = _mm512_mul_ps(_mm512_cvtepi32_ps(normal), k_sd);
+    const __m512 z = _mm512_mul_ps(_mm512_loadu_ps(z_true + i), scale);
+    const __m512 zn = _mm512_add_ps(z, _mm512_mul_ps(_mm512_mul_ps(z, z), kn));
+    const __m512i mm = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(zn, thousand), half));
+    const __m512i measured =
+        _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(out + i)));
+    const __mmask16 keep = _mm512_test_epi32_mask(measured, measured) &
+                           _mm512_cmpge_epu32_mask(_mm512_srli_epi32(h, 16), drop) &
+                           _mm512_cmpge_epi32_mask(mm, lo_mm) & _mm512_cmple_epi32_mask(mm, hi_mm);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i),
+                        _mm512_cvtepi32_epi16(_mm512_maskz_mov_epi32(keep, mm)));
+  }
+  return i;
+}
+
+#undef LABMM_AVX512
 
 }  // namespace
 
@@ -131,20 +272,58 @@ const std::array<float, 4096>& normal_quantiles() {
   return kTable;
 }
 
+bool FastSensorNoise::vector_path_available() {
+  static const bool kAvx512 =
+      __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512bw") != 0;
+  return kAvx512;
+}
+
+const std::array<std::int8_t, 16>& FastSensorNoise::normal_table() { return kNormalTable; }
+
 FastSensorNoise::FastSensorNoise(const NoiseLevels& levels) : levels_(levels) {
-  (void)normal_quantiles();
+  // The photometric shift: the largest (≤ 7) that keeps every factor's fixed point, and the
+  // row and column parts it is made of, within int16 (gain up to 127).
+  const double g = levels_.gain;
+  const double v = levels_.vignetting;
+  const double fmax = std::max({std::abs(g), std::abs(g * (1.0 - v)), std::abs(g * v), 1e-9});
+  photometric_shift_ = 7;
+  while (photometric_shift_ > 0 && fmax * std::ldexp(1.0, 8 + photometric_shift_) > 32767.0) {
+    --photometric_shift_;
+  }
+  // σ by level in fixed point: the noise shift is the largest (≤ 12) that keeps the largest σ
+  // within int16 (σ up to ~6000 DN; the scenario allows ~71).
+  std::array<double, 256> sigma{};
+  double sigma_max = 0.0;
+  for (std::size_t l = 0; l < sigma.size(); ++l) {
+    const double var = levels_.read_noise_dn * levels_.read_noise_dn +
+                       levels_.shot_noise_gain * static_cast<double>(l);
+    sigma[l] = std::sqrt(std::max(var, 0.0)) / kNormalSumSd;
+    sigma_max = std::max(sigma_max, sigma[l]);
+  }
+  noise_shift_ = 12;
+  while (noise_shift_ > 0 && sigma_max * std::ldexp(1.0, 8 + noise_shift_) > 32767.0) {
+    --noise_shift_;
+  }
+  for (std::size_t l = 0; l < sigma.size(); ++l) {
+    sigma_q_[l] = static_cast<std::int16_t>(
+        std::min(std::lround(sigma[l] * std::ldexp(1.0, 8 + noise_shift_)), 32767L));
+  }
 }
 
 void FastSensorNoise::build_vignette(int width, int height) {
-  // As the renderer's vignetting: r² from the image centre over the half-diagonal's square.
+  // As the renderer's vignetting: r² from the image centre over the half-diagonal's square; the
+  // column's part of the factor, gain·v·(x − cx)²/r²max, per colour value of a row.
   const double cx = (width - 1) * 0.5;
   const double cy = (height - 1) * 0.5;
   const double r2max = cx * cx + cy * cy;
-  column_r2_.resize(static_cast<std::size_t>(width) * 3);
+  const double unit = std::ldexp(1.0, 8 + photometric_shift_);
+  column_c_.resize(static_cast<std::size_t>(width) * 3);
   for (int x = 0; x < width; ++x) {
-    const auto f = static_cast<float>((x - cx) * (x - cx) / r2max);
-    for (int c = 0; c < 3; ++c) {
-      column_r2_[static_cast<std::size_t>(x) * 3 + static_cast<std::size_t>(c)] = f;
+    const double r2 = (x - cx) * (x - cx) / r2max;
+    const auto c = static_cast<std::int16_t>(
+        std::lround(levels_.gain * levels_.vignetting * r2 * unit));
+    for (int k = 0; k < 3; ++k) {
+      column_c_[static_cast<std::size_t>(x) * 3 + static_cast<std::size_t>(k)] = c;
     }
   }
   vignette_w_ = width;
@@ -154,7 +333,7 @@ void FastSensorNoise::build_vignette(int width, int height) {
 void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t seed) {
   const std::uint64_t kc = mix64(seed);
   const std::uint64_t kd = mix64(seed ^ 0xA5A5A5A5ULL);
-  const float* q = normal_quantiles().data();
+  const bool vector = !portable_only_ && vector_path_available();
   const int w = frame.colour.cols;
   const int h = frame.colour.rows;
   if (vignette_w_ != w || vignette_h_ != h) {
@@ -162,31 +341,54 @@ void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t se
   }
   const double cy = (h - 1) * 0.5;
   const double r2max = (w - 1) * 0.5 * (w - 1) * 0.5 + cy * cy;
-  const auto read2 = static_cast<float>(levels_.read_noise_dn * levels_.read_noise_dn);
-  const auto shot = static_cast<float>(levels_.shot_noise_gain);
+  const double unit = std::ldexp(1.0, 8 + photometric_shift_);
+  ColourRow r{};
+  r.column_c = column_c_.data();
+  r.ps = photometric_shift_;
+  r.bias_q = static_cast<int>(
+      std::clamp(std::lround(levels_.bias * std::ldexp(1.0, photometric_shift_)) +
+                     (photometric_shift_ > 0 ? 1L << (photometric_shift_ - 1) : 0L),
+                 -32768L, 32767L));
+  r.sigma_q = sigma_q_.data();
+  r.g = noise_shift_;
+  r.k0 = static_cast<std::uint32_t>(kc) | 1U;
+  r.k1 = static_cast<std::uint32_t>(kc >> 32U);
+  const int n = w * 3;
   for (int y = 0; y < h; ++y) {
-    const auto r2_row = static_cast<float>((y - cy) * (y - cy) / r2max);
-    colour_row(frame.colour.ptr<std::uint8_t>(y), w * 3, column_r2_.data(), r2_row,
-               static_cast<float>(levels_.gain), static_cast<float>(levels_.vignetting),
-               static_cast<float>(levels_.bias), read2, shot,
-               static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(w * 3),
-               static_cast<std::uint32_t>(kc) | 1U, static_cast<std::uint32_t>(kc >> 32U));
+    const double r2_row = (y - cy) * (y - cy) / r2max;
+    r.a_row = static_cast<int>(
+        std::lround(levels_.gain * (1.0 - levels_.vignetting * r2_row) * unit));
+    r.first = static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(n);
+    std::uint8_t* row = frame.colour.ptr<std::uint8_t>(y);
+    int i = 0;
+    if (vector) {
+      // The vector path starts at an even value index (a pair's first value).
+      i = std::min(static_cast<int>(r.first & 1U), n);
+      colour_span(row, 0, i, r);
+      i = colour_avx512(row, i, n, r);
+    }
+    colour_span(row, i, n, r);
   }
   if (!levels_.depth_noise && levels_.depth_dropout <= 0.0) {
     return;
   }
-  const auto k = static_cast<float>(levels_.depth_noise
-                                        ? levels_.depth_subpixel /
-                                              (levels_.depth_focal_px * levels_.depth_baseline_m)
-                                        : 0.0);
-  const auto drop_below = static_cast<std::uint32_t>(
-      std::ceil(std::clamp(levels_.depth_dropout, 0.0, 1.0) * 1048576.0));
-  const auto scale = static_cast<float>(levels_.depth_noise ? 1.0 + levels_.depth_scale_bias : 1.0);
+  const double k = levels_.depth_noise ? levels_.depth_subpixel /
+                                             (levels_.depth_focal_px * levels_.depth_baseline_m)
+                                       : 0.0;
+  DepthRow d{};
+  d.k_sd = static_cast<float>(k / kNormalSumSd);
+  d.drop_below = static_cast<std::uint32_t>(
+      std::ceil(std::clamp(levels_.depth_dropout, 0.0, 1.0) * 65536.0));
+  d.scale = static_cast<float>(levels_.depth_noise ? 1.0 + levels_.depth_scale_bias : 1.0);
+  d.k0 = static_cast<std::uint32_t>(kd) | 1U;
+  d.k1 = static_cast<std::uint32_t>(kd >> 32U);
   const int dw = frame.depth_mm.cols;
   for (int y = 0; y < frame.depth_mm.rows; ++y) {
-    depth_row(frame.depth_mm.ptr<std::uint16_t>(y), frame.depth_true_m.ptr<float>(y), dw, scale, k,
-              drop_below, q, static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(dw),
-              static_cast<std::uint32_t>(kd), static_cast<std::uint32_t>(kd >> 32U));
+    d.first = static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(dw);
+    std::uint16_t* out = frame.depth_mm.ptr<std::uint16_t>(y);
+    const float* z_true = frame.depth_true_m.ptr<float>(y);
+    const int i = vector ? depth_avx512(out, z_true, 0, dw, d) : 0;
+    depth_span(out, z_true, i, dw, d);
   }
 }
 

@@ -7,13 +7,16 @@
 // range), with a faster generator.
 //
 // The generator is counter-based: every value's random bits are a hash of (the frame's seed, the
-// value's index in the image), so no value depends on the one before, the loops have no serial
-// dependency and vectorise (built for AVX2 and for plain x86-64, picked at load time; both give
-// the same bytes: no FMA contraction, the same float operations lane by lane). Colour: one round
-// of a 32-bit hash per value, keyed multiplicatively, whose eight nibbles sum to a normal deviate
-// (Irwin–Hall of 8: exact mean and variance, kurtosis 2.85, cut at ±4.6σ; no table, so no
-// gathers). Depth: two rounds; a normal deviate from a 4096-entry table of the standard normal's
-// quantiles (12 bits; it differs from the normal only beyond ±3.4σ) and 20 bits for the dropout.
+// value's index in the image), so no value depends on the one before and the loops have no serial
+// dependency. A normal deviate takes 16 random bits: the sum of four table values picked by its
+// four nibbles, from a 16-point symmetric distribution chosen so that the sum has the normal's
+// mean, variance and kurtosis (3.001) and its CDF within 0.0034 of Φ (cut at ±4.24σ). One round
+// of a 32-bit hash gives two colour values, or one depth value and its 16 dropout bits.
+//
+// The colour pass is integer arithmetic in 16-bit fixed point (gain, vignetting and bias within
+// ~0.02 DN of the float model before rounding; σ by level from a 256-entry table), the depth pass
+// float (no FMA contraction). An AVX-512 (F+BW) path, picked at load time, and a portable path
+// for any x86-64 do the same operations lane by lane, so both give the same bytes (tested).
 // Deterministic for a given seed, whatever the pixels' order of evaluation.
 #include <array>
 #include <cstdint>
@@ -49,16 +52,34 @@ class FastSensorNoise {
   // renderer measured a depth (its edge band and the out-of-range pixels stay 0).
   void apply(core::vision::RenderedFrame& frame, std::uint64_t seed);
 
+  // For the tests: run the portable path even where the CPU has AVX-512 (the bytes must not
+  // change), and whether this CPU runs the vector path at all.
+  void set_portable_only(bool on) { portable_only_ = on; }
+  static bool vector_path_available();
+
+  // The 16 values a nibble picks (their sum over four nibbles is the normal deviate, in units of
+  // kNormalSumSd) and that sum's standard deviation, √(4·mean(t²)) = √2221.5.
+  static const std::array<std::int8_t, 16>& normal_table();
+  static constexpr double kNormalSumSd = 47.132791133137870;
+
  private:
   void build_vignette(int width, int height);
 
   NoiseLevels levels_;
-  std::vector<float> column_r2_;  // (x − cx)² / r²max per colour value of a row
+  bool portable_only_ = false;
+  // Photometric factor gain·(1 − v·r²) in units of 2^-(8 + photometric_shift_): per row
+  // A − C[x], C the column's part per colour value of a row.
+  int photometric_shift_ = 0;
+  std::vector<std::int16_t> column_c_;
   int vignette_w_ = 0;
   int vignette_h_ = 0;
+  // σ(level) / kNormalSumSd in units of 2^-(8 + noise_shift_) DN.
+  int noise_shift_ = 0;
+  std::array<std::int16_t, 256> sigma_q_{};
 };
 
-// The standard normal's quantiles at (i + 0.5) / 4096 (built once).
+// The standard normal's quantiles at (i + 0.5) / 4096 (built once): no longer used by
+// FastSensorNoise, kept for bench_sim's serial peer (the generator before the counter-based one).
 const std::array<float, 4096>& normal_quantiles();
 
 }  // namespace labmm::drivers::sim::world
