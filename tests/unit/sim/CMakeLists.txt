@@ -25,3 +25,6 @@ labmm_add_test(NAME fast_sensor_noise_test SOURCES fast_sensor_noise_test.cpp
 # LinearMath header (float64 build flags from PkgConfig::BULLET).
 labmm_add_test(NAME bullet_step_alloc_test SOURCES bullet_step_alloc_test.cpp LABELS unit
   LIBS labmm_sim PkgConfig::BULLET labmm_test_counting_allocator)
+# FastSensorNoise's two paths give the same bytes; its deviates' shape is normal (< 1 s).
+labmm_add_test(NAME fast_sensor_noise_paths_test SOURCES fast_sensor_noise_paths_test.cpp
+  LABELS unit LIBS labmm_sim)
