@@ -3,3 +3,5 @@
 labmm_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS labmm_sim)
 # bench_sim_physics: the free-motion path against every sub-step solved, side by side in one process.
 labmm_add_benchmark(NAME bench_sim_physics SOURCES bench_sim_physics.cpp LIBS labmm_sim)
+# bench_sensor_noise: FastSensorNoise's pass on the camera's frame, vector path beside portable.
+labmm_add_benchmark(NAME bench_sensor_noise SOURCES bench_sensor_noise.cpp LIBS labmm_sim)

@@ -1,5 +1,5 @@
-// FastSensorNoise beyond its models' first two moments: the AVX-512 path and the portable path (a
-// plain x86-64's) give the same bytes on random frames, sizes and levels; the colour and depth
+// FastSensorNoise beyond its models' first two moments: the AVX-512 and AVX2 paths give the
+// portable path's (a plain x86-64's) bytes on random frames, sizes and levels; the colour and depth
 // deviates are normal in shape (kurtosis, tails, CDF), which a sum of uniform nibbles or the
 // earlier Irwin–Hall of eight would fail; the two colour values that share one hash (its two
 // 16-bit halves) and values further apart are uncorrelated.
@@ -29,7 +29,9 @@ v::RenderedFrame flat_frame(int level, double z_m) {
   return f;
 }
 
-double phi(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+double phi(double x) {
+  return 0.5 * std::erfc(-x / std::sqrt(2.0));
+}
 
 // Shape of integer deviates d (σ_model before the 1 DN rounding): kurtosis, the fractions beyond
 // 2σ and 3σ, and the CDF's largest distance from the normal's at the half-integers.
@@ -84,9 +86,10 @@ void expect_normal(const Shape& s, double sigma_model, const char* what) {
   const double se = std::sqrt(sigma_model * sigma_model + 1.0 / 12.0);
   const double want2 = 2.0 * (1.0 - phi((std::floor(2.0 * sigma_model) + 0.5) / se));
   const double want3 = 2.0 * (1.0 - phi((std::floor(3.0 * sigma_model) + 0.5) / se));
-  std::printf("%s: sigma %.3f (model %.3f), kurtosis %.4f, beyond 2 sigma %.5f (normal %.5f), "
-              "beyond 3 sigma %.5f (normal %.5f), CDF error %.4f\n",
-              what, s.sigma, se, s.kurtosis, s.beyond2, want2, s.beyond3, want3, s.cdf_error);
+  std::printf(
+      "%s: sigma %.3f (model %.3f), kurtosis %.4f, beyond 2 sigma %.5f (normal %.5f), "
+      "beyond 3 sigma %.5f (normal %.5f), CDF error %.4f\n",
+      what, s.sigma, se, s.kurtosis, s.beyond2, want2, s.beyond3, want3, s.cdf_error);
   EXPECT_NEAR(s.sigma, se, 0.01 * se) << what;
   // Standard errors at ~300k samples: kurtosis 0.009, beyond 2σ 0.0004, beyond 3σ 0.0001.
   // Uniform nibbles summed (kurtosis 2.7) or eight of them (2.85) fail the first bound.
@@ -114,8 +117,9 @@ TEST(FastSensorNoisePaths, TheTableNormalHasUnitVarianceAndZeroMean) {
 }
 
 TEST(FastSensorNoisePaths, VectorAndPortablePathsGiveTheSameBytes) {
-  if (!sw::FastSensorNoise::vector_path_available()) {
-    GTEST_SKIP() << "no AVX-512 on this CPU: only the portable path runs";
+  using Path = sw::FastSensorNoise::Path;
+  if (sw::FastSensorNoise::best_path() == Path::kPortable) {
+    GTEST_SKIP() << "neither AVX-512 nor AVX2 on this CPU: only the portable path runs";
   }
   std::mt19937_64 rng(labmm::test::seed());
   const std::uint64_t cases = labmm::test::case_count(12);
@@ -141,24 +145,32 @@ TEST(FastSensorNoisePaths, VectorAndPortablePathsGiveTheSameBytes) {
     f.depth_mm.create(h, w, CV_16UC1);
     cv::randu(f.depth_mm, 0, 3);  // a third of the pixels invalid (0)
     const std::uint64_t seed = rng();
-    v::RenderedFrame a;
-    v::RenderedFrame b;
-    f.colour.copyTo(a.colour);
-    f.colour.copyTo(b.colour);
-    f.depth_mm.copyTo(a.depth_mm);
-    f.depth_mm.copyTo(b.depth_mm);
-    a.depth_true_m = f.depth_true_m;
-    b.depth_true_m = f.depth_true_m;
-    sw::FastSensorNoise vector(n);
+    v::RenderedFrame want;
+    f.colour.copyTo(want.colour);
+    f.depth_mm.copyTo(want.depth_mm);
+    want.depth_true_m = f.depth_true_m;
     sw::FastSensorNoise portable(n);
-    portable.set_portable_only(true);
-    vector.apply(a, seed);
-    portable.apply(b, seed);
-    EXPECT_EQ(cv::norm(a.colour, b.colour, cv::NORM_INF), 0.0) << "case " << c << " " << w << "x" << h;
-    EXPECT_EQ(cv::norm(a.depth_mm, b.depth_mm, cv::NORM_INF), 0.0)
-        << "case " << c << " " << w << "x" << h;
+    portable.set_path(Path::kPortable);
+    portable.apply(want, seed);
+    for (const Path p : {Path::kAvx512, Path::kAvx2}) {
+      if (!sw::FastSensorNoise::path_available(p)) {
+        continue;
+      }
+      v::RenderedFrame got;
+      f.colour.copyTo(got.colour);
+      f.depth_mm.copyTo(got.depth_mm);
+      got.depth_true_m = f.depth_true_m;
+      sw::FastSensorNoise vector(n);
+      vector.set_path(p);
+      vector.apply(got, seed);
+      const char* name = p == Path::kAvx512 ? "AVX-512" : "AVX2";
+      EXPECT_EQ(cv::norm(got.colour, want.colour, cv::NORM_INF), 0.0)
+          << name << ", case " << c << " " << w << "x" << h;
+      EXPECT_EQ(cv::norm(got.depth_mm, want.depth_mm, cv::NORM_INF), 0.0)
+          << name << ", case " << c << " " << w << "x" << h;
+    }
     // And the pass changed something (the comparison is not of two untouched frames).
-    EXPECT_GT(cv::norm(a.colour, f.colour, cv::NORM_INF), 0.0) << "case " << c;
+    EXPECT_GT(cv::norm(want.colour, f.colour, cv::NORM_INF), 0.0) << "case " << c;
   }
 }
 

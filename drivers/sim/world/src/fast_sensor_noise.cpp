@@ -21,7 +21,7 @@ namespace {
 // 0.00272 (the normal's 0.0455, 0.0027), CDF within 0.0034 of Φ with continuity correction
 // (the Irwin–Hall sum of eight nibbles used before: 0.0035 and kurtosis 2.85, from 32 bits).
 constexpr std::array<std::int8_t, 16> kNormalTable = {-50, -30, -22, -16, -15, -7, -5, -2,
-                                                      2,   5,   7,   15,  16,  22,  30, 50};
+                                                      2,   5,   7,   15,  16,  22, 30, 50};
 
 // SplitMix64's finaliser: derives the frame's two 32-bit keys from its 64-bit seed.
 std::uint64_t mix64(std::uint64_t z) {
@@ -47,14 +47,25 @@ inline std::uint32_t hash32_once(std::uint32_t i, std::uint32_t k0, std::uint32_
   return x;
 }
 
+// A byte's two nibbles' table values summed (the portable path's lookup: two per deviate, not
+// four; the same integers as the vector paths' nibble sums).
+constexpr std::array<std::int16_t, 256> kByteSums = [] {
+  std::array<std::int16_t, 256> t{};
+  for (std::size_t b = 0; b < t.size(); ++b) {
+    t[b] = static_cast<std::int16_t>(kNormalTable[b & 0xFU] + kNormalTable[b >> 4U]);
+  }
+  return t;
+}();
+
 // The normal deviate of 16 random bits, in units of 1 / kNormalSumSd (|n| ≤ 200).
 inline int normal16(std::uint32_t bits) {
-  return kNormalTable[bits & 0xFU] + kNormalTable[(bits >> 4U) & 0xFU] +
-         kNormalTable[(bits >> 8U) & 0xFU] + kNormalTable[(bits >> 12U) & 0xFU];
+  return kByteSums[bits & 0xFFU] + kByteSums[(bits >> 8U) & 0xFFU];
 }
 
 // vpmulhrsw of one lane: round(a·b / 2^15), halves up.
-inline int mulhrs(int a, int b) { return (a * b + 0x4000) >> 15; }
+inline int mulhrs(int a, int b) {
+  return (a * b + 0x4000) >> 15;
+}
 
 // Everything a colour row needs besides its pixels.
 struct ColourRow {
@@ -80,9 +91,8 @@ inline std::uint8_t colour_value(std::uint8_t in, int i, std::uint32_t pair_hash
   const int t = std::clamp(scaled + r.bias_q, -32768, 32767) >> r.ps;
   const int level = std::clamp(t, 0, 255);
   // Noise: the value's half of its pair's hash (even index: low half).
-  const std::uint32_t bits = (r.first + static_cast<std::uint32_t>(i)) & 1U
-                                 ? pair_hash >> 16U
-                                 : pair_hash & 0xFFFFU;
+  const std::uint32_t bits =
+      (r.first + static_cast<std::uint32_t>(i)) & 1U ? pair_hash >> 16U : pair_hash & 0xFFFFU;
   const int noise = mulhrs(normal16(bits) * 128, r.sigma_q[level]);
   const int half = r.g > 0 ? 1 << (r.g - 1) : 0;
   return static_cast<std::uint8_t>(std::clamp(level + ((noise + half) >> r.g), 0, 255));
@@ -90,16 +100,20 @@ inline std::uint8_t colour_value(std::uint8_t in, int i, std::uint32_t pair_hash
 
 // Values [from, to) of a colour row, one at a time (any x86-64, and the vector path's edges).
 void colour_span(std::uint8_t* row, int from, int to, const ColourRow& r) {
+  std::uint32_t h = 0;
   for (int i = from; i < to; ++i) {
-    const std::uint32_t pair = (r.first + static_cast<std::uint32_t>(i)) >> 1U;
-    row[i] = colour_value(row[i], i, hash32_once(pair, r.k0, r.k1), r);
+    const std::uint32_t index = r.first + static_cast<std::uint32_t>(i);
+    if (i == from || (index & 1U) == 0) {  // one hash per pair
+      h = hash32_once(index >> 1U, r.k0, r.k1);
+    }
+    row[i] = colour_value(row[i], i, h, r);
   }
 }
 
 // Everything a depth row needs besides its pixels.
 struct DepthRow {
-  float scale;              // 1 + scale bias
-  float k_sd;               // σ_Z / Z² per unit of the table normal: k / kNormalSumSd
+  float scale;               // 1 + scale bias
+  float k_sd;                // σ_Z / Z² per unit of the table normal: k / kNormalSumSd
   std::uint32_t drop_below;  // dropout · 2^16
   std::uint32_t first;
   std::uint32_t k0;
@@ -145,8 +159,8 @@ LABMM_AVX512 inline __m512i normal_pairs(__m512i h, __m512i table) {
   const __m512i nibble = _mm512_set1_epi8(0x0F);
   const __m512i lo = _mm512_and_si512(h, nibble);
   const __m512i hi = _mm512_and_si512(_mm512_srli_epi32(h, 4), nibble);
-  const __m512i sum = _mm512_add_epi8(_mm512_shuffle_epi8(table, lo),
-                                      _mm512_shuffle_epi8(table, hi));
+  const __m512i sum =
+      _mm512_add_epi8(_mm512_shuffle_epi8(table, lo), _mm512_shuffle_epi8(table, hi));
   return _mm512_maddubs_epi16(_mm512_set1_epi8(1), sum);
 }
 
@@ -174,10 +188,10 @@ LABMM_AVX512 int colour_avx512(std::uint8_t* row, int from, int n, const ColourR
   // The 16 pairs' hash inputs, (pair + j)·k0 + k1, advanced by 16·k0 per step.
   const std::uint32_t pair0 = (r.first + static_cast<std::uint32_t>(from)) >> 1U;
   __m512i key = _mm512_add_epi32(
-      _mm512_mullo_epi32(_mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(pair0)),
-                                          _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
-                                                            12, 13, 14, 15)),
-                         _mm512_set1_epi32(static_cast<int>(r.k0))),
+      _mm512_mullo_epi32(
+          _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(pair0)),
+                           _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)),
+          _mm512_set1_epi32(static_cast<int>(r.k0))),
       _mm512_set1_epi32(static_cast<int>(r.k1)));
   const __m512i step = _mm512_set1_epi32(static_cast<int>(16U * r.k0));
   int i = from;
@@ -220,10 +234,10 @@ LABMM_AVX512 int depth_avx512(std::uint16_t* out, const float* z_true, int from,
   const __m512i hi_mm = _mm512_set1_epi32(10000);
   const std::uint32_t index0 = r.first + static_cast<std::uint32_t>(from);
   __m512i key = _mm512_add_epi32(
-      _mm512_mullo_epi32(_mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(index0)),
-                                          _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
-                                                            12, 13, 14, 15)),
-                         _mm512_set1_epi32(static_cast<int>(r.k0))),
+      _mm512_mullo_epi32(
+          _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(index0)),
+                           _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)),
+          _mm512_set1_epi32(static_cast<int>(r.k0))),
       _mm512_set1_epi32(static_cast<int>(r.k1)));
   const __m512i step = _mm512_set1_epi32(static_cast<int>(16U * r.k0));
   int i = from;
@@ -250,6 +264,119 @@ LABMM_AVX512 int depth_avx512(std::uint16_t* out, const float* z_true, int from,
 
 #undef LABMM_AVX512
 
+// ---- AVX2: the same operations, 16 colour values or 8 depth pixels per step (σ by level
+// gathered from a 32-bit copy of the table: AVX2 has no word permute over 256 entries) ----
+
+#define LABMM_AVX2 __attribute__((target("avx2")))
+
+LABMM_AVX2 inline __m256i hash_lanes_avx2(__m256i x) {
+  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(static_cast<int>(kMix1)));
+  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 15));
+  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(static_cast<int>(kMix2)));
+  return _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+}
+
+LABMM_AVX2 inline __m256i normal_pairs_avx2(__m256i h, __m256i table) {
+  const __m256i nibble = _mm256_set1_epi8(0x0F);
+  const __m256i lo = _mm256_and_si256(h, nibble);
+  const __m256i hi = _mm256_and_si256(_mm256_srli_epi32(h, 4), nibble);
+  const __m256i sum =
+      _mm256_add_epi8(_mm256_shuffle_epi8(table, lo), _mm256_shuffle_epi8(table, hi));
+  return _mm256_maddubs_epi16(_mm256_set1_epi8(1), sum);
+}
+
+LABMM_AVX2 __m256i table_lanes_avx2() {
+  return _mm256_broadcastsi128_si256(
+      _mm_loadu_si128(reinterpret_cast<const __m128i*>(kNormalTable.data())));
+}
+
+LABMM_AVX2 __m256i first_keys_avx2(std::uint32_t index0, std::uint32_t k0, std::uint32_t k1) {
+  return _mm256_add_epi32(
+      _mm256_mullo_epi32(_mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(index0)),
+                                          _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)),
+                         _mm256_set1_epi32(static_cast<int>(k0))),
+      _mm256_set1_epi32(static_cast<int>(k1)));
+}
+
+LABMM_AVX2 int colour_avx2(std::uint8_t* row, int from, int n, const ColourRow& r,
+                           const std::int32_t* sigma32) {
+  const __m256i table = table_lanes_avx2();
+  const __m256i a_row = _mm256_set1_epi16(static_cast<std::int16_t>(r.a_row));
+  const __m256i bias = _mm256_set1_epi16(static_cast<std::int16_t>(r.bias_q));
+  const __m128i ps = _mm_cvtsi32_si128(r.ps);
+  const __m128i g = _mm_cvtsi32_si128(r.g);
+  const __m256i half = _mm256_set1_epi16(static_cast<std::int16_t>(r.g > 0 ? 1 << (r.g - 1) : 0));
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i top = _mm256_set1_epi16(255);
+  __m256i key = first_keys_avx2((r.first + static_cast<std::uint32_t>(from)) >> 1U, r.k0, r.k1);
+  const __m256i step = _mm256_set1_epi32(static_cast<int>(8U * r.k0));
+  int i = from;
+  for (; i + 16 <= n; i += 16) {
+    const __m256i in =
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i)));
+    const __m256i f = _mm256_sub_epi16(
+        a_row, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.column_c + i)));
+    const __m256i scaled = _mm256_mulhrs_epi16(_mm256_slli_epi16(in, 7), f);
+    const __m256i t = _mm256_sra_epi16(_mm256_adds_epi16(scaled, bias), ps);
+    const __m256i level = _mm256_min_epi16(_mm256_max_epi16(t, zero), top);
+    // σ by level: two 8-lane gathers; packs is per 128-bit half, the permute puts them in order.
+    const __m256i s_lo =
+        _mm256_i32gather_epi32(sigma32, _mm256_cvtepu16_epi32(_mm256_castsi256_si128(level)), 4);
+    const __m256i s_hi = _mm256_i32gather_epi32(
+        sigma32, _mm256_cvtepu16_epi32(_mm256_extracti128_si256(level, 1)), 4);
+    const __m256i s = _mm256_permute4x64_epi64(_mm256_packs_epi32(s_lo, s_hi), 0xD8);
+    const __m256i normal = normal_pairs_avx2(hash_lanes_avx2(key), table);
+    key = _mm256_add_epi32(key, step);
+    const __m256i noise = _mm256_mulhrs_epi16(_mm256_slli_epi16(normal, 7), s);
+    const __m256i v = _mm256_add_epi16(level, _mm256_sra_epi16(_mm256_add_epi16(noise, half), g));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row + i),
+                     _mm_packus_epi16(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1)));
+  }
+  return i;
+}
+
+LABMM_AVX2 int depth_avx2(std::uint16_t* out, const float* z_true, int from, int n,
+                          const DepthRow& r) {
+  const __m256i table = table_lanes_avx2();
+  const __m256 scale = _mm256_set1_ps(r.scale);
+  const __m256 k_sd = _mm256_set1_ps(r.k_sd);
+  const __m256 thousand = _mm256_set1_ps(1000.0F);
+  const __m256 half = _mm256_set1_ps(0.5F);
+  // Signed compares: h >> 16 ≤ 65535 and drop_below ≤ 65536, so x ≥ drop ⇔ x > drop − 1.
+  const __m256i drop_1 = _mm256_set1_epi32(static_cast<int>(r.drop_below) - 1);
+  const __m256i lo_mm = _mm256_set1_epi32(99);
+  const __m256i hi_mm = _mm256_set1_epi32(10001);
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i key = first_keys_avx2(r.first + static_cast<std::uint32_t>(from), r.k0, r.k1);
+  const __m256i step = _mm256_set1_epi32(static_cast<int>(8U * r.k0));
+  int i = from;
+  for (; i + 8 <= n; i += 8) {
+    const __m256i h = hash_lanes_avx2(key);
+    key = _mm256_add_epi32(key, step);
+    const __m256i pairs = normal_pairs_avx2(h, table);
+    const __m256i normal = _mm256_srai_epi32(_mm256_slli_epi32(pairs, 16), 16);
+    const __m256 kn = _mm256_mul_ps(_mm256_cvtepi32_ps(normal), k_sd);
+    const __m256 z = _mm256_mul_ps(_mm256_loadu_ps(z_true + i), scale);
+    const __m256 zn = _mm256_add_ps(z, _mm256_mul_ps(_mm256_mul_ps(z, z), kn));
+    const __m256i mm = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(zn, thousand), half));
+    const __m256i measured =
+        _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(out + i)));
+    const __m256i keep = _mm256_andnot_si256(
+        _mm256_cmpeq_epi32(measured, zero),
+        _mm256_and_si256(
+            _mm256_cmpgt_epi32(_mm256_srli_epi32(h, 16), drop_1),
+            _mm256_and_si256(_mm256_cmpgt_epi32(mm, lo_mm), _mm256_cmpgt_epi32(hi_mm, mm))));
+    const __m256i kept = _mm256_and_si256(mm, keep);
+    _mm_storeu_si128(
+        reinterpret_cast<__m128i*>(out + i),
+        _mm_packus_epi32(_mm256_castsi256_si128(kept), _mm256_extracti128_si256(kept, 1)));
+  }
+  return i;
+}
+
+#undef LABMM_AVX2
+
 }  // namespace
 
 const std::array<float, 4096>& normal_quantiles() {
@@ -272,13 +399,19 @@ const std::array<float, 4096>& normal_quantiles() {
   return kTable;
 }
 
-bool FastSensorNoise::vector_path_available() {
-  static const bool kAvx512 =
-      __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512bw") != 0;
-  return kAvx512;
+FastSensorNoise::Path FastSensorNoise::best_path() {
+  static const Path kBest = [] {
+    if (__builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512bw") != 0) {
+      return Path::kAvx512;
+    }
+    return __builtin_cpu_supports("avx2") != 0 ? Path::kAvx2 : Path::kPortable;
+  }();
+  return kBest;
 }
 
-const std::array<std::int8_t, 16>& FastSensorNoise::normal_table() { return kNormalTable; }
+const std::array<std::int8_t, 16>& FastSensorNoise::normal_table() {
+  return kNormalTable;
+}
 
 FastSensorNoise::FastSensorNoise(const NoiseLevels& levels) : levels_(levels) {
   // The photometric shift: the largest (≤ 7) that keeps every factor's fixed point, and the
@@ -307,6 +440,7 @@ FastSensorNoise::FastSensorNoise(const NoiseLevels& levels) : levels_(levels) {
   for (std::size_t l = 0; l < sigma.size(); ++l) {
     sigma_q_[l] = static_cast<std::int16_t>(
         std::min(std::lround(sigma[l] * std::ldexp(1.0, 8 + noise_shift_)), 32767L));
+    sigma_q32_[l] = sigma_q_[l];
   }
 }
 
@@ -320,8 +454,8 @@ void FastSensorNoise::build_vignette(int width, int height) {
   column_c_.resize(static_cast<std::size_t>(width) * 3);
   for (int x = 0; x < width; ++x) {
     const double r2 = (x - cx) * (x - cx) / r2max;
-    const auto c = static_cast<std::int16_t>(
-        std::lround(levels_.gain * levels_.vignetting * r2 * unit));
+    const auto c =
+        static_cast<std::int16_t>(std::lround(levels_.gain * levels_.vignetting * r2 * unit));
     for (int k = 0; k < 3; ++k) {
       column_c_[static_cast<std::size_t>(x) * 3 + static_cast<std::size_t>(k)] = c;
     }
@@ -333,7 +467,9 @@ void FastSensorNoise::build_vignette(int width, int height) {
 void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t seed) {
   const std::uint64_t kc = mix64(seed);
   const std::uint64_t kd = mix64(seed ^ 0xA5A5A5A5ULL);
-  const bool vector = !portable_only_ && vector_path_available();
+  // The requested path, or the fastest this CPU has if that is slower.
+  const Path path =
+      static_cast<int>(requested_) >= static_cast<int>(best_path()) ? requested_ : best_path();
   const int w = frame.colour.cols;
   const int h = frame.colour.rows;
   if (vignette_w_ != w || vignette_h_ != h) {
@@ -356,16 +492,17 @@ void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t se
   const int n = w * 3;
   for (int y = 0; y < h; ++y) {
     const double r2_row = (y - cy) * (y - cy) / r2max;
-    r.a_row = static_cast<int>(
-        std::lround(levels_.gain * (1.0 - levels_.vignetting * r2_row) * unit));
+    r.a_row =
+        static_cast<int>(std::lround(levels_.gain * (1.0 - levels_.vignetting * r2_row) * unit));
     r.first = static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(n);
     std::uint8_t* row = frame.colour.ptr<std::uint8_t>(y);
     int i = 0;
-    if (vector) {
-      // The vector path starts at an even value index (a pair's first value).
+    if (path != Path::kPortable) {
+      // The vector paths start at an even value index (a pair's first value).
       i = std::min(static_cast<int>(r.first & 1U), n);
       colour_span(row, 0, i, r);
-      i = colour_avx512(row, i, n, r);
+      i = path == Path::kAvx512 ? colour_avx512(row, i, n, r)
+                                : colour_avx2(row, i, n, r, sigma_q32_.data());
     }
     colour_span(row, i, n, r);
   }
@@ -377,8 +514,8 @@ void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t se
                                        : 0.0;
   DepthRow d{};
   d.k_sd = static_cast<float>(k / kNormalSumSd);
-  d.drop_below = static_cast<std::uint32_t>(
-      std::ceil(std::clamp(levels_.depth_dropout, 0.0, 1.0) * 65536.0));
+  d.drop_below =
+      static_cast<std::uint32_t>(std::ceil(std::clamp(levels_.depth_dropout, 0.0, 1.0) * 65536.0));
   d.scale = static_cast<float>(levels_.depth_noise ? 1.0 + levels_.depth_scale_bias : 1.0);
   d.k0 = static_cast<std::uint32_t>(kd) | 1U;
   d.k1 = static_cast<std::uint32_t>(kd >> 32U);
@@ -387,7 +524,9 @@ void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t se
     d.first = static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(dw);
     std::uint16_t* out = frame.depth_mm.ptr<std::uint16_t>(y);
     const float* z_true = frame.depth_true_m.ptr<float>(y);
-    const int i = vector ? depth_avx512(out, z_true, 0, dw, d) : 0;
+    const int i = path == Path::kAvx512 ? depth_avx512(out, z_true, 0, dw, d)
+                  : path == Path::kAvx2 ? depth_avx2(out, z_true, 0, dw, d)
+                                        : 0;
     depth_span(out, z_true, i, dw, d);
   }
 }

@@ -15,8 +15,9 @@
 //
 // The colour pass is integer arithmetic in 16-bit fixed point (gain, vignetting and bias within
 // ~0.02 DN of the float model before rounding; σ by level from a 256-entry table), the depth pass
-// float (no FMA contraction). An AVX-512 (F+BW) path, picked at load time, and a portable path
-// for any x86-64 do the same operations lane by lane, so both give the same bytes (tested).
+// float (no FMA contraction). An AVX-512 (F+BW) path and an AVX2 path, picked at load time, and
+// a portable path for any x86-64 do the same operations lane by lane, so all give the same bytes
+// (tested).
 // Deterministic for a given seed, whatever the pixels' order of evaluation.
 #include <array>
 #include <cstdint>
@@ -52,10 +53,14 @@ class FastSensorNoise {
   // renderer measured a depth (its edge band and the out-of-range pixels stay 0).
   void apply(core::vision::RenderedFrame& frame, std::uint64_t seed);
 
-  // For the tests: run the portable path even where the CPU has AVX-512 (the bytes must not
-  // change), and whether this CPU runs the vector path at all.
-  void set_portable_only(bool on) { portable_only_ = on; }
-  static bool vector_path_available();
+  // The code paths, fastest first; every one gives the same bytes. A pass runs the fastest this
+  // CPU has, or a slower one that a test or benchmark asks for (to compare the bytes or times).
+  enum class Path { kAvx512, kAvx2, kPortable };
+  static Path best_path();
+  static bool path_available(Path p) {
+    return static_cast<int>(p) >= static_cast<int>(best_path());
+  }
+  void set_path(Path p) { requested_ = p; }
 
   // The 16 values a nibble picks (their sum over four nibbles is the normal deviate, in units of
   // kNormalSumSd) and that sum's standard deviation, √(4·mean(t²)) = √2221.5.
@@ -66,7 +71,7 @@ class FastSensorNoise {
   void build_vignette(int width, int height);
 
   NoiseLevels levels_;
-  bool portable_only_ = false;
+  Path requested_ = Path::kAvx512;
   // Photometric factor gain·(1 − v·r²) in units of 2^-(8 + photometric_shift_): per row
   // A − C[x], C the column's part per colour value of a row.
   int photometric_shift_ = 0;
@@ -76,6 +81,7 @@ class FastSensorNoise {
   // σ(level) / kNormalSumSd in units of 2^-(8 + noise_shift_) DN.
   int noise_shift_ = 0;
   std::array<std::int16_t, 256> sigma_q_{};
+  std::array<std::int32_t, 256> sigma_q32_{};  // the same, for the AVX2 path's gathers
 };
 
 // The standard normal's quantiles at (i + 0.5) / 4096 (built once): no longer used by
