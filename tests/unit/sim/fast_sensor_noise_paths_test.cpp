@@ -238,3 +238,43 @@ TEST(FastSensorNoisePaths, ValuesSharingAHashAndFurtherApartAreUncorrelated) {
     }
   }
 }
+
+TEST(FastSensorNoisePaths, FixedPointPhotometryRoundsAsTheModel) {
+  // No noise: every value against the double model x·gain·(1 − v·r²) + bias. The 32-bit fixed
+  // point (the factor's row and column parts each in 2^-20) moves a value by at most
+  // 255 · 2^-20 ≈ 0.0002 DN before rounding, so (bar exact ties) it rounds as the model does.
+  // A 16-bit factor (2^-14, tried: ~0.024 DN) rounded 1 % of the values the other way.
+  std::mt19937_64 rng(labmm::test::seed());
+  for (const double gain : {1.2, 5.0}) {
+    sw::NoiseLevels n;
+    n.gain = gain;
+    n.bias = -7.3;
+    n.vignetting = 0.35;
+    sw::FastSensorNoise noise(n);
+    v::RenderedFrame f = flat_frame(0, 1.0);
+    cv::randu(f.colour, 0, 256);
+    const cv::Mat in = f.colour.clone();
+    noise.apply(f, rng());
+    const double cx = 639 * 0.5;
+    const double cy = 479 * 0.5;
+    double worst = 0.0;
+    std::int64_t off_by_rounding = 0;
+    for (int y = 0; y < 480; ++y) {
+      for (int x = 0; x < 640; ++x) {
+        const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (cx * cx + cy * cy);
+        for (int k = 0; k < 3; ++k) {
+          const double want = std::clamp(
+              in.at<cv::Vec3b>(y, x)[k] * gain * (1.0 - n.vignetting * r2) + n.bias, 0.0, 255.0);
+          const int got = f.colour.at<cv::Vec3b>(y, x)[k];
+          worst = std::max(worst, std::abs(got - want));
+          off_by_rounding += got != static_cast<int>(std::floor(want + 0.5)) ? 1 : 0;
+        }
+      }
+    }
+    const double fraction = static_cast<double>(off_by_rounding) / (640.0 * 480.0 * 3.0);
+    std::printf("gain %.1f: largest |out - model| %.4f DN, %.4f of values rounded the other way\n",
+                gain, worst, fraction);
+    EXPECT_LE(worst, 0.5 + 0.001);
+    EXPECT_LT(fraction, 0.0005);
+  }
+}

@@ -69,9 +69,9 @@ inline int mulhrs(int a, int b) {
 
 // Everything a colour row needs besides its pixels.
 struct ColourRow {
-  const std::int16_t* column_c;  // the factor's column part per value of the row
-  int a_row;                     // the factor's row part
-  int bias_q;                    // bias · 2^ps + the half for rounding
+  const std::int32_t* column_c;  // the factor's column part per value of the row, in 2^-ps
+  std::int32_t a_row;            // the factor's row part, in 2^-ps
+  std::int32_t bias_q;           // bias · 2^ps + the half for rounding
   int ps;                        // photometric shift
   const std::int16_t* sigma_q;   // σ(level) / kNormalSumSd · 2^(8 + g)
   int g;                         // noise shift
@@ -80,15 +80,12 @@ struct ColourRow {
   std::uint32_t k1;
 };
 
-// One colour value, as every lane of the vector path computes it (16-bit lanes: the casts to
-// int16 are the lanes' wrap-around, which the shifts' choice keeps from happening).
+// One colour value, as every lane of the vector paths computes it.
 inline std::uint8_t colour_value(std::uint8_t in, int i, std::uint32_t pair_hash,
                                  const ColourRow& r) {
-  // Photometric: level = round(in · factor + bias) in 2^-ps DN steps, saturating in 16 bits
-  // (saturation still clamps to 0 or 255 below, as the shifts keep 255 < 32767 >> ps).
-  const auto f = static_cast<std::int16_t>(r.a_row - r.column_c[i]);
-  const int scaled = mulhrs(in * 128, f);
-  const int t = std::clamp(scaled + r.bias_q, -32768, 32767) >> r.ps;
+  // Photometric in 32-bit fixed point: level = round(in · factor + bias), half up (the shift's
+  // choice keeps every term within int32: no wrap-around in any path).
+  const std::int32_t t = (in * (r.a_row - r.column_c[i]) + r.bias_q) >> r.ps;
   const int level = std::clamp(t, 0, 255);
   // Noise: the value's half of its pair's hash (even index: low half).
   const std::uint32_t bits =
@@ -172,9 +169,14 @@ LABMM_AVX512 __m512i table_lanes() {
 // The colour row from `from` (its value index even) in steps of 32; returns where it stopped.
 LABMM_AVX512 int colour_avx512(std::uint8_t* row, int from, int n, const ColourRow& r) {
   const __m512i table = table_lanes();
-  const __m512i a_row = _mm512_set1_epi16(static_cast<std::int16_t>(r.a_row));
-  const __m512i bias = _mm512_set1_epi16(static_cast<std::int16_t>(r.bias_q));
+  const __m512i a_row = _mm512_set1_epi32(r.a_row);
+  const __m512i bias = _mm512_set1_epi32(r.bias_q);
   const __m128i ps = _mm_cvtsi32_si128(r.ps);
+  // The low words of two vectors of 32-bit levels, in order (the levels fit 16 bits).
+  static constexpr std::array<std::int16_t, 32> kEven = {0,  2,  4,  6,  8,  10, 12, 14, 16, 18, 20,
+                                                         22, 24, 26, 28, 30, 32, 34, 36, 38, 40, 42,
+                                                         44, 46, 48, 50, 52, 54, 56, 58, 60, 62};
+  const __m512i even = _mm512_loadu_si512(kEven.data());
   const __m128i g = _mm_cvtsi32_si128(r.g);
   const __m512i half = _mm512_set1_epi16(static_cast<std::int16_t>(r.g > 0 ? 1 << (r.g - 1) : 0));
   const __m512i zero = _mm512_setzero_si512();
@@ -196,11 +198,17 @@ LABMM_AVX512 int colour_avx512(std::uint8_t* row, int from, int n, const ColourR
   const __m512i step = _mm512_set1_epi32(static_cast<int>(16U * r.k0));
   int i = from;
   for (; i + 32 <= n; i += 32) {
-    const __m512i in =
-        _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + i)));
-    const __m512i f = _mm512_sub_epi16(a_row, _mm512_loadu_si512(r.column_c + i));
-    const __m512i scaled = _mm512_mulhrs_epi16(_mm512_slli_epi16(in, 7), f);
-    const __m512i t = _mm512_sra_epi16(_mm512_adds_epi16(scaled, bias), ps);
+    const __m512i in_lo =
+        _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i)));
+    const __m512i in_hi =
+        _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i + 16)));
+    const __m512i f_lo = _mm512_sub_epi32(a_row, _mm512_loadu_si512(r.column_c + i));
+    const __m512i f_hi = _mm512_sub_epi32(a_row, _mm512_loadu_si512(r.column_c + i + 16));
+    const __m512i t_lo =
+        _mm512_sra_epi32(_mm512_add_epi32(_mm512_mullo_epi32(in_lo, f_lo), bias), ps);
+    const __m512i t_hi =
+        _mm512_sra_epi32(_mm512_add_epi32(_mm512_mullo_epi32(in_hi, f_hi), bias), ps);
+    const __m512i t = _mm512_permutex2var_epi16(t_lo, even, t_hi);
     const __m512i level = _mm512_min_epi16(_mm512_max_epi16(t, zero), top);
     // σ by level: four 64-entry word tables, then the level's bits 6 and 7 pick one.
     const __m512i s0 = _mm512_permutex2var_epi16(sigma[0], level, sigma[1]);
@@ -302,8 +310,8 @@ LABMM_AVX2 __m256i first_keys_avx2(std::uint32_t index0, std::uint32_t k0, std::
 LABMM_AVX2 int colour_avx2(std::uint8_t* row, int from, int n, const ColourRow& r,
                            const std::int32_t* sigma32) {
   const __m256i table = table_lanes_avx2();
-  const __m256i a_row = _mm256_set1_epi16(static_cast<std::int16_t>(r.a_row));
-  const __m256i bias = _mm256_set1_epi16(static_cast<std::int16_t>(r.bias_q));
+  const __m256i a_row = _mm256_set1_epi32(r.a_row);
+  const __m256i bias = _mm256_set1_epi32(r.bias_q);
   const __m128i ps = _mm_cvtsi32_si128(r.ps);
   const __m128i g = _mm_cvtsi32_si128(r.g);
   const __m256i half = _mm256_set1_epi16(static_cast<std::int16_t>(r.g > 0 ? 1 << (r.g - 1) : 0));
@@ -313,12 +321,20 @@ LABMM_AVX2 int colour_avx2(std::uint8_t* row, int from, int n, const ColourRow& 
   const __m256i step = _mm256_set1_epi32(static_cast<int>(8U * r.k0));
   int i = from;
   for (; i + 16 <= n; i += 16) {
-    const __m256i in =
-        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i)));
-    const __m256i f = _mm256_sub_epi16(
+    const __m256i in_lo =
+        _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + i)));
+    const __m256i in_hi =
+        _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + i + 8)));
+    const __m256i f_lo = _mm256_sub_epi32(
         a_row, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.column_c + i)));
-    const __m256i scaled = _mm256_mulhrs_epi16(_mm256_slli_epi16(in, 7), f);
-    const __m256i t = _mm256_sra_epi16(_mm256_adds_epi16(scaled, bias), ps);
+    const __m256i f_hi = _mm256_sub_epi32(
+        a_row, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.column_c + i + 8)));
+    const __m256i t_lo =
+        _mm256_sra_epi32(_mm256_add_epi32(_mm256_mullo_epi32(in_lo, f_lo), bias), ps);
+    const __m256i t_hi =
+        _mm256_sra_epi32(_mm256_add_epi32(_mm256_mullo_epi32(in_hi, f_hi), bias), ps);
+    // The levels fit 16 bits (packs does not saturate them); packs is per 128-bit half.
+    const __m256i t = _mm256_permute4x64_epi64(_mm256_packs_epi32(t_lo, t_hi), 0xD8);
     const __m256i level = _mm256_min_epi16(_mm256_max_epi16(t, zero), top);
     // σ by level: two 8-lane gathers; packs is per 128-bit half, the permute puts them in order.
     const __m256i s_lo =
@@ -414,13 +430,17 @@ const std::array<std::int8_t, 16>& FastSensorNoise::normal_table() {
 }
 
 FastSensorNoise::FastSensorNoise(const NoiseLevels& levels) : levels_(levels) {
-  // The photometric shift: the largest (≤ 7) that keeps every factor's fixed point, and the
-  // row and column parts it is made of, within int16 (gain up to 127).
+  // The photometric shift: the largest (≤ 20: 2^-20 of the factor, 0.0003 DN at 255) that keeps
+  // 255 · factor + bias + the rounding, and the factor's row and column parts, within int32
+  // (ps = 20 up to gain ~7; the scenario allows 5).
   const double g = levels_.gain;
   const double v = levels_.vignetting;
-  const double fmax = std::max({std::abs(g), std::abs(g * (1.0 - v)), std::abs(g * v), 1e-9});
-  photometric_shift_ = 7;
-  while (photometric_shift_ > 0 && fmax * std::ldexp(1.0, 8 + photometric_shift_) > 32767.0) {
+  const double fmax = std::max({std::abs(g), std::abs(g * (1.0 - v)), std::abs(g * v)});
+  photometric_shift_ = 20;
+  while (photometric_shift_ > 1 &&
+         (255.0 * fmax + std::abs(levels_.bias) + 2.0) * std::ldexp(1.0, photometric_shift_) +
+                 512.0 >
+             2147483647.0) {
     --photometric_shift_;
   }
   // σ by level in fixed point: the noise shift is the largest (≤ 12) that keeps the largest σ
@@ -450,12 +470,12 @@ void FastSensorNoise::build_vignette(int width, int height) {
   const double cx = (width - 1) * 0.5;
   const double cy = (height - 1) * 0.5;
   const double r2max = cx * cx + cy * cy;
-  const double unit = std::ldexp(1.0, 8 + photometric_shift_);
+  const double unit = std::ldexp(1.0, photometric_shift_);
   column_c_.resize(static_cast<std::size_t>(width) * 3);
   for (int x = 0; x < width; ++x) {
     const double r2 = (x - cx) * (x - cx) / r2max;
     const auto c =
-        static_cast<std::int16_t>(std::lround(levels_.gain * levels_.vignetting * r2 * unit));
+        static_cast<std::int32_t>(std::lround(levels_.gain * levels_.vignetting * r2 * unit));
     for (int k = 0; k < 3; ++k) {
       column_c_[static_cast<std::size_t>(x) * 3 + static_cast<std::size_t>(k)] = c;
     }
@@ -477,14 +497,12 @@ void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t se
   }
   const double cy = (h - 1) * 0.5;
   const double r2max = (w - 1) * 0.5 * (w - 1) * 0.5 + cy * cy;
-  const double unit = std::ldexp(1.0, 8 + photometric_shift_);
+  const double unit = std::ldexp(1.0, photometric_shift_);
   ColourRow r{};
   r.column_c = column_c_.data();
   r.ps = photometric_shift_;
-  r.bias_q = static_cast<int>(
-      std::clamp(std::lround(levels_.bias * std::ldexp(1.0, photometric_shift_)) +
-                     (photometric_shift_ > 0 ? 1L << (photometric_shift_ - 1) : 0L),
-                 -32768L, 32767L));
+  r.bias_q = static_cast<std::int32_t>(std::lround(levels_.bias * unit) +
+                                       (1L << (photometric_shift_ - 1)));
   r.sigma_q = sigma_q_.data();
   r.g = noise_shift_;
   r.k0 = static_cast<std::uint32_t>(kc) | 1U;
@@ -492,8 +510,8 @@ void FastSensorNoise::apply(core::vision::RenderedFrame& frame, std::uint64_t se
   const int n = w * 3;
   for (int y = 0; y < h; ++y) {
     const double r2_row = (y - cy) * (y - cy) / r2max;
-    r.a_row =
-        static_cast<int>(std::lround(levels_.gain * (1.0 - levels_.vignetting * r2_row) * unit));
+    r.a_row = static_cast<std::int32_t>(
+        std::lround(levels_.gain * (1.0 - levels_.vignetting * r2_row) * unit));
     r.first = static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(n);
     std::uint8_t* row = frame.colour.ptr<std::uint8_t>(y);
     int i = 0;

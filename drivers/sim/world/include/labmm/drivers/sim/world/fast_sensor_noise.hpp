@@ -13,12 +13,12 @@
 // mean, variance and kurtosis (3.001) and its CDF within 0.0034 of Φ (cut at ±4.24σ). One round
 // of a 32-bit hash gives two colour values, or one depth value and its 16 dropout bits.
 //
-// The colour pass is integer arithmetic in 16-bit fixed point (gain, vignetting and bias within
-// ~0.02 DN of the float model before rounding; σ by level from a 256-entry table), the depth pass
-// float (no FMA contraction). An AVX-512 (F+BW) path and an AVX2 path, picked at load time, and
-// a portable path for any x86-64 do the same operations lane by lane, so all give the same bytes
-// (tested).
-// Deterministic for a given seed, whatever the pixels' order of evaluation.
+// The colour pass is integer arithmetic: gain, vignetting and bias in 32-bit fixed point (within
+// 0.001 DN of the model before rounding), the noise in 16-bit (σ by level from a 256-entry table,
+// σ·n by vpmulhrsw); the depth pass is float (no FMA contraction). An AVX-512 (F+BW) path and an
+// AVX2 path, picked at load time, and a portable path for any x86-64 do the same operations lane by
+// lane, so all give the same bytes (tested). Deterministic for a given seed, whatever the pixels'
+// order of evaluation.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -72,10 +72,10 @@ class FastSensorNoise {
 
   NoiseLevels levels_;
   Path requested_ = Path::kAvx512;
-  // Photometric factor gain·(1 − v·r²) in units of 2^-(8 + photometric_shift_): per row
-  // A − C[x], C the column's part per colour value of a row.
+  // Photometric factor gain·(1 − v·r²) in units of 2^-photometric_shift_: per row A − C[x], C
+  // the column's part per colour value of a row.
   int photometric_shift_ = 0;
-  std::vector<std::int16_t> column_c_;
+  std::vector<std::int32_t> column_c_;
   int vignette_w_ = 0;
   int vignette_h_ = 0;
   // σ(level) / kNormalSumSd in units of 2^-(8 + noise_shift_) DN.
