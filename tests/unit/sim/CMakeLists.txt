@@ -25,6 +25,8 @@ labmm_add_test(NAME fast_sensor_noise_test SOURCES fast_sensor_noise_test.cpp
 # LinearMath header (float64 build flags from PkgConfig::BULLET).
 labmm_add_test(NAME bullet_step_alloc_test SOURCES bullet_step_alloc_test.cpp LABELS unit
   LIBS labmm_sim PkgConfig::BULLET labmm_test_counting_allocator)
-# FastSensorNoise's two paths give the same bytes; its deviates' shape is normal (< 1 s).
+# FastSensorNoise's vector paths give the portable path's bytes; its deviates' shape is normal;
+# its fixed-point photometry rounds as the model (< 1 s). Also in the sanitizer trees: ASan sees
+# the vector paths' loads on odd sizes, UBSan the portable path's integer arithmetic.
 labmm_add_test(NAME fast_sensor_noise_paths_test SOURCES fast_sensor_noise_paths_test.cpp
-  LABELS unit LIBS labmm_sim)
+  LABELS unit LIBS labmm_sim SANITIZE)
