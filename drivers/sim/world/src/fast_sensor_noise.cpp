@@ -240,6 +240,7 @@ LABMM_AVX512 int depth_avx512(std::uint16_t* out, const float* z_true, int from,
   const __m512i drop = _mm512_set1_epi32(static_cast<int>(r.drop_below));
   const __m512i lo_mm = _mm512_set1_epi32(100);
   const __m512i hi_mm = _mm512_set1_epi32(10000);
+  const __m512i low_word = _mm512_set1_epi32(1);
   const std::uint32_t index0 = r.first + static_cast<std::uint32_t>(from);
   __m512i key = _mm512_add_epi32(
       _mm512_mullo_epi32(
@@ -252,9 +253,8 @@ LABMM_AVX512 int depth_avx512(std::uint16_t* out, const float* z_true, int from,
   for (; i + 16 <= n; i += 16) {
     const __m512i h = hash_lanes(key);
     key = _mm512_add_epi32(key, step);
-    // The low half's deviate, sign-extended from its 16-bit lane.
-    const __m512i pairs = normal_pairs(h, table);
-    const __m512i normal = _mm512_srai_epi32(_mm512_slli_epi32(pairs, 16), 16);
+    // The low half's deviate, sign-extended from its 16-bit lane (vpmaddwd: low · 1 + high · 0).
+    const __m512i normal = _mm512_madd_epi16(normal_pairs(h, table), low_word);
     const __m512 kn = _mm512_mul_ps(_mm512_cvtepi32_ps(normal), k_sd);
     const __m512 z = _mm512_mul_ps(_mm512_loadu_ps(z_true + i), scale);
     const __m512 zn = _mm512_add_ps(z, _mm512_mul_ps(_mm512_mul_ps(z, z), kn));
