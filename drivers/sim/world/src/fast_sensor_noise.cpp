@@ -370,8 +370,8 @@ LABMM_AVX2 int depth_avx2(std::uint16_t* out, const float* z_true, int from, int
   for (; i + 8 <= n; i += 8) {
     const __m256i h = hash_lanes_avx2(key);
     key = _mm256_add_epi32(key, step);
-    const __m256i pairs = normal_pairs_avx2(h, table);
-    const __m256i normal = _mm256_srai_epi32(_mm256_slli_epi32(pairs, 16), 16);
+    // The low half's deviate, sign-extended (vpmaddwd: low · 1 + high · 0).
+    const __m256i normal = _mm256_madd_epi16(normal_pairs_avx2(h, table), _mm256_set1_epi32(1));
     const __m256 kn = _mm256_mul_ps(_mm256_cvtepi32_ps(normal), k_sd);
     const __m256 z = _mm256_mul_ps(_mm256_loadu_ps(z_true + i), scale);
     const __m256 zn = _mm256_add_ps(z, _mm256_mul_ps(_mm256_mul_ps(z, z), kn));
