@@ -3,3 +3,5 @@
 labmm_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS labmm_sim)
 # bench_sim_physics: the free-motion path against every sub-step solved, side by side in one process.
 labmm_add_benchmark(NAME bench_sim_physics SOURCES bench_sim_physics.cpp LIBS labmm_sim)
+# bench_plane_renderer: the wrist camera's renderer alone on three views (median, frame digests).
+labmm_add_benchmark(NAME bench_plane_renderer SOURCES bench_plane_renderer.cpp LIBS labmm_sim)
