@@ -95,24 +95,45 @@ __attribute__((target("avx2"), always_inline)) inline __m256i lerp(__m256i a, __
   return _mm256_srli_epi16(_mm256_add_epi16(s, half), 8);
 }
 
+// Four pixels' texel pairs (a texel and its right-hand neighbour, one 64-bit load each) from
+// `base` at the texel offsets o[0..3], as [a0 a1 a2 a3 | b0 b1 b2 b3] (`split` reorders the
+// loaded [a0 b0 a1 b1 | a2 b2 a3 b3]).
+__attribute__((target("avx2"), always_inline)) inline __m256i pairs(const unsigned char* base,
+                                                                    const std::int32_t* o,
+                                                                    __m256i split) {
+  auto at = [base](std::int32_t k) {
+    return _mm_loadl_epi64(
+        reinterpret_cast<const __m128i*>(base + 4 * static_cast<std::ptrdiff_t>(k)));
+  };
+  const __m128i p01 = _mm_unpacklo_epi64(at(o[0]), at(o[1]));
+  const __m128i p23 = _mm_unpacklo_epi64(at(o[2]), at(o[3]));
+  return _mm256_permutevar8x32_epi32(_mm256_setr_m128i(p01, p23), split);
+}
+
 __attribute__((target("avx2"))) int blend_avx2(const PackedTexture::Level& t,
                                                const std::int32_t* texel, const std::int32_t* fx,
                                                const std::int32_t* fy, int n, unsigned char* out) {
   const auto* tex = reinterpret_cast<const int*>(t.bgrx.data());
-  const __m256i below = _mm256_set1_epi32(t.stride);
-  const __m256i one = _mm256_set1_epi32(1);
   const __m256i zero = _mm256_setzero_si256();
   // B G R x of four pixels → B G R of four pixels in the lane's first 12 bytes.
   const __m256i pack3 = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0,
                                          1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  // Zen 4's vpgatherdd is slow (one element per cycle or worse); each pixel's two horizontal
+  // neighbours are adjacent, so one 64-bit load fetches both, and two loads per pixel (upper and
+  // lower texel rows) replace four gathered elements.
+  const auto* tex8 = reinterpret_cast<const unsigned char*>(tex);
+  const std::ptrdiff_t below_bytes = static_cast<std::ptrdiff_t>(t.stride) * 4;
+  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
   int i = 0;
   for (; i + 10 <= n; i += 8) {
-    const __m256i off = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(texel + i));
-    const __m256i a = _mm256_i32gather_epi32(tex, off, 4);
-    const __m256i b = _mm256_i32gather_epi32(tex, _mm256_add_epi32(off, one), 4);
-    const __m256i off2 = _mm256_add_epi32(off, below);
-    const __m256i c = _mm256_i32gather_epi32(tex, off2, 4);
-    const __m256i d = _mm256_i32gather_epi32(tex, _mm256_add_epi32(off2, one), 4);
+    const __m256i top_lo = pairs(tex8, texel + i, split);
+    const __m256i top_hi = pairs(tex8, texel + i + 4, split);
+    const __m256i bot_lo = pairs(tex8 + below_bytes, texel + i, split);
+    const __m256i bot_hi = pairs(tex8 + below_bytes, texel + i + 4, split);
+    const __m256i a = _mm256_permute2x128_si256(top_lo, top_hi, 0x20);
+    const __m256i b = _mm256_permute2x128_si256(top_lo, top_hi, 0x31);
+    const __m256i c = _mm256_permute2x128_si256(bot_lo, bot_hi, 0x20);
+    const __m256i d = _mm256_permute2x128_si256(bot_lo, bot_hi, 0x31);
     // Each pixel's weight in its four 16-bit channels: (w | w << 16) per pixel, then pixel
     // pairs as unpack{lo,hi}_epi8 order them (pixels 0, 1 | 2, 3 per 128-bit lane).
     const __m256i wx32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fx + i));
