@@ -25,3 +25,8 @@ labmm_add_test(NAME fast_sensor_noise_test SOURCES fast_sensor_noise_test.cpp
 # LinearMath header (float64 build flags from PkgConfig::BULLET).
 labmm_add_test(NAME bullet_step_alloc_test SOURCES bullet_step_alloc_test.cpp LABELS unit
   LIBS labmm_sim PkgConfig::BULLET labmm_test_counting_allocator)
+# The renderer's row-at-a-time blur gives cv::GaussianBlur's bytes (internal header, < 1 s).
+labmm_add_test(NAME row_blur_test SOURCES row_blur_test.cpp LABELS unit LIBS labmm_sim)
+if(TARGET row_blur_test)
+  target_include_directories(row_blur_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sim/world/src)
+endif()

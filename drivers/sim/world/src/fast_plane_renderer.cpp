@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 
 #include "packed_texture.hpp"
 #include "plane_raster.hpp"
+#include "row_blur.hpp"
 
 namespace labmm::drivers::sim::world {
 
@@ -63,15 +65,20 @@ void blend_scalar(const PackedTexture::Level& t, const std::int32_t* texel, cons
                   const std::int32_t* fy, int i0, int n, unsigned char* out) {
   constexpr std::uint64_t kHalf = 0x0000'0080'0080'0080ULL;
   constexpr std::uint64_t kMask = 0x0000'00FF'00FF'00FFULL;
-  const std::uint64_t* tex = t.texels.data();
+  // From the B G R 0 bytes (the vector path's copy: one texture in the cache, not two).
+  const std::uint32_t* tex = t.bgrx.data();
   const auto below = static_cast<std::size_t>(t.stride);
+  auto fields = [](std::uint32_t x) {
+    return (x & 0xFFULL) | ((x & 0xFF00ULL) << 8U) | ((x & 0xFF0000ULL) << 16U);
+  };
   for (int i = i0; i < n; ++i) {
-    const std::uint64_t* p = tex + texel[i];
+    const std::uint32_t* p = tex + texel[i];
     const auto wx = static_cast<std::uint64_t>(fx[i]);
     const auto wy = static_cast<std::uint64_t>(fy[i]);
-    const std::uint64_t top = (((p[0] * (256U - wx) + p[1] * wx) + kHalf) >> 8U) & kMask;
+    const std::uint64_t top =
+        (((fields(p[0]) * (256U - wx) + fields(p[1]) * wx) + kHalf) >> 8U) & kMask;
     const std::uint64_t bottom =
-        (((p[below] * (256U - wx) + p[below + 1] * wx) + kHalf) >> 8U) & kMask;
+        (((fields(p[below]) * (256U - wx) + fields(p[below + 1]) * wx) + kHalf) >> 8U) & kMask;
     const std::uint64_t c = (((top * (256U - wy) + bottom * wy) + kHalf) >> 8U) & kMask;
     unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
     o[0] = static_cast<unsigned char>(c);
@@ -83,8 +90,8 @@ void blend_scalar(const PackedTexture::Level& t, const std::int32_t* texel, cons
 // The same blend, eight pixels at a time with AVX2 gathers of B, G, R, 0 texels (the scalar
 // multiplies were the run's cost: six per pixel). The same integer operations per channel as
 // blend_scalar, so both give the same bytes. Each step stores 28 bytes for 8 pixels' 24 (the last
-// 4 are the next pixel's, rewritten after), so it stops 2 pixels before the run's end; returns
-// the first pixel it left to blend_scalar.
+// 4 are the next pixel's, rewritten after), so the run's last 2..9 pixels go through a buffer;
+// the texel arrays hold 8 valid entries past n.
 // x' = (a·(256 − w) + b·w + 128) >> 8 on 16-bit channels.
 __attribute__((target("avx2"), always_inline)) inline __m256i lerp(__m256i a, __m256i b,
                                                                    __m256i w) {
@@ -110,51 +117,62 @@ __attribute__((target("avx2"), always_inline)) inline __m256i pairs(const unsign
   return _mm256_permutevar8x32_epi32(_mm256_setr_m128i(p01, p23), split);
 }
 
-__attribute__((target("avx2"))) int blend_avx2(const PackedTexture::Level& t,
-                                               const std::int32_t* texel, const std::int32_t* fx,
-                                               const std::int32_t* fy, int n, unsigned char* out) {
-  const auto* tex = reinterpret_cast<const int*>(t.bgrx.data());
+// Eight pixels of the blend: their 24 bytes (and 4 more, the next pixel's) at o.
+__attribute__((target("avx2"), always_inline)) inline void blend8(
+    const unsigned char* tex8, std::ptrdiff_t below_bytes, const std::int32_t* texel,
+    const std::int32_t* fx, const std::int32_t* fy, unsigned char* o) {
   const __m256i zero = _mm256_setzero_si256();
   // B G R x of four pixels → B G R of four pixels in the lane's first 12 bytes.
   const __m256i pack3 = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0,
                                          1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-  // Zen 4's vpgatherdd is slow (one element per cycle or worse); each pixel's two horizontal
-  // neighbours are adjacent, so one 64-bit load fetches both, and two loads per pixel (upper and
-  // lower texel rows) replace four gathered elements.
-  const auto* tex8 = reinterpret_cast<const unsigned char*>(tex);
-  const std::ptrdiff_t below_bytes = static_cast<std::ptrdiff_t>(t.stride) * 4;
   const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  const __m256i top_lo = pairs(tex8, texel, split);
+  const __m256i top_hi = pairs(tex8, texel + 4, split);
+  const __m256i bot_lo = pairs(tex8 + below_bytes, texel, split);
+  const __m256i bot_hi = pairs(tex8 + below_bytes, texel + 4, split);
+  const __m256i a = _mm256_permute2x128_si256(top_lo, top_hi, 0x20);
+  const __m256i b = _mm256_permute2x128_si256(top_lo, top_hi, 0x31);
+  const __m256i c = _mm256_permute2x128_si256(bot_lo, bot_hi, 0x20);
+  const __m256i d = _mm256_permute2x128_si256(bot_lo, bot_hi, 0x31);
+  // Each pixel's weight in its four 16-bit channels: (w | w << 16) per pixel, then pixel
+  // pairs as unpack{lo,hi}_epi8 order them (pixels 0, 1 | 2, 3 per 128-bit lane).
+  const __m256i wx32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fx));
+  const __m256i wy32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fy));
+  const __m256i wx2 = _mm256_or_si256(wx32, _mm256_slli_epi32(wx32, 16));
+  const __m256i wy2 = _mm256_or_si256(wy32, _mm256_slli_epi32(wy32, 16));
+  const __m256i wxl = _mm256_unpacklo_epi32(wx2, wx2);
+  const __m256i wxh = _mm256_unpackhi_epi32(wx2, wx2);
+  const __m256i wyl = _mm256_unpacklo_epi32(wy2, wy2);
+  const __m256i wyh = _mm256_unpackhi_epi32(wy2, wy2);
+  const __m256i top_l = lerp(_mm256_unpacklo_epi8(a, zero), _mm256_unpacklo_epi8(b, zero), wxl);
+  const __m256i top_h = lerp(_mm256_unpackhi_epi8(a, zero), _mm256_unpackhi_epi8(b, zero), wxh);
+  const __m256i bot_l = lerp(_mm256_unpacklo_epi8(c, zero), _mm256_unpacklo_epi8(d, zero), wxl);
+  const __m256i bot_h = lerp(_mm256_unpackhi_epi8(c, zero), _mm256_unpackhi_epi8(d, zero), wxh);
+  const __m256i px = _mm256_packus_epi16(lerp(top_l, bot_l, wyl), lerp(top_h, bot_h, wyh));
+  const __m256i bgr = _mm256_shuffle_epi8(px, pack3);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(o), _mm256_castsi256_si128(bgr));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 12), _mm256_extracti128_si256(bgr, 1));
+}
+
+// Zen 4's vpgatherdd is slow (one element per cycle or worse); each pixel's two horizontal
+// neighbours are adjacent, so one 64-bit load fetches both, and two loads per pixel (upper and
+// lower texel rows) replace four gathered elements.
+__attribute__((target("avx2"))) void blend_avx2(const PackedTexture::Level& t,
+                                                const std::int32_t* texel, const std::int32_t* fx,
+                                                const std::int32_t* fy, int n, unsigned char* out) {
+  const auto* tex8 = reinterpret_cast<const unsigned char*>(t.bgrx.data());
+  const std::ptrdiff_t below_bytes = static_cast<std::ptrdiff_t>(t.stride) * 4;
   int i = 0;
   for (; i + 10 <= n; i += 8) {
-    const __m256i top_lo = pairs(tex8, texel + i, split);
-    const __m256i top_hi = pairs(tex8, texel + i + 4, split);
-    const __m256i bot_lo = pairs(tex8 + below_bytes, texel + i, split);
-    const __m256i bot_hi = pairs(tex8 + below_bytes, texel + i + 4, split);
-    const __m256i a = _mm256_permute2x128_si256(top_lo, top_hi, 0x20);
-    const __m256i b = _mm256_permute2x128_si256(top_lo, top_hi, 0x31);
-    const __m256i c = _mm256_permute2x128_si256(bot_lo, bot_hi, 0x20);
-    const __m256i d = _mm256_permute2x128_si256(bot_lo, bot_hi, 0x31);
-    // Each pixel's weight in its four 16-bit channels: (w | w << 16) per pixel, then pixel
-    // pairs as unpack{lo,hi}_epi8 order them (pixels 0, 1 | 2, 3 per 128-bit lane).
-    const __m256i wx32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fx + i));
-    const __m256i wy32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fy + i));
-    const __m256i wx2 = _mm256_or_si256(wx32, _mm256_slli_epi32(wx32, 16));
-    const __m256i wy2 = _mm256_or_si256(wy32, _mm256_slli_epi32(wy32, 16));
-    const __m256i wxl = _mm256_unpacklo_epi32(wx2, wx2);
-    const __m256i wxh = _mm256_unpackhi_epi32(wx2, wx2);
-    const __m256i wyl = _mm256_unpacklo_epi32(wy2, wy2);
-    const __m256i wyh = _mm256_unpackhi_epi32(wy2, wy2);
-    const __m256i top_l = lerp(_mm256_unpacklo_epi8(a, zero), _mm256_unpacklo_epi8(b, zero), wxl);
-    const __m256i top_h = lerp(_mm256_unpackhi_epi8(a, zero), _mm256_unpackhi_epi8(b, zero), wxh);
-    const __m256i bot_l = lerp(_mm256_unpacklo_epi8(c, zero), _mm256_unpacklo_epi8(d, zero), wxl);
-    const __m256i bot_h = lerp(_mm256_unpackhi_epi8(c, zero), _mm256_unpackhi_epi8(d, zero), wxh);
-    const __m256i px = _mm256_packus_epi16(lerp(top_l, bot_l, wyl), lerp(top_h, bot_h, wyh));
-    const __m256i bgr = _mm256_shuffle_epi8(px, pack3);
-    unsigned char* o = out + 3 * static_cast<std::ptrdiff_t>(i);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(o), _mm256_castsi256_si128(bgr));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 12), _mm256_extracti128_si256(bgr, 1));
+    blend8(tex8, below_bytes, texel + i, fx + i, fy + i, out + 3 * static_cast<std::ptrdiff_t>(i));
   }
-  return i;
+  // The last 2..9 pixels through a small buffer (the texel arrays are padded past n).
+  for (; i < n; i += 8) {
+    alignas(32) unsigned char last[32];
+    blend8(tex8, below_bytes, texel + i, fx + i, fy + i, last);
+    std::memcpy(out + 3 * static_cast<std::ptrdiff_t>(i), last,
+                3 * static_cast<std::size_t>(std::min(8, n - i)));
+  }
 }
 
 // Texels per pixel at image point (u, v) of a plane (image → texture map m): the longer of the
@@ -230,37 +248,30 @@ __attribute__((target_clones("avx2", "default"))) void depth_mm_row(
   }
 }
 
-void depth_to_mm(int edge_band_px, const cv::Mat& inv_depth, cv::Mat& depth_true_m,
-                 cv::Mat& depth_mm, std::vector<unsigned char>& scratch) {
-  const int w = inv_depth.cols;
-  const int h = inv_depth.rows;
-  depth_true_m.create(h, w, CV_32FC1);
-  depth_mm.create(h, w, CV_16UC1);
-  scratch.resize(static_cast<std::size_t>(w) * 3);
-  unsigned char* jump = scratch.data();
+// One row of the depth model from the row's 1/Z: the true depth, the edge band, the millimetres.
+void depth_to_mm_row(int edge_band_px, const float* iz, float* z, std::uint16_t* mm,
+                     unsigned char* scratch, int w) {
+  unsigned char* jump = scratch;
   unsigned char* nearer = jump + w;
   unsigned char* invalid = nearer + w;
-  for (int y = 0; y < h; ++y) {
-    auto* zr = depth_true_m.ptr<float>(y);
-    depth_row(inv_depth.ptr<float>(y), zr, jump, nearer, w);
-    std::fill(invalid, invalid + w, 0);
-    if (edge_band_px > 0) {
-      // Both pixels of a jump; left of a nearer right-hand surface, the band's further pixels.
-      for (int x = 0; x + 1 < w; ++x) {
-        if (jump[x] == 0) {
-          continue;
-        }
-        invalid[x] = 1;
-        invalid[x + 1] = 1;
-        if (nearer[x] != 0) {
-          for (int k = 1; k < edge_band_px && x - k >= 0; ++k) {
-            invalid[x - k] = 1;
-          }
+  depth_row(iz, z, jump, nearer, w);
+  std::memset(invalid, 0, static_cast<std::size_t>(w));
+  if (edge_band_px > 0) {
+    // Both pixels of a jump; left of a nearer right-hand surface, the band's further pixels.
+    for (int x = 0; x + 1 < w; ++x) {
+      if (jump[x] == 0) {
+        continue;
+      }
+      invalid[x] = 1;
+      invalid[x + 1] = 1;
+      if (nearer[x] != 0) {
+        for (int k = 1; k < edge_band_px && x - k >= 0; ++k) {
+          invalid[x - k] = 1;
         }
       }
     }
-    depth_mm_row(zr, invalid, depth_mm.ptr<std::uint16_t>(y), w);
   }
+  depth_mm_row(z, invalid, mm, w);
 }
 
 }  // namespace
@@ -318,10 +329,23 @@ void FastPlaneRenderer::sample_run(const Slot& s, int v, int u0, int n, unsigned
             m(1, 0) * u0 + m(1, 1) * v + m(1, 2), m(1, 0), m(2, 0) * u0 + m(2, 1) * v + m(2, 2),
             m(2, 0), (t.cols - 1) * 256, (t.rows - 1) * 256, t.stride);
   static const bool kAvx2 = __builtin_cpu_supports("avx2") != 0;
-  const int done =
-      kAvx2 && vector_blend_ ? blend_avx2(t, texel_.data(), fx_.data(), fy_.data(), n, out) : 0;
-  blend_scalar(t, texel_.data(), fx_.data(), fy_.data(), done, n, out);
+  if (kAvx2 && vector_blend_) {
+    // The vector blend's last step reads up to 8 entries past n: the run's last texel again.
+    for (int i = n; i < n + 8; ++i) {
+      texel_[static_cast<std::size_t>(i)] = texel_[static_cast<std::size_t>(n - 1)];
+      fx_[static_cast<std::size_t>(i)] = fx_[static_cast<std::size_t>(n - 1)];
+      fy_[static_cast<std::size_t>(i)] = fy_[static_cast<std::size_t>(n - 1)];
+    }
+    blend_avx2(t, texel_.data(), fx_.data(), fy_.data(), n, out);
+  } else {
+    blend_scalar(t, texel_.data(), fx_.data(), fy_.data(), 0, n, out);
+  }
 }
+
+FastPlaneRenderer::FastPlaneRenderer() = default;
+FastPlaneRenderer::~FastPlaneRenderer() = default;
+FastPlaneRenderer::FastPlaneRenderer(FastPlaneRenderer&&) noexcept = default;
+FastPlaneRenderer& FastPlaneRenderer::operator=(FastPlaneRenderer&&) noexcept = default;
 
 void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
                                core::vision::RenderedFrame& out) {
@@ -332,31 +356,23 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
   const cv::Matx33d kinv = k.inv();
   out.colour.create(h, w, CV_8UC3);
   out.id.create(h, w, CV_16UC1);
-  inv_depth_.create(h, w, CV_32FC1);
-  owner_.create(h, w, CV_16UC1);
-  owner_.setTo(0);
-  texel_.resize(static_cast<std::size_t>(w));
-  fx_.resize(static_cast<std::size_t>(w));
-  fy_.resize(static_cast<std::size_t>(w));
+  out.depth_true_m.create(h, w, CV_32FC1);
+  out.depth_mm.create(h, w, CV_16UC1);
+  const auto wz = static_cast<std::size_t>(w);
+  inv_depth_.resize(wz);
+  owner_.resize(wz);
+  texel_.resize(wz + 8);
+  fx_.resize(wz + 8);
+  fy_.resize(wz + 8);
+  invalid_.resize(3 * wz);
   slots_.resize(scene.planes.size());
   if (scene.planes.size() >= 0xFFFFU) {
     throw std::invalid_argument("FastPlaneRenderer: more than 65534 planes");
   }
 
-  // Background n·X = d: 1/Z = (n·K⁻¹[u v 1]) / d, affine in (u, v); beyond 20 m (or behind)
-  // it reads 20 m, as RgbdRenderer's.
-  {
-    const cv::Vec3d a = kinv.t() * scene.background_normal;
-    const double d = scene.background_d;
-    const double far = 1.0 / kFarM;
-    const bool seen = std::abs(d) > 1e-12;
-    for (int v = 0; v < h; ++v) {
-      background_row(inv_depth_.ptr<float>(v), w, seen ? (a[1] * v + a[2]) / d : 0.0,
-                     seen ? a[0] / d : 0.0, far);
-    }
-  }
-
-  // Pass 1, per plane in the scene's order (ties go to the earlier plane): depth and owner.
+  // Each plane's raster set-up once; the planes that draw nothing are left out.
+  rasters_.clear();
+  drawn_.clear();
   for (std::size_t i = 0; i < scene.planes.size(); ++i) {
     const core::vision::TexturedPlane& p = scene.planes[i];
     PlaneRaster r;
@@ -364,20 +380,39 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
       continue;
     }
     slots_[i] = slot_for(r, packed(p.texture), static_cast<std::uint16_t>(p.id));
-    const auto slot = static_cast<std::uint16_t>(i + 1);
-    for (int v = r.va; v <= r.vb; ++v) {
-      int us = 0;
-      int ue = -1;
-      if (r.row(v, us, ue)) {
-        ztest_row(inv_depth_.ptr<float>(v), owner_.ptr<std::uint16_t>(v), us, ue,
-                  r.row_inv_depth(v), r.a[0], slot);
-      }
-    }
+    rasters_.push_back(r);
+    drawn_.push_back(static_cast<std::uint16_t>(i + 1));
   }
 
-  // Pass 2, per row: each run of one owner gets its id and its texture (the background grey).
+  // Background n·X = d: 1/Z = (n·K⁻¹[u v 1]) / d, affine in (u, v); beyond 20 m (or behind)
+  // it reads 20 m, as RgbdRenderer's.
+  const cv::Vec3d bg = kinv.t() * scene.background_normal;
+  const double bg_d = scene.background_d;
+  const bool bg_seen = std::abs(bg_d) > 1e-12;
+  const bool blur = scene.photometric.blur_sigma_px > 0.05;
+  if (blur && !blur_) {
+    blur_ = std::make_unique<RowBlur>();
+  }
+  const bool row_blur = blur && blur_->configure(scene.photometric.blur_sigma_px, w, h);
+
+  // Row by row, every pass while the row is in the cache: the z-test of every plane (in the
+  // scene's order: ties go to the earlier plane), then the owner runs (id, texels or the
+  // background's grey), the blur's horizontal half (and the vertical half of the row its radius
+  // above), the depth model.
+  float* iz = inv_depth_.data();
+  std::uint16_t* orow = owner_.data();
   for (int v = 0; v < h; ++v) {
-    const auto* orow = owner_.ptr<std::uint16_t>(v);
+    background_row(iz, w, bg_seen ? (bg[1] * v + bg[2]) / bg_d : 0.0, bg_seen ? bg[0] / bg_d : 0.0,
+                   1.0 / kFarM);
+    std::memset(orow, 0, wz * sizeof(std::uint16_t));
+    for (std::size_t j = 0; j < rasters_.size(); ++j) {
+      const PlaneRaster& r = rasters_[j];
+      int us = 0;
+      int ue = -1;
+      if (v >= r.va && v <= r.vb && r.row(v, us, ue)) {
+        ztest_row(iz, orow, us, ue, r.row_inv_depth(v), r.a[0], drawn_[j]);
+      }
+    }
     auto* irow = out.id.ptr<std::uint16_t>(v);
     unsigned char* crow = out.colour.ptr<unsigned char>(v);
     int u = 0;
@@ -398,16 +433,23 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
       }
       u = e;
     }
+    if (row_blur) {
+      blur_->push(out.colour, v);
+    }
+    // The deterministic half of the depth model (its edge band, the range); the random half
+    // runs in FastSensorNoise.
+    depth_to_mm_row(scene.depth.edge_band_px, iz, out.depth_true_m.ptr<float>(v),
+                    out.depth_mm.ptr<std::uint16_t>(v), invalid_.data(), w);
   }
-
-  photometric(scene.photometric, out.colour);
-  // The deterministic half of the depth model (its edge band, the range); the random half runs
-  // in FastSensorNoise.
-  depth_to_mm(scene.depth.edge_band_px, inv_depth_, out.depth_true_m, out.depth_mm, invalid_);
+  if (row_blur) {
+    blur_->finish(out.colour);
+  }
+  photometric(scene.photometric, !row_blur && blur, out.colour);
 }
 
-void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, cv::Mat& colour) {
-  if (m.blur_sigma_px > 0.05) {
+void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, bool blur,
+                                    cv::Mat& colour) {
+  if (blur) {
     cv::GaussianBlur(colour, blurred_, cv::Size(0, 0), m.blur_sigma_px);
     std::swap(blurred_, colour);
   }

@@ -20,9 +20,17 @@ namespace labmm::drivers::sim::world {
 
 struct PackedTexture;
 struct PlaneRaster;
+class RowBlur;
 
 class FastPlaneRenderer {
  public:
+  FastPlaneRenderer();
+  ~FastPlaneRenderer();
+  FastPlaneRenderer(FastPlaneRenderer&&) noexcept;
+  FastPlaneRenderer& operator=(FastPlaneRenderer&&) noexcept;
+  FastPlaneRenderer(const FastPlaneRenderer&) = delete;
+  FastPlaneRenderer& operator=(const FastPlaneRenderer&) = delete;
+
   // `scene` is in the camera frame (as RgbdRenderer::render's). Uses scene.photometric's blur,
   // gain, bias and vignetting (not its noise: FastSensorNoise adds that) and scene.depth's
   // edge band (not its noise). Buffers are reused when the sizes match; each texture is packed
@@ -46,20 +54,26 @@ class FastPlaneRenderer {
     std::uint16_t id = 0;
   };
 
-  void photometric(const core::vision::PhotometricModel& m, cv::Mat& colour);
+  // `blur`: the whole-image blur (when the row blur declined the σ).
+  void photometric(const core::vision::PhotometricModel& m, bool blur, cv::Mat& colour);
   const PackedTexture* packed(const cv::Mat& texture);
   static Slot slot_for(const PlaneRaster& r, const PackedTexture* t, std::uint16_t id);
   void sample_run(const Slot& s, int v, int u0, int n, unsigned char* out);
 
-  cv::Mat inv_depth_;  // CV_32FC1 1/Z of the nearest surface so far
-  cv::Mat owner_;      // CV_16UC1 the plane index + 1 owning each pixel (0: background)
+  // The row being drawn: 1/Z of the nearest surface so far, and the plane index + 1 owning
+  // each pixel (0: background).
+  std::vector<float> inv_depth_;
+  std::vector<std::uint16_t> owner_;
+  std::vector<PlaneRaster> rasters_;  // the planes that draw something, in the scene's order
+  std::vector<std::uint16_t> drawn_;  // their index + 1
+  std::unique_ptr<RowBlur> blur_;
   std::vector<Slot> slots_;
   std::vector<std::shared_ptr<const PackedTexture>> textures_;
   std::vector<std::int32_t> texel_;  // a run's top-left texel offsets and 8-bit weights
   std::vector<std::int32_t> fx_;
   std::vector<std::int32_t> fy_;
   cv::Mat blurred_;
-  std::vector<unsigned char> invalid_;  // a row's edge band
+  std::vector<unsigned char> invalid_;  // a row's depth jumps and edge band
   cv::Mat vignette_;                    // CV_32FC3 gain × (1 − v·r²) per pixel
   cv::Mat scratch_;                     // CV_32FC3
   double vignette_v_ = -1.0;
