@@ -248,6 +248,45 @@ __attribute__((target_clones("avx2", "default"))) void depth_mm_row(
   }
 }
 
+// The end of the run of orow[u]'s owner from u (the first pixel with another owner, or w):
+// sixteen owners per compare.
+__attribute__((target("avx2"))) int run_end_avx2(const std::uint16_t* orow, int u, int w) {
+  const std::uint16_t s = orow[u];
+  const __m256i key = _mm256_set1_epi16(static_cast<short>(s));
+  int e = u + 1;
+  for (; e + 16 <= w; e += 16) {
+    const __m256i o = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(orow + e));
+    const auto same = static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi16(o, key)));
+    if (same != 0xFFFFFFFFU) {
+      return e + __builtin_ctz(~same) / 2;
+    }
+  }
+  while (e < w && orow[e] == s) {
+    ++e;
+  }
+  return e;
+}
+
+int run_end(const std::uint16_t* orow, int u, int w) {
+  static const bool kAvx2 = __builtin_cpu_supports("avx2") != 0;
+  if (kAvx2) {
+    return run_end_avx2(orow, u, w);
+  }
+  const std::uint16_t s = orow[u];
+  int e = u + 1;
+  while (e < w && orow[e] == s) {
+    ++e;
+  }
+  return e;
+}
+
+__attribute__((target_clones("avx2", "default"))) void fill_ids(std::uint16_t* __restrict ids,
+                                                                  int n, std::uint16_t id) {
+  for (int i = 0; i < n; ++i) {
+    ids[i] = id;
+  }
+}
+
 // One row of the depth model from the row's 1/Z: the true depth, the edge band, the millimetres.
 void depth_to_mm_row(int edge_band_px, const float* iz, float* z, std::uint16_t* mm,
                      unsigned char* scratch, int w) {
@@ -260,6 +299,12 @@ void depth_to_mm_row(int edge_band_px, const float* iz, float* z, std::uint16_t*
     // Both pixels of a jump; left of a nearer right-hand surface, the band's further pixels.
     for (int x = 0; x + 1 < w; ++x) {
       if (jump[x] == 0) {
+        // Jumps are rare: skip eight clear flags at a time (the flags are 0 or 1 bytes; the
+        // array holds w of them, jump[w − 1] is 0).
+        std::uint64_t word = 0;
+        while (x + 9 <= w && (std::memcpy(&word, jump + x + 1, 8), word == 0)) {
+          x += 8;
+        }
         continue;
       }
       invalid[x] = 1;
@@ -418,17 +463,14 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
     int u = 0;
     while (u < w) {
       const std::uint16_t s = orow[u];
-      int e = u + 1;
-      while (e < w && orow[e] == s) {
-        ++e;
-      }
+      const int e = run_end(orow, u, w);
       if (s == 0) {
-        std::fill(irow + u, irow + e, std::uint16_t{0});
+        fill_ids(irow + u, e - u, 0);
         std::memset(crow + 3 * static_cast<std::ptrdiff_t>(u), 128,
                     3 * static_cast<std::size_t>(e - u));
       } else {
         const Slot& slot = slots_[s - 1U];
-        std::fill(irow + u, irow + e, slot.id);
+        fill_ids(irow + u, e - u, slot.id);
         sample_run(slot, v, u, e - u, crow + 3 * static_cast<std::ptrdiff_t>(u));
       }
       u = e;
