@@ -3,13 +3,13 @@
 // a near view (the cover magnified, ~0.25 m) and a far one (~0.8 m). Renders the three in turn, so
 // the machine's load hits each alike; prints each view's median and a digest of its frame (the
 // bytes of colour, id, depth_mm and the true depth) so two builds can be checked for the same
-// pictures. Usage: bench_plane_renderer [--frames N]
+// pictures. Times are the thread's CPU time. Usage: bench_plane_renderer [--frames N]
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -25,7 +25,14 @@ namespace {
 
 namespace sw = labmm::drivers::sim::world;
 namespace v = labmm::core::vision;
-using Clock = std::chrono::steady_clock;
+
+// The thread's CPU time (ms): on the shared 2-core machine, time spent preempted is not the
+// renderer's.
+double thread_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 double median(std::vector<double> x) {
   std::sort(x.begin(), x.end());
@@ -96,9 +103,9 @@ int main(int argc, char** argv) {
   std::vector<std::vector<double>> ms(views.size());
   for (int f = 0; f < frames; ++f) {
     for (std::size_t k = 0; k < views.size(); ++k) {
-      const auto t0 = Clock::now();
+      const double t0 = thread_ms();
       fast.render(views[k], out[k]);
-      ms[k].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      ms[k].push_back(thread_ms() - t0);
     }
   }
   for (std::size_t k = 0; k < views.size(); ++k) {
