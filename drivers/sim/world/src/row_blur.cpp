@@ -62,9 +62,31 @@ __attribute__((target("avx2"))) int vertical_avx2(const std::uint16_t* const* ro
     __m256i b0 = _mm256_setzero_si256();
     __m256i a1 = _mm256_setzero_si256();
     __m256i b1 = _mm256_setzero_si256();
-    for (int j = 0; j < n; ++j) {
+    // The taps are symmetric: rows j and n − 1 − j are summed first (the 16-bit sums may wrap
+    // on the way; the total does not, and wrapping sums are exact modulo 2¹⁶).
+    const int c = n / 2;
+    for (int j = 0; j < c; ++j) {
       const __m256i k = _mm256_set1_epi16(static_cast<short>(taps[j]));
-      const auto* src = reinterpret_cast<const __m256i*>(rows[j] + i);
+      const auto* p = reinterpret_cast<const __m256i*>(rows[j] + i);
+      const auto* q = reinterpret_cast<const __m256i*>(rows[n - 1 - j] + i);
+      const __m256i p0 = _mm256_loadu_si256(p);
+      const __m256i q0 = _mm256_loadu_si256(q);
+      const __m256i p1 = _mm256_loadu_si256(p + 1);
+      const __m256i q1 = _mm256_loadu_si256(q + 1);
+      const __m256i hi0 = _mm256_add_epi16(_mm256_srli_epi16(p0, 8), _mm256_srli_epi16(q0, 8));
+      const __m256i lo0 =
+          _mm256_add_epi16(_mm256_and_si256(p0, low), _mm256_and_si256(q0, low));
+      const __m256i hi1 = _mm256_add_epi16(_mm256_srli_epi16(p1, 8), _mm256_srli_epi16(q1, 8));
+      const __m256i lo1 =
+          _mm256_add_epi16(_mm256_and_si256(p1, low), _mm256_and_si256(q1, low));
+      a0 = _mm256_add_epi16(a0, _mm256_mullo_epi16(hi0, k));
+      b0 = _mm256_add_epi16(b0, _mm256_mullo_epi16(lo0, k));
+      a1 = _mm256_add_epi16(a1, _mm256_mullo_epi16(hi1, k));
+      b1 = _mm256_add_epi16(b1, _mm256_mullo_epi16(lo1, k));
+    }
+    {
+      const __m256i k = _mm256_set1_epi16(static_cast<short>(taps[c]));
+      const auto* src = reinterpret_cast<const __m256i*>(rows[c] + i);
       const __m256i h0 = _mm256_loadu_si256(src);
       const __m256i h1 = _mm256_loadu_si256(src + 1);
       a0 = _mm256_add_epi16(a0, _mm256_mullo_epi16(_mm256_srli_epi16(h0, 8), k));
