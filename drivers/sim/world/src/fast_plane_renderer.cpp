@@ -34,7 +34,7 @@ constexpr double kShrinkAbove = 4.0;
 // dependency and vectorise; VisibilityTruth evaluates the same expression.
 
 // The background's 1/Z along a row, 20 m where it is farther or behind the camera.
-__attribute__((target_clones("avx2", "default"))) void background_row(float* __restrict row, int w,
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void background_row(float* __restrict row, int w,
                                                                       double c, double a0,
                                                                       double far) {
   for (int u = 0; u < w; ++u) {
@@ -239,7 +239,7 @@ double texels_per_pixel(const cv::Matx33d& m, double sg, double u, double v) {
 // in i (from the run's first pixel), as 8-bit fixed point (round(256·x)), clamped to the texture
 // (RgbdRenderer's clamp), split into the top-left texel's offset and the two 8-bit weights. The
 // division and the conversions vectorise; the fetches do not (PackedTexture's blend is scalar).
-__attribute__((target_clones("avx2", "default"))) void texel_row(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void texel_row(
     std::int32_t* __restrict texel, std::int32_t* __restrict fx, std::int32_t* __restrict fy, int n,
     double x0, double dx, double y0, double dy, double w0, double dw, int xmax_fx, int ymax_fx,
     int stride) {
@@ -256,7 +256,7 @@ __attribute__((target_clones("avx2", "default"))) void texel_row(
 
 // 1/Z → Z, and the jumps between neighbours of a row: jump[x] = |Z(x) − Z(x+1)| over the
 // threshold, near[x] = that the right-hand one is the nearer.
-__attribute__((target_clones("avx2", "default"))) void depth_row(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void depth_row(
     const float* __restrict iz, float* __restrict z, unsigned char* __restrict jump,
     unsigned char* __restrict right_nearer, int w) {
   for (int x = 0; x < w; ++x) {
@@ -277,7 +277,7 @@ __attribute__((target_clones("avx2", "default"))) void depth_row(
 // RgbdRenderer's deterministic depth model (apply_depth_model without noise or dropout): no
 // measurement beside a depth edge (the shadow band left of a nearer surface) or outside
 // 0.1..10 m; otherwise the true depth rounded to the millimetre.
-__attribute__((target_clones("avx2", "default"))) void depth_mm_row(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void depth_mm_row(
     const float* __restrict z, const unsigned char* __restrict invalid,
     std::uint16_t* __restrict out, int w) {
   for (int x = 0; x < w; ++x) {
