@@ -14,20 +14,26 @@ namespace labmm::drivers::sim::world {
 namespace {
 
 // A row's horizontal sums of the taps over [i0, i1) of the 3·w values (interior pixels: every
-// neighbour inside the row). j outer, the values inner: each pass is a plain multiply-add that
-// vectorises (16-bit lanes; the sum of the taps is 256, so a sum ≤ 255·256 never overflows).
-__attribute__((target_clones("avx2", "default"))) void horizontal_interior(
+// neighbour inside the row). Tap pairs outer (the taps are symmetric: the two neighbours at
+// distance d are added first), the values inner: each pass is a plain multiply-add that
+// vectorises in 16-bit lanes (a pair's product may wrap; the total, ≤ 255·256, does not, and
+// wrapping sums are exact modulo 2¹⁶).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void horizontal_interior(
     const unsigned char* __restrict in, std::uint16_t* __restrict out, int i0, int i1,
     const std::uint16_t* __restrict taps, int n) {
   const int r = n / 2;
-  for (int i = i0; i < i1; ++i) {
-    out[i] = static_cast<std::uint16_t>(taps[0] * in[i - 3 * r]);
-  }
-  for (int j = 1; j < n; ++j) {
-    const unsigned char* src = in + 3 * (j - r);
-    const std::uint16_t k = taps[j];
+  {
+    const std::uint16_t k = taps[r];
     for (int i = i0; i < i1; ++i) {
-      out[i] = static_cast<std::uint16_t>(out[i] + k * src[i]);
+      out[i] = static_cast<std::uint16_t>(k * in[i]);
+    }
+  }
+  for (int d = 1; d <= r; ++d) {
+    const unsigned char* left = in - 3 * d;
+    const unsigned char* right = in + 3 * d;
+    const std::uint16_t k = taps[r - d];
+    for (int i = i0; i < i1; ++i) {
+      out[i] = static_cast<std::uint16_t>(out[i] + k * (left[i] + right[i]));
     }
   }
 }
