@@ -329,6 +329,24 @@ __attribute__((target_clones("avx2", "default"))) void fill_ids(std::uint16_t* _
   }
 }
 
+// A row's edge band from its jumps (RgbdRenderer's rule): both pixels of a jump, and left of a
+// nearer right-hand surface the band's further pixels. As flags combined over whole rows (they
+// vectorise; the jumps are rare, and a scan for them was branchy): invalid[x] = jump[x] |
+// jump[x − 1] | (jump & nearer)[x + k] for k = 1 … band − 1. jump[w − 1] must be 0.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void edge_band_row(
+    const unsigned char* __restrict jump, const unsigned char* __restrict nearer,
+    unsigned char* __restrict invalid, int w, int band) {
+  invalid[0] = jump[0];
+  for (int x = 1; x < w; ++x) {
+    invalid[x] = static_cast<unsigned char>(jump[x] | jump[x - 1]);
+  }
+  for (int k = 1; k < band; ++k) {
+    for (int x = 0; x + k < w; ++x) {
+      invalid[x] = static_cast<unsigned char>(invalid[x] | (jump[x + k] & nearer[x + k]));
+    }
+  }
+}
+
 // One row of the depth model from the row's 1/Z: the true depth, the edge band, the millimetres.
 void depth_to_mm_row(int edge_band_px, const float* iz, float* z, std::uint16_t* mm,
                      unsigned char* scratch, int w) {
@@ -336,27 +354,11 @@ void depth_to_mm_row(int edge_band_px, const float* iz, float* z, std::uint16_t*
   unsigned char* nearer = jump + w;
   unsigned char* invalid = nearer + w;
   depth_row(iz, z, jump, nearer, w);
-  std::memset(invalid, 0, static_cast<std::size_t>(w));
+  jump[w - 1] = 0;  // no right-hand neighbour
   if (edge_band_px > 0) {
-    // Both pixels of a jump; left of a nearer right-hand surface, the band's further pixels.
-    for (int x = 0; x + 1 < w; ++x) {
-      if (jump[x] == 0) {
-        // Jumps are rare: skip eight clear flags at a time (the flags are 0 or 1 bytes; the
-        // array holds w of them, jump[w − 1] is 0).
-        std::uint64_t word = 0;
-        while (x + 9 <= w && (std::memcpy(&word, jump + x + 1, 8), word == 0)) {
-          x += 8;
-        }
-        continue;
-      }
-      invalid[x] = 1;
-      invalid[x + 1] = 1;
-      if (nearer[x] != 0) {
-        for (int k = 1; k < edge_band_px && x - k >= 0; ++k) {
-          invalid[x - k] = 1;
-        }
-      }
-    }
+    edge_band_row(jump, nearer, invalid, w, edge_band_px);
+  } else {
+    std::memset(invalid, 0, static_cast<std::size_t>(w));
   }
   depth_mm_row(z, invalid, mm, w);
 }
