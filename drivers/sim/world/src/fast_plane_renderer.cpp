@@ -34,9 +34,8 @@ constexpr double kShrinkAbove = 4.0;
 // dependency and vectorise; VisibilityTruth evaluates the same expression.
 
 // The background's 1/Z along a row, 20 m where it is farther or behind the camera.
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void background_row(float* __restrict row, int w,
-                                                                      double c, double a0,
-                                                                      double far) {
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void background_row(
+    float* __restrict row, int w, double c, double a0, double far) {
   for (int u = 0; u < w; ++u) {
     const double iz = c + a0 * u;
     row[u] = static_cast<float>(iz > far ? iz : far);
@@ -81,8 +80,7 @@ __attribute__((target("avx2"))) int ztest_avx2(float* drow, std::uint16_t* orow,
         _mm256_castpd_si256(_mm256_cmp_pd(iz0, old0, _CMP_GT_OQ)), even);
     const __m256i m1 = _mm256_permutevar8x32_epi32(
         _mm256_castpd_si256(_mm256_cmp_pd(iz1, old1, _CMP_GT_OQ)), even);
-    const __m256i m32 =
-        _mm256_setr_m128i(_mm256_castsi256_si128(m0), _mm256_castsi256_si128(m1));
+    const __m256i m32 = _mm256_setr_m128i(_mm256_castsi256_si128(m0), _mm256_castsi256_si128(m1));
     const __m256 nearer = _mm256_setr_m128(_mm256_cvtpd_ps(iz0), _mm256_cvtpd_ps(iz1));
     _mm256_storeu_ps(drow + u, _mm256_blendv_ps(old, nearer, _mm256_castsi256_ps(m32)));
     const __m128i m16 =
@@ -323,7 +321,7 @@ int run_end(const std::uint16_t* orow, int u, int w) {
 }
 
 __attribute__((target_clones("avx2", "default"))) void fill_ids(std::uint16_t* __restrict ids,
-                                                                  int n, std::uint16_t id) {
+                                                                int n, std::uint16_t id) {
   for (int i = 0; i < n; ++i) {
     ids[i] = id;
   }

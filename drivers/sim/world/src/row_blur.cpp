@@ -80,11 +80,9 @@ __attribute__((target("avx2"))) int vertical_avx2(const std::uint16_t* const* ro
       const __m256i p1 = _mm256_loadu_si256(p + 1);
       const __m256i q1 = _mm256_loadu_si256(q + 1);
       const __m256i hi0 = _mm256_add_epi16(_mm256_srli_epi16(p0, 8), _mm256_srli_epi16(q0, 8));
-      const __m256i lo0 =
-          _mm256_add_epi16(_mm256_and_si256(p0, low), _mm256_and_si256(q0, low));
+      const __m256i lo0 = _mm256_add_epi16(_mm256_and_si256(p0, low), _mm256_and_si256(q0, low));
       const __m256i hi1 = _mm256_add_epi16(_mm256_srli_epi16(p1, 8), _mm256_srli_epi16(q1, 8));
-      const __m256i lo1 =
-          _mm256_add_epi16(_mm256_and_si256(p1, low), _mm256_and_si256(q1, low));
+      const __m256i lo1 = _mm256_add_epi16(_mm256_and_si256(p1, low), _mm256_and_si256(q1, low));
       a0 = _mm256_add_epi16(a0, _mm256_mullo_epi16(hi0, k));
       b0 = _mm256_add_epi16(b0, _mm256_mullo_epi16(lo0, k));
       a1 = _mm256_add_epi16(a1, _mm256_mullo_epi16(hi1, k));
