@@ -171,5 +171,8 @@ TEST(FastPlaneRenderer, TheVectorAndThePlainBlendGiveTheSameBytes) {
     EXPECT_GT(cv::countNonZero(a.id == sw::WristCamera::kObjectId), 1000) << "case " << i;
     EXPECT_EQ(cv::norm(a.colour, b.colour, cv::NORM_INF), 0.0) << "case " << i;
     EXPECT_EQ(cv::norm(a.id, b.id, cv::NORM_INF), 0.0) << "case " << i;
+    // The z-test's paths too: the same 1/Z, so the same depths.
+    EXPECT_EQ(cv::norm(a.depth_true_m, b.depth_true_m, cv::NORM_INF), 0.0) << "case " << i;
+    EXPECT_EQ(cv::norm(a.depth_mm, b.depth_mm, cv::NORM_INF), 0.0) << "case " << i;
   }
 }

@@ -12,7 +12,12 @@
 #include <utility>
 #include <vector>
 
+// GCC 12 warns that the AVX-512 intrinsics' own undefined pass-through values may be used
+// uninitialised (they are masked off).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 #include <opencv2/imgproc.hpp>
 
 #include "packed_texture.hpp"
@@ -91,10 +96,40 @@ __attribute__((target("avx2"))) int ztest_avx2(float* drow, std::uint16_t* orow,
   return u;
 }
 
+// With AVX-512 the compare's mask drives masked stores of the floats and the owners, and masks
+// cover the row's last pixels too (no scalar tail).
+__attribute__((target("avx512f,avx512vl,avx512bw"))) void ztest_avx512(float* drow,
+                                                                       std::uint16_t* orow, int us,
+                                                                       int ue, double c, double a0,
+                                                                       std::uint16_t slot) {
+  const __m512d cv = _mm512_set1_pd(c);
+  const __m512d av = _mm512_set1_pd(a0);
+  const __m128i sv = _mm_set1_epi16(static_cast<short>(slot));
+  const __m256i step = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (int u = us; u <= ue; u += 8) {
+    const int left = ue + 1 - u;
+    const auto live = static_cast<__mmask8>(left >= 8 ? 0xFF : (1U << left) - 1U);
+    const __m512d uv = _mm512_cvtepi32_pd(_mm256_add_epi32(_mm256_set1_epi32(u), step));
+    const __m512d iz = _mm512_add_pd(cv, _mm512_mul_pd(av, uv));
+    const __m256 old = _mm256_maskz_loadu_ps(live, drow + u);
+    const __mmask8 won = _mm512_mask_cmp_pd_mask(live, iz, _mm512_cvtps_pd(old), _CMP_GT_OQ);
+    _mm256_mask_storeu_ps(drow + u, won, _mm512_cvtpd_ps(iz));
+    _mm_mask_storeu_epi16(orow + u, won, sv);
+  }
+}
+
+// `vector` off: the plain code (for the test that all paths win the same pixels).
 void ztest_row(float* drow, std::uint16_t* orow, int us, int ue, double c, double a0,
-               std::uint16_t slot) {
+               std::uint16_t slot, bool vector) {
+  static const bool kAvx512 = __builtin_cpu_supports("avx512f") != 0 &&
+                              __builtin_cpu_supports("avx512vl") != 0 &&
+                              __builtin_cpu_supports("avx512bw") != 0;
   static const bool kAvx2 = __builtin_cpu_supports("avx2") != 0;
-  const int u = kAvx2 ? ztest_avx2(drow, orow, us, ue, c, a0, slot) : us;
+  if (kAvx512 && vector) {
+    ztest_avx512(drow, orow, us, ue, c, a0, slot);
+    return;
+  }
+  const int u = kAvx2 && vector ? ztest_avx2(drow, orow, us, ue, c, a0, slot) : us;
   ztest_scalar(drow, orow, u, ue, c, a0, slot);
 }
 
@@ -497,7 +532,7 @@ void FastPlaneRenderer::render(const core::vision::RenderScene& scene,
       int us = 0;
       int ue = -1;
       if (v >= r.va && v <= r.vb && r.row(v, us, ue)) {
-        ztest_row(iz, orow, us, ue, r.row_inv_depth(v), r.a[0], drawn_[j]);
+        ztest_row(iz, orow, us, ue, r.row_inv_depth(v), r.a[0], drawn_[j], vector_blend_);
       }
     }
     auto* irow = out.id.ptr<std::uint16_t>(v);

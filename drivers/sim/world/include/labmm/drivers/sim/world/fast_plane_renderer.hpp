@@ -41,8 +41,8 @@ class FastPlaneRenderer {
   // post-process (FastSensorNoise folds them into its pass over the same pixels).
   void set_gain_in_post_process(bool on) { gain_in_post_ = on; }
 
-  // Off: the texel blend runs the plain x86-64 code even where AVX2 is there (for the test that
-  // both give the same bytes).
+  // Off: the texel blend and the z-test run the plain x86-64 code even where AVX2 or AVX-512
+  // is there (for the test that all paths give the same bytes).
   void set_vector_blend(bool on) { vector_blend_ = on; }
 
  private:
