@@ -176,3 +176,51 @@ TEST(FastPlaneRenderer, TheVectorAndThePlainBlendGiveTheSameBytes) {
     EXPECT_EQ(cv::norm(a.depth_mm, b.depth_mm, cv::NORM_INF), 0.0) << "case " << i;
   }
 }
+
+// Gain, vignetting and bias inside the renderer (the default; the wrist camera leaves them to
+// FastSensorNoise) give the bytes of the OpenCV chain the renderer used before: convertTo to
+// float, multiply by a CV_32FC3 factor image, convertTo with the bias (rounded to nearest even,
+// saturated). A gain, bias and vignetting that round, clip at 255 and clip at 0 somewhere.
+TEST(FastPlaneRenderer, GainInTheRendererGivesTheOpenCvChainsBytes) {
+  sw::Scenario s = noiseless();
+  s.camera.gain = 1.37;
+  s.camera.vignetting = 0.35;
+  const sw::CellGeometry g(s);
+  sw::WristCamera cam(s, g, 7);
+  cam.capture(default_pose(s), 0);
+  for (const double bias : {0.0, -17.25, 23.5}) {
+    v::RenderScene view = cam.source().view();
+    view.photometric.bias = bias;
+    sw::FastPlaneRenderer inside;
+    sw::FastPlaneRenderer post;
+    post.set_gain_in_post_process(true);
+    v::RenderedFrame a;
+    v::RenderedFrame b;
+    inside.render(view, a);
+    post.render(view, b);
+    const v::PhotometricModel& m = view.photometric;
+    const int w = b.colour.cols;
+    const int h = b.colour.rows;
+    cv::Mat factor(h, w, CV_32FC3);
+    const double cx = (w - 1) * 0.5;
+    const double cy = (h - 1) * 0.5;
+    const double r2max = cx * cx + cy * cy;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / r2max;
+        const auto f = static_cast<float>((1.0 - m.vignetting * r2) * m.gain);
+        factor.at<cv::Vec3f>(y, x) = {f, f, f};
+      }
+    }
+    cv::Mat scratch;
+    b.colour.convertTo(scratch, CV_32FC3);
+    cv::multiply(scratch, factor, scratch);
+    cv::Mat expected;
+    scratch.convertTo(expected, CV_8UC3, 1.0, m.bias);
+    EXPECT_EQ(cv::norm(a.colour, expected, cv::NORM_INF), 0.0) << "bias " << bias;
+    EXPECT_GT(cv::countNonZero(expected.reshape(1) == 255), 0) << "bias " << bias;
+    if (bias < 0.0) {
+      EXPECT_GT(cv::countNonZero(expected.reshape(1) == 0), 0) << "bias " << bias;
+    }
+  }
+}

@@ -380,6 +380,29 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void edge_ba
   }
 }
 
+// A row's gain × (1 − v·r²) per value (B, G, R alike), r² = ((x − cx)² + dy²) / r²max.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void vignette_row(
+    float* __restrict f3, int w, double cx, double dy2, double r2max, double v, double gain) {
+  for (int x = 0; x < w; ++x) {
+    const double r2 = ((x - cx) * (x - cx) + dy2) / r2max;
+    const auto f = static_cast<float>((1.0 - v * r2) * gain);
+    f3[3 * x] = f;
+    f3[3 * x + 1] = f;
+    f3[3 * x + 2] = f;
+  }
+}
+
+// In place: saturate(round_half_even(float(value) · f + bias)) (convertTo's cvRound and
+// saturation).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void gain_row(
+    unsigned char* __restrict row, const float* __restrict f, float bias, int n) {
+  for (int i = 0; i < n; ++i) {
+    const float q = static_cast<float>(row[i]) * f[i] + bias;
+    const auto r = static_cast<int>(std::nearbyint(q));
+    row[i] = static_cast<unsigned char>(r < 0 ? 0 : (r > 255 ? 255 : r));
+  }
+}
+
 // One row of the depth model from the row's 1/Z: the true depth, the edge band, the millimetres.
 void depth_to_mm_row(int edge_band_px, const float* iz, float* z, std::uint16_t* mm,
                      unsigned char* scratch, int w) {
@@ -575,31 +598,22 @@ void FastPlaneRenderer::photometric(const core::vision::PhotometricModel& m, boo
   if (gain_in_post_) {
     return;
   }
+  // colour × gain × (1 − v·r²) + bias, rounded to nearest (even) and saturated: the bytes of the
+  // OpenCV chain this replaces (convertTo to float, multiply by a CV_32FC3 factor image,
+  // convertTo with the bias), in one pass, the factor row computed on the fly (the same double
+  // expression, then float) instead of streaming a 3.7 MB factor image.
   const int w = colour.cols;
   const int h = colour.rows;
-  if (vignette_w_ != w || vignette_h_ != h || vignette_v_ != m.vignetting ||
-      vignette_gain_ != m.gain) {
-    vignette_.create(h, w, CV_32FC3);
-    const double cx = (w - 1) * 0.5;
-    const double cy = (h - 1) * 0.5;
-    const double r2max = cx * cx + cy * cy;
-    for (int y = 0; y < h; ++y) {
-      auto* row = vignette_.ptr<cv::Vec3f>(y);
-      for (int x = 0; x < w; ++x) {
-        const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / r2max;
-        const auto f = static_cast<float>((1.0 - m.vignetting * r2) * m.gain);
-        row[x] = {f, f, f};
-      }
-    }
-    vignette_w_ = w;
-    vignette_h_ = h;
-    vignette_v_ = m.vignetting;
-    vignette_gain_ = m.gain;
+  vignette_row_.resize(3 * static_cast<std::size_t>(w));
+  const double cx = (w - 1) * 0.5;
+  const double cy = (h - 1) * 0.5;
+  const double r2max = cx * cx + cy * cy;
+  const auto bias = static_cast<float>(m.bias);
+  for (int y = 0; y < h; ++y) {
+    vignette_row(vignette_row_.data(), w, cx, (y - cy) * (y - cy), r2max, m.vignetting, m.gain);
+    unsigned char* row = colour.ptr<unsigned char>(y);
+    gain_row(row, vignette_row_.data(), bias, 3 * w);
   }
-  // colour × gain × (1 − v·r²) + bias, saturated and rounded by convertTo (vectorised).
-  colour.convertTo(scratch_, CV_32FC3);
-  cv::multiply(scratch_, vignette_, scratch_);
-  scratch_.convertTo(colour, CV_8UC3, 1.0, m.bias);
 }
 
 }  // namespace labmm::drivers::sim::world

@@ -74,12 +74,7 @@ class FastPlaneRenderer {
   std::vector<std::int32_t> fy_;
   cv::Mat blurred_;
   std::vector<unsigned char> invalid_;  // a row's depth jumps and edge band
-  cv::Mat vignette_;                    // CV_32FC3 gain × (1 − v·r²) per pixel
-  cv::Mat scratch_;                     // CV_32FC3
-  double vignette_v_ = -1.0;
-  double vignette_gain_ = -1.0;
-  int vignette_w_ = 0;
-  int vignette_h_ = 0;
+  std::vector<float> vignette_row_;     // a row's gain × (1 − v·r²) per value
   bool gain_in_post_ = false;
   bool vector_blend_ = true;
 };
