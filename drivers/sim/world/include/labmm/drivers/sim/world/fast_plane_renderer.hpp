@@ -5,9 +5,12 @@
 // inverse depth 1/Z = a·u + b·v + c and its texture homography's numerators are affine in the
 // pixel, so each row is filled with additions; the z-test runs on 1/Z for every plane first and
 // records which plane owns each pixel, so each pixel's texel is fetched once, for the plane that
-// shows there (no warp of hidden pixels, no masked copies, no clear under the planes); colour
-// stays 8-bit; blur, gain and vignetting run on 8-bit images with a precomputed per-pixel factor.
-// No threads, no global state: the same scene gives the same bytes.
+// shows there (no warp of hidden pixels, no masked copies, no clear under the planes). One row at
+// a time: z-test, owner runs, texels, the blur's two halves (RowBlur, cv::GaussianBlur's bytes)
+// and the depth model all run while the row is in the cache, so no 1/Z or owner image streams
+// through memory. Colour stays 8-bit; gain, vignetting and bias in one pass (the bytes of the
+// OpenCV float chain it replaced). No threads, no global state: the same scene gives the same
+// bytes, on every path (AVX-512, AVX2, plain x86-64).
 #include <cstdint>
 #include <memory>
 #include <vector>
