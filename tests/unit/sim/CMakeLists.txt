@@ -30,3 +30,8 @@ labmm_add_test(NAME bullet_step_alloc_test SOURCES bullet_step_alloc_test.cpp LA
 # the vector paths' loads on odd sizes, UBSan the portable path's integer arithmetic.
 labmm_add_test(NAME fast_sensor_noise_paths_test SOURCES fast_sensor_noise_paths_test.cpp
   LABELS unit LIBS labmm_sim SANITIZE)
+# The renderer's row-at-a-time blur gives cv::GaussianBlur's bytes (internal header, < 1 s).
+labmm_add_test(NAME row_blur_test SOURCES row_blur_test.cpp LABELS unit LIBS labmm_sim)
+if(TARGET row_blur_test)
+  target_include_directories(row_blur_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sim/world/src)
+endif()

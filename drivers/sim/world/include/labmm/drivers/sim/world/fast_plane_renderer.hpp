@@ -5,9 +5,12 @@
 // inverse depth 1/Z = a·u + b·v + c and its texture homography's numerators are affine in the
 // pixel, so each row is filled with additions; the z-test runs on 1/Z for every plane first and
 // records which plane owns each pixel, so each pixel's texel is fetched once, for the plane that
-// shows there (no warp of hidden pixels, no masked copies, no clear under the planes); colour
-// stays 8-bit; blur, gain and vignetting run on 8-bit images with a precomputed per-pixel factor.
-// No threads, no global state: the same scene gives the same bytes.
+// shows there (no warp of hidden pixels, no masked copies, no clear under the planes). One row at
+// a time: z-test, owner runs, texels, the blur's two halves (RowBlur, cv::GaussianBlur's bytes)
+// and the depth model all run while the row is in the cache, so no 1/Z or owner image streams
+// through memory. Colour stays 8-bit; gain, vignetting and bias in one pass (the bytes of the
+// OpenCV float chain it replaced). No threads, no global state: the same scene gives the same
+// bytes, on every path (AVX-512, AVX2, plain x86-64).
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -20,9 +23,17 @@ namespace labmm::drivers::sim::world {
 
 struct PackedTexture;
 struct PlaneRaster;
+class RowBlur;
 
 class FastPlaneRenderer {
  public:
+  FastPlaneRenderer();
+  ~FastPlaneRenderer();
+  FastPlaneRenderer(FastPlaneRenderer&&) noexcept;
+  FastPlaneRenderer& operator=(FastPlaneRenderer&&) noexcept;
+  FastPlaneRenderer(const FastPlaneRenderer&) = delete;
+  FastPlaneRenderer& operator=(const FastPlaneRenderer&) = delete;
+
   // `scene` is in the camera frame (as RgbdRenderer::render's). Uses scene.photometric's blur,
   // gain, bias and vignetting (not its noise: FastSensorNoise adds that) and scene.depth's
   // edge band (not its noise). Buffers are reused when the sizes match; each texture is packed
@@ -33,8 +44,8 @@ class FastPlaneRenderer {
   // post-process (FastSensorNoise folds them into its pass over the same pixels).
   void set_gain_in_post_process(bool on) { gain_in_post_ = on; }
 
-  // Off: the texel blend runs the plain x86-64 code even where AVX2 is there (for the test that
-  // both give the same bytes).
+  // Off: the texel blend and the z-test run the plain x86-64 code even where AVX2 or AVX-512
+  // is there (for the test that all paths give the same bytes).
   void set_vector_blend(bool on) { vector_blend_ = on; }
 
  private:
@@ -46,26 +57,27 @@ class FastPlaneRenderer {
     std::uint16_t id = 0;
   };
 
-  void photometric(const core::vision::PhotometricModel& m, cv::Mat& colour);
+  // `blur`: the whole-image blur (when the row blur declined the σ).
+  void photometric(const core::vision::PhotometricModel& m, bool blur, cv::Mat& colour);
   const PackedTexture* packed(const cv::Mat& texture);
   static Slot slot_for(const PlaneRaster& r, const PackedTexture* t, std::uint16_t id);
   void sample_run(const Slot& s, int v, int u0, int n, unsigned char* out);
 
-  cv::Mat inv_depth_;  // CV_32FC1 1/Z of the nearest surface so far
-  cv::Mat owner_;      // CV_16UC1 the plane index + 1 owning each pixel (0: background)
+  // The row being drawn: 1/Z of the nearest surface so far, and the plane index + 1 owning
+  // each pixel (0: background).
+  std::vector<float> inv_depth_;
+  std::vector<std::uint16_t> owner_;
+  std::vector<PlaneRaster> rasters_;  // the planes that draw something, in the scene's order
+  std::vector<std::uint16_t> drawn_;  // their index + 1
+  std::unique_ptr<RowBlur> blur_;
   std::vector<Slot> slots_;
   std::vector<std::shared_ptr<const PackedTexture>> textures_;
   std::vector<std::int32_t> texel_;  // a run's top-left texel offsets and 8-bit weights
   std::vector<std::int32_t> fx_;
   std::vector<std::int32_t> fy_;
   cv::Mat blurred_;
-  std::vector<unsigned char> invalid_;  // a row's edge band
-  cv::Mat vignette_;                    // CV_32FC3 gain × (1 − v·r²) per pixel
-  cv::Mat scratch_;                     // CV_32FC3
-  double vignette_v_ = -1.0;
-  double vignette_gain_ = -1.0;
-  int vignette_w_ = 0;
-  int vignette_h_ = 0;
+  std::vector<unsigned char> invalid_;  // a row's depth jumps and edge band
+  std::vector<float> vignette_row_;     // a row's gain × (1 − v·r²) per value
   bool gain_in_post_ = false;
   bool vector_blend_ = true;
 };
