@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "../../unit/sim/look_at.hpp"
+#include "../../unit/sim/sim_test_views.hpp"
 #include "labmm/core/runtime/fnv1a_hasher.hpp"
 #include "labmm/drivers/sim/world/cell_geometry.hpp"
 #include "labmm/drivers/sim/world/fast_plane_renderer.hpp"
@@ -59,11 +60,7 @@ v::RenderScene view_from(const sw::Scenario& s, const Eigen::Vector3d& eye_offse
   const sw::CellGeometry g(s);
   sw::WristCamera cam(s, g, 7);
   sw::WristCamera::Pose p;
-  p.world_T_object = Eigen::Isometry3d::Identity();
-  p.world_T_object.linear() =
-      Eigen::AngleAxisd(s.object.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  p.world_T_object.translation() =
-      Eigen::Vector3d(s.object.x_m, s.object.y_m, s.table.height_m + s.object.thickness_m);
+  p.world_T_object = labmm::test::sim::resting_cover_pose(s);
   const Eigen::Vector3d target = p.world_T_object.translation();
   p.world_T_camera = labmm::test::sim::look_at(target + eye_offset, target, roll);
   p.world_T_tcp = p.world_T_camera;

@@ -15,6 +15,7 @@
 #include "labmm/drivers/sim/world/fast_plane_renderer.hpp"
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/drivers/sim/world/sim_cell.hpp"
+#include "labmm/drivers/sim/world/wrist_camera.hpp"
 
 namespace {
 
@@ -59,16 +60,7 @@ int main(int argc, char** argv) {
   v::RenderedFrame clean;
   renderer.render(cell.synthetic_camera().view(), clean);
 
-  sw::NoiseLevels n;
-  n.gain = s.camera.gain;
-  n.bias = s.camera.bias;
-  n.vignetting = s.camera.vignetting;
-  n.read_noise_dn = s.camera.read_noise_dn;
-  n.shot_noise_gain = s.camera.shot_noise_gain;
-  n.depth_noise = s.camera.depth_noise;
-  n.depth_subpixel = s.camera.depth_subpixel;
-  n.depth_dropout = s.camera.depth_dropout;
-  n.depth_scale_bias = s.camera.depth_scale_bias;
+  const sw::NoiseLevels n = sw::WristCamera::noise_levels(s.camera);
   sw::NoiseLevels colour_only = n;
   colour_only.depth_noise = false;
   colour_only.depth_dropout = 0.0;

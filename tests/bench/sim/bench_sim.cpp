@@ -31,6 +31,7 @@
 #include "labmm/drivers/sim/world/fast_plane_renderer.hpp"
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/drivers/sim/world/sim_cell.hpp"
+#include "labmm/drivers/sim/world/wrist_camera.hpp"
 #include "labmm/drivers/ur/ur_driver.hpp"
 
 namespace {
@@ -301,16 +302,7 @@ int main(int argc, char** argv) {
       reference.render(view, out);
       reference_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
-    sw::NoiseLevels n;
-    n.gain = s.camera.gain;
-    n.bias = s.camera.bias;
-    n.vignetting = s.camera.vignetting;
-    n.read_noise_dn = s.camera.read_noise_dn;
-    n.shot_noise_gain = s.camera.shot_noise_gain;
-    n.depth_noise = s.camera.depth_noise;
-    n.depth_subpixel = s.camera.depth_subpixel;
-    n.depth_dropout = s.camera.depth_dropout;
-    n.depth_scale_bias = s.camera.depth_scale_bias;
+    const sw::NoiseLevels n = sw::WristCamera::noise_levels(s.camera);
     sw::FastSensorNoise counter(n);
     sw::FastSensorNoise counter_for_camera(n);
     SerialNoise serial(n);

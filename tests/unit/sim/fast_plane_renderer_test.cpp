@@ -16,6 +16,7 @@
 #include "labmm/drivers/sim/world/wrist_camera.hpp"
 #include "labmm/test/test_options.hpp"
 #include "look_at.hpp"
+#include "sim_test_views.hpp"
 
 namespace sw = labmm::drivers::sim::world;
 namespace v = labmm::core::vision;
@@ -73,11 +74,7 @@ Diff compare(const v::RenderedFrame& fast, const v::RenderedFrame& ref) {
 
 sw::WristCamera::Pose default_pose(const sw::Scenario& s) {
   sw::WristCamera::Pose p;
-  p.world_T_object = Eigen::Isometry3d::Identity();
-  p.world_T_object.linear() =
-      Eigen::AngleAxisd(s.object.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  p.world_T_object.translation() =
-      Eigen::Vector3d(s.object.x_m, s.object.y_m, s.table.height_m + s.object.thickness_m);
+  p.world_T_object = labmm::test::sim::resting_cover_pose(s);
   const Eigen::Vector3d target = p.world_T_object.translation();
   p.world_T_camera = look_at(target + Eigen::Vector3d(-0.15, 0.02, 0.40), target, 0.0);
   // The TCP 8 cm ahead of the camera, pointing the same way (the fingers in view).

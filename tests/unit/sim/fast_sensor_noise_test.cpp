@@ -12,19 +12,14 @@
 
 #include "labmm/drivers/sim/world/fast_sensor_noise.hpp"
 #include "labmm/test/test_options.hpp"
+#include "sim_test_views.hpp"
 
 namespace sw = labmm::drivers::sim::world;
 namespace v = labmm::core::vision;
 
 namespace {
 
-v::RenderedFrame flat_frame(int level, double z_m) {
-  v::RenderedFrame f;
-  f.colour = cv::Mat(480, 640, CV_8UC3, cv::Scalar(level, level, level));
-  f.depth_true_m = cv::Mat(480, 640, CV_32FC1, cv::Scalar(z_m));
-  f.depth_mm = cv::Mat(480, 640, CV_16UC1, cv::Scalar(std::lround(z_m * 1000.0)));
-  return f;
-}
+using labmm::test::sim::flat_frame;
 
 sw::NoiseLevels model() {
   sw::NoiseLevels n;

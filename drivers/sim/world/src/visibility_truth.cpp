@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "depth_test_rows.hpp"
 #include "plane_raster.hpp"
 
 namespace labmm::drivers::sim::world {
@@ -12,44 +13,16 @@ constexpr double kFarM = 20.0;  // as FastPlaneRenderer's background
 
 // What wins a pixel, as far as the truth cares: the target, a plane of the hider's id, another
 // plane, or the background. Ties go to the earlier plane through the z-test alone (a later plane
-// must be strictly nearer), so the marks need not be plane indices.
-constexpr std::uint8_t kBackground = 0;
-constexpr std::uint8_t kTarget = 1;
-constexpr std::uint8_t kHider = 2;
-constexpr std::uint8_t kOther = 3;
-
-// The row kernels are built for AVX2 and plain x86-64 (picked at load time); the same operations
-// lane by lane in both, and the renderer's expressions (c + a0·u in double, compared with the
-// stored float), so the truth agrees with the rendered ids bit for bit.
-
-// The background's 1/Z over [us, ue] of a row (20 m where farther or behind), nothing won yet.
-__attribute__((target_clones("avx2", "default"))) void background_span(float* __restrict iz_row,
-                                                                       std::uint8_t* __restrict won,
-                                                                       int us, int ue, double c,
-                                                                       double a0, double far) {
-  for (int u = us; u <= ue; ++u) {
-    const double iz = c + a0 * u;
-    iz_row[u] = static_cast<float>(iz > far ? iz : far);
-    won[u] = kBackground;
-  }
-}
-
-// One plane's z-test over [us, ue]: nearer (larger 1/Z) than what is there takes the pixel.
-__attribute__((target_clones("avx2", "default"))) void ztest_span(float* __restrict iz_row,
-                                                                  std::uint8_t* __restrict won,
-                                                                  int us, int ue, double c,
-                                                                  double a0, std::uint8_t mark) {
-  for (int u = us; u <= ue; ++u) {
-    const double iz = c + a0 * u;
-    const bool nearer = iz > static_cast<double>(iz_row[u]);
-    iz_row[u] = nearer ? static_cast<float>(iz) : iz_row[u];
-    won[u] = nearer ? mark : won[u];
-  }
-}
+// must be strictly nearer), so the marks need not be plane indices. The z-test is the renderer's
+// own (depth_test_rows.hpp), so both win the same pixels.
+constexpr std::uint16_t kBackground = 0;
+constexpr std::uint16_t kTarget = 1;
+constexpr std::uint16_t kHider = 2;
+constexpr std::uint16_t kOther = 3;
 
 // The target's pixels over [us, ue], and whether a hider won any.
-__attribute__((target_clones("avx2", "default"))) int count_span(const std::uint8_t* __restrict won,
-                                                                 int us, int ue, int& hiders) {
+__attribute__((target_clones("avx2", "default"))) int count_span(
+    const std::uint16_t* __restrict won, int us, int ue, int& hiders) {
   int target = 0;
   int hider = 0;
   for (int u = us; u <= ue; ++u) {
@@ -85,7 +58,7 @@ Visibility VisibilityTruth::measure(const core::vision::RenderScene& view, std::
   // decides ties, as in the renderer).
   struct Other {
     PlaneRaster r;
-    std::uint8_t mark;
+    std::uint16_t mark;
     int us = 0;  // this row's span of it within the target's
     int ue = -1;
     double c = 0.0;  // this row's 1/Z at u = 0
@@ -148,10 +121,11 @@ Visibility VisibilityTruth::measure(const core::vision::RenderScene& view, std::
       out.target_px += ce - cs + 1;
       continue;
     }
-    background_span(inv_depth_.data(), winner_.data(), cs, ce, bc, bg_a0, far);
+    raster::background_row(inv_depth_.data(), cs, ce, bc, bg_a0, far);
+    std::fill(winner_.begin() + cs, winner_.begin() + ce + 1, kBackground);
     for (std::size_t l = 0; l < n_live; ++l) {
       const Other& o = others[live[l]];
-      ztest_span(inv_depth_.data(), winner_.data(), o.us, o.ue, o.c, o.r.a[0], o.mark);
+      raster::ztest_row(inv_depth_.data(), winner_.data(), o.us, o.ue, o.c, o.r.a[0], o.mark, true);
     }
     out.target_px += count_span(winner_.data(), cs, ce, hiders);
   }

@@ -78,6 +78,23 @@ std::uint64_t mix(std::uint64_t z) {
 
 }  // namespace
 
+NoiseLevels WristCamera::noise_levels(const CameraSpec& c) {
+  const core::vision::DepthModel depth;
+  NoiseLevels n;
+  n.gain = c.gain;
+  n.bias = c.bias;
+  n.vignetting = c.vignetting;
+  n.read_noise_dn = c.read_noise_dn;
+  n.shot_noise_gain = c.shot_noise_gain;
+  n.depth_noise = c.depth_noise;
+  n.depth_subpixel = c.depth_subpixel;
+  n.depth_focal_px = depth.focal_px;
+  n.depth_baseline_m = depth.baseline_m;
+  n.depth_dropout = c.depth_dropout;
+  n.depth_scale_bias = c.depth_scale_bias;
+  return n;
+}
+
 WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry, std::uint64_t seed)
     : scenario_(scenario), geometry_(geometry) {
   const CameraSpec& c = scenario.camera;
@@ -99,18 +116,7 @@ WristCamera::WristCamera(const Scenario& scenario, const CellGeometry& geometry,
   scene_.depth.edge_band_px = c.depth_edge_band_px;
   // Gain, vignetting and bias run in FastSensorNoise's pass too (one pass over the pixels, not
   // three float passes in the renderer); the scene keeps them for a reference renderer.
-  NoiseLevels noise;
-  noise.gain = c.gain;
-  noise.bias = c.bias;
-  noise.vignetting = c.vignetting;
-  noise.read_noise_dn = c.read_noise_dn;
-  noise.shot_noise_gain = c.shot_noise_gain;
-  noise.depth_noise = c.depth_noise;
-  noise.depth_subpixel = c.depth_subpixel;
-  noise.depth_focal_px = scene_.depth.focal_px;
-  noise.depth_baseline_m = scene_.depth.baseline_m;
-  noise.depth_dropout = c.depth_dropout;
-  noise.depth_scale_bias = c.depth_scale_bias;
+  const NoiseLevels noise = noise_levels(c);
   noise_ = std::make_unique<FastSensorNoise>(noise);
   scene_.noise_seed = mix(seed ^ 0xCA3E'7A00'0000'0001ULL);
 

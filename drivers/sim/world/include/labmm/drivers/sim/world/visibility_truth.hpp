@@ -25,8 +25,8 @@ class VisibilityTruth {
   Visibility measure(const core::vision::RenderScene& view, std::size_t target, int hider_id);
 
  private:
-  std::vector<float> inv_depth_;      // one row of the target's interval
-  std::vector<std::uint8_t> winner_;  // what won each pixel of the row (visibility_truth.cpp)
+  std::vector<float> inv_depth_;       // one row of the target's interval
+  std::vector<std::uint16_t> winner_;  // what won each pixel of the row (visibility_truth.cpp)
 };
 
 }  // namespace labmm::drivers::sim::world

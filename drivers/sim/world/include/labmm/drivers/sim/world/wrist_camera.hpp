@@ -29,6 +29,11 @@ class WristCamera {
   static constexpr int kFingerId = 2;  // both fingers
   static constexpr int kOccluderId = 3;
 
+  // The sensor-noise levels this camera runs FastSensorNoise with for a scenario's camera (its
+  // photometric and depth models; the depth imager's focal length and baseline are the
+  // renderer's DepthModel's).
+  static NoiseLevels noise_levels(const CameraSpec& c);
+
   // Throws std::runtime_error naming a texture that cannot be read.
   WristCamera(const Scenario& scenario, const CellGeometry& geometry, std::uint64_t seed);
 
