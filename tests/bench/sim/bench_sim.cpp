@@ -147,8 +147,29 @@ RunFigures run(const sw::Scenario& s, double seconds, bool camera, Motion motion
   return f;
 }
 
-// The camera's sensor pass before this session, for the side-by-side figure: the renderer's three
-// float passes for gain and vignetting, then FastSensorNoise's serial SplitMix64 generator (a
+// The standard normal's quantiles at (i + 0.5) / 4096, the serial generator's table (built once).
+const std::array<float, 4096>& normal_quantiles() {
+  static const std::array<float, 4096> kTable = [] {
+    std::array<float, 4096> t{};
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      // Φ(x) = p by bisection on erfc (monotone); 60 halvings reach double precision.
+      const double p = (static_cast<double>(i) + 0.5) / 4096.0;
+      double lo = -10.0;
+      double hi = 10.0;
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        const double cdf = 0.5 * std::erfc(-mid / std::sqrt(2.0));
+        (cdf < p ? lo : hi) = mid;
+      }
+      t[i] = static_cast<float>(0.5 * (lo + hi));
+    }
+    return t;
+  }();
+  return kTable;
+}
+
+// The camera's sensor pass before the counter-based generator, for the side-by-side figure: the
+// renderer's three float passes for gain and vignetting, then a serial SplitMix64 generator (a
 // 4096-entry quantile table, five 12-bit draws per 64-bit word). Same models, same work.
 class SerialNoise {
  public:
@@ -219,7 +240,7 @@ class SerialNoise {
     const auto i = static_cast<std::size_t>(word_ & 0xFFFU);
     word_ >>= 12U;
     --left_;
-    return sw::normal_quantiles()[i];
+    return normal_quantiles()[i];
   }
   sw::NoiseLevels n_;
   std::array<float, 256> sigma_{};

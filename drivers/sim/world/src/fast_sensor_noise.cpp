@@ -19,26 +19,6 @@ std::uint64_t mix64(std::uint64_t z) {
 
 }  // namespace
 
-const std::array<float, 4096>& normal_quantiles() {
-  static const std::array<float, 4096> kTable = [] {
-    std::array<float, 4096> t{};
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      // Φ(x) = p by bisection on erfc (monotone); 60 halvings reach double precision.
-      const double p = (static_cast<double>(i) + 0.5) / 4096.0;
-      double lo = -10.0;
-      double hi = 10.0;
-      for (int k = 0; k < 60; ++k) {
-        const double mid = 0.5 * (lo + hi);
-        const double cdf = 0.5 * std::erfc(-mid / std::sqrt(2.0));
-        (cdf < p ? lo : hi) = mid;
-      }
-      t[i] = static_cast<float>(0.5 * (lo + hi));
-    }
-    return t;
-  }();
-  return kTable;
-}
-
 FastSensorNoise::Path FastSensorNoise::best_path() {
   static const Path kBest = [] {
     if (__builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512bw") != 0) {

@@ -84,8 +84,4 @@ class FastSensorNoise {
   std::array<std::int32_t, 256> sigma_q32_{};  // the same, for the AVX2 path's gathers
 };
 
-// The standard normal's quantiles at (i + 0.5) / 4096 (built once): no longer used by
-// FastSensorNoise, kept for bench_sim's serial peer (the generator before the counter-based one).
-const std::array<float, 4096>& normal_quantiles();
-
 }  // namespace labmm::drivers::sim::world
