@@ -210,7 +210,9 @@ int main(int argc, char** argv) {
   PoseErr est_a;
   PoseErr est_b;
   PoseErr est_c;
+#ifdef LABMM_HAVE_VISP
   int visp_fail = 0;
+#endif
   int occluded_present = 0;
   int occluded_correct = 0;
   std::vector<double> depth_scale_err;
