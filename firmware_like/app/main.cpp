@@ -4,9 +4,24 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
 #include "commands/commands.hpp"
+#include "commands/json_error.hpp"
+
+namespace {
+
+// With --json anywhere on the command line, stdout holds exactly one JSON document, also when
+// the arguments are refused before any command runs.
+bool json_requested(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--json") == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Perception's SIFT builds multi-megabyte pyramids inside OpenCV on every frame. With glibc's
@@ -40,9 +55,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    if (json_requested(argc, argv)) labmm::firmware::print_json_error("bad_input", e.what());
     return 2;  // bad input: CLI11 has named the argument
   } catch (const std::exception& e) {
     std::fprintf(stderr, "labmm: %s\n", e.what());
+    if (json_requested(argc, argv)) labmm::firmware::print_json_error("internal", e.what());
     return 1;
   }
   return exit_code;

@@ -277,21 +277,34 @@ int run_campaign(const CampaignOptions& o) {
       done.emplace(r.trial, std::move(r));
     }
   }
-  if (g_interrupted || refused) {
+  // A signal after the last trial ended interrupts nothing.
+  const bool interrupted =
+      g_interrupted != 0 && !refused && (next < todo.size() || pool.running() > 0);
+  if (interrupted || refused) {
     pool.terminate_all(2.0);
     progress.finish(monotonic_s());
     if (refused) {
       std::fprintf(stderr, "labmm campaign: the child refused its input (exit 2): %s\n",
                    refused->c_str());
+      if (o.json) {
+        const json doc = {
+            {"ok", false},
+            {"error",
+             {{"kind", "configuration"}, {"message", "the trial refused its input: " + *refused}}}};
+        std::printf("%s\n", doc.dump(-1, ' ', false, json::error_handler_t::replace).c_str());
+        std::fflush(stdout);
+      }
       return 2;
     }
     std::fprintf(stderr,
                  "labmm campaign: interrupted; %zu of %zu trials recorded in %s; run the same "
                  "command again to resume\n",
                  static_cast<std::size_t>(already + ran), wanted.size(), log_path.c_str());
-    return 1;
+    // The summary of the trials recorded so far follows (summary.json, report.md, the table or
+    // the JSON); trials.jsonl is what a resume reads, and it holds only whole records.
+  } else {
+    progress.finish(monotonic_s());
   }
-  progress.finish(monotonic_s());
   const double wall_s = monotonic_s() - t0;
   if (ran > 0) {
     std::fprintf(stderr,
@@ -302,10 +315,15 @@ int run_campaign(const CampaignOptions& o) {
   }
 
   std::vector<TrialRecord> in_set;
-  for (std::uint64_t i : wanted) in_set.push_back(done.at(i));
+  for (std::uint64_t i : wanted) {
+    const auto it = done.find(i);
+    if (it != done.end()) in_set.push_back(it->second);
+  }
+  const std::uint64_t missing = wanted.size() - in_set.size();
   ReportContext ctx;
   ctx.title = "labmm campaign: seed " + std::to_string(o.seed) + ", " + std::to_string(o.trials) +
-              " trials" + (o.shard.whole() ? "" : ", shard " + o.shard.to_string());
+              " trials" + (o.shard.whole() ? "" : ", shard " + o.shard.to_string()) +
+              (interrupted ? " (interrupted: " + std::to_string(missing) + " not run yet)" : "");
   ctx.details = {"scenario: " + scenario_name,
                  "trial i uses seed splitmix64(" + std::to_string(o.seed) + " ^ splitmix64(i))",
                  "this session: " + std::to_string(ran) + " trials in " +
@@ -321,9 +339,11 @@ int run_campaign(const CampaignOptions& o) {
                      {"jobs", o.jobs},
                      {"children", forked ? "fork" : "exec"},
                      {"trials_per_min",
-                      ran > 0 ? 60.0 * static_cast<double>(ran) / std::max(wall_s, 1e-9) : 0.0}}}};
+                      ran > 0 ? 60.0 * static_cast<double>(ran) / std::max(wall_s, 1e-9) : 0.0}}},
+                   {"interrupted", interrupted},
+                   {"trials_not_run", missing}};
   write_outputs(o.out_dir, in_set, ctx, identity, o.json);
-  return 0;
+  return interrupted ? 1 : 0;
 }
 
 int merge_campaigns(const MergeOptions& o) {

@@ -11,8 +11,21 @@
 
 #include "campaign/campaign_runner.hpp"
 #include "commands/commands.hpp"
+#include "commands/json_error.hpp"
+#include "commands/option_checks.hpp"
 
 namespace labmm::firmware {
+
+namespace {
+
+// A million trials of about 40 CPU-seconds each is 11,000 CPU-hours: beyond any campaign, and the
+// trial list (8 bytes a trial) stays small.
+constexpr std::uint64_t kMaxTrials = 1'000'000;
+constexpr std::uint64_t kMaxJobs = 1024;
+constexpr double kMaxDurationS = 86400.0;       // labmm sim's bound
+constexpr double kMaxTrialTimeoutS = 604800.0;  // a week
+
+}  // namespace
 
 void add_campaign_command(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
@@ -33,20 +46,24 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
-  auto* trials = cmd->add_option("--trials", opt->trials, "Number of trials in the campaign");
-  auto* seed = cmd->add_option("--seed", opt->seed, "Campaign seed S (trial i: see docs)");
+  namespace oc = option_checks;
+  auto* trials = cmd->add_option("--trials", opt->trials, "Number of trials in the campaign")
+                     ->check(oc::whole_in(1, kMaxTrials));
+  auto* seed = cmd->add_option("--seed", opt->seed, "Campaign seed S (trial i: see docs)")
+                   ->check(oc::whole_in(0, UINT64_MAX));
   auto* jobs =
-      cmd->add_option("--jobs", opt->jobs, "Child processes at once (default: online CPUs)");
+      cmd->add_option("--jobs", opt->jobs, "Child processes at once (default: online CPUs)")
+          ->check(oc::whole_in(1, kMaxJobs));
   cmd->add_option("--out", opt->out,
                   "Output directory (default campaign-<seed>[-shard-I-of-N], or merged)");
   cmd->add_option("--shard", opt->shard, "Run only slice I of N (0 <= I < N): trials i = I mod N")
       ->capture_default_str();
   cmd->add_option("--scenario", opt->scenario, "Scenario file passed to every trial");
   cmd->add_option("--duration", opt->duration_s, "Simulated seconds per trial (labmm sim's)")
-      ->check(CLI::PositiveNumber);
+      ->check(oc::finite_above(0.0, kMaxDurationS));
   cmd->add_option("--trial-timeout", opt->trial_timeout_s,
                   "Wall seconds before a trial's child is killed (recorded as failed)")
-      ->check(CLI::PositiveNumber)
+      ->check(oc::finite_above(0.0, kMaxTrialTimeoutS))
       ->capture_default_str();
   auto* merge = cmd->add_option("--merge", opt->merge,
                                 "Join the trials.jsonl of these directories into one summary")
@@ -108,6 +125,7 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       exit_code = campaign::run_campaign(c);
     } catch (const campaign::CampaignInputError& e) {
       std::fprintf(stderr, "labmm campaign: %s\n", e.what());
+      if (opt->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     }
   });

@@ -5,7 +5,8 @@
 //                [--depth D.png --intrinsics K.yaml] [--json]
 //
 // Exit codes: 0 done (also when the object is absent: "detected": false), 2 bad input (the
-// message names the argument or file).
+// message names the argument or file; an image above 25 megapixels is refused before it is
+// decoded, image_input.hpp). With --json, errors are a JSON document too.
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -22,7 +23,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands/commands.hpp"
-#include "labmm/core/vision/image_files.hpp"
+#include "commands/image_input.hpp"
+#include "commands/json_error.hpp"
 #include "labmm/core/vision/planar_detector.hpp"
 
 namespace labmm::firmware {
@@ -136,19 +138,20 @@ std::pair<double, double> parse_size(const std::string& s) {
   return {w, h};
 }
 
+cv::Mat load_image(const std::string& path, int flags, const char* option) {
+  std::string error;
+  cv::Mat image = image_input::load(path, flags, std::string(option) + " '" + path + "'", error);
+  if (image.empty()) throw BadInput(error);
+  return image;
+}
+
 nlohmann::json run_detect(const DetectArgs& a, std::string& summary) {
   const auto [w_m, h_m] = parse_size(a.size);
-  const cv::Mat tpl_img = vision::load_image(a.template_path, cv::IMREAD_GRAYSCALE);
-  if (tpl_img.empty()) {
-    throw BadInput("--template '" + a.template_path + "': cannot read the image");
-  }
+  const cv::Mat tpl_img = load_image(a.template_path, cv::IMREAD_GRAYSCALE, "--template");
   if (tpl_img.cols < 16 || tpl_img.rows < 16) {
     throw BadInput("--template '" + a.template_path + "': smaller than 16×16 pixels");
   }
-  const cv::Mat scene = vision::load_image(a.scene_path, cv::IMREAD_COLOR);
-  if (scene.empty()) {
-    throw BadInput("--scene '" + a.scene_path + "': cannot read the image");
-  }
+  const cv::Mat scene = load_image(a.scene_path, cv::IMREAD_COLOR, "--scene");
   vision::FrameView frame;
   frame.image = scene;
   if (!a.depth_path.empty()) {
@@ -156,10 +159,7 @@ nlohmann::json run_detect(const DetectArgs& a, std::string& summary) {
       throw BadInput(
           "--depth needs --intrinsics (the depth is lifted with the camera's intrinsics)");
     }
-    frame.depth = vision::load_image(a.depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
-    if (frame.depth.empty()) {
-      throw BadInput("--depth '" + a.depth_path + "': cannot read the image");
-    }
+    frame.depth = load_image(a.depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH, "--depth");
     if (frame.depth.type() != CV_16UC1) {
       throw BadInput("--depth '" + a.depth_path +
                      "': expected a 16-bit single-channel image (millimetres)");
@@ -275,12 +275,15 @@ void add_detect_command(CLI::App& app, int& exit_code) {
       exit_code = 0;
     } catch (const BadInput& e) {
       std::fprintf(stderr, "labmm detect: %s\n", e.what());
+      if (args->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "labmm detect: %s\n", e.what());
+      if (args->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     } catch (const cv::Exception& e) {
       std::fprintf(stderr, "labmm detect: OpenCV: %s\n", e.what());
+      if (args->json) print_json_error("internal", std::string("OpenCV: ") + e.what());
       exit_code = 1;
     }
   });

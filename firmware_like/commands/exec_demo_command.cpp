@@ -3,9 +3,11 @@
 // cores run in one thread with the wall-clock executive's logical schedule; the world clock's
 // step hook stands for the simulation's physics (1 ms steps). While it runs, the cores' stats
 // topics are printed to stderr; at the end, the per-task table (or, with --json, one document).
-// Until the simulated mission exists, `./toolchain/dev demo` runs this.
+// SIGINT/SIGTERM end the run early: the table of the frames run so far, "interrupted": true,
+// exit 1. Until the simulated mission exists, `./toolchain/dev demo` runs this.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -13,6 +15,9 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/interrupt_scope.hpp"
+#include "commands/json_error.hpp"
+#include "commands/option_checks.hpp"
 #include "labmm/core/runtime/latest_reader.hpp"
 #include "labmm/core/runtime/stand_in_task.hpp"
 #include "labmm/core/runtime/virtual_executive.hpp"
@@ -105,7 +110,9 @@ int run_demo(const DemoOptions& o) {
   std::vector<rt::LatestReader<rt::ExecStatsMsg, 2>> stats;
   for (int c = 0; c < table.cores(); ++c) stats.emplace_back(exec.core(c).stats_topic());
   const auto wall0 = std::chrono::steady_clock::now();
-  for (std::uint64_t done = 0; done < total_frames;) {
+  const InterruptScope interrupt;
+  std::uint64_t done = 0;
+  while (done < total_frames && !InterruptScope::requested()) {
     const std::uint64_t n = std::min(chunk, total_frames - done);
     exec.run_frames(n);
     done += n;
@@ -116,29 +123,35 @@ int run_demo(const DemoOptions& o) {
     if (o.speed > 0) {
       const auto sim = std::chrono::nanoseconds(static_cast<std::int64_t>(
           static_cast<double>(done) * static_cast<double>(base_ns) / o.speed));
-      std::this_thread::sleep_until(wall0 + sim);
+      // In short sleeps, so that a signal is answered within 50 ms.
+      while (!InterruptScope::requested() && std::chrono::steady_clock::now() < wall0 + sim) {
+        std::this_thread::sleep_until(std::min(
+            wall0 + sim, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
+      }
     }
   }
+  const bool interrupted = done < total_frames;
 
   std::vector<rt::TaskStatsEntry> entries;
   for (int c = 0; c < table.cores(); ++c) {
-    const auto m = exec.core(c).stats_message(total_frames, world.now_ns());
+    const auto m = exec.core(c).stats_message(done, world.now_ns());
     entries.insert(entries.end(), m.tasks.begin(), m.tasks.begin() + m.task_count);
   }
-  const double sim_s = static_cast<double>(total_frames) * static_cast<double>(base_ns) / 1e9;
+  const double sim_s = static_cast<double>(done) * static_cast<double>(base_ns) / 1e9;
   if (o.json) {
     nlohmann::json doc = {{"mode", "virtual"},
                           {"seed", o.seed},
                           {"duration_s", sim_s},
                           {"base_frame_ms", ms(base_ns)},
-                          {"frames", total_frames},
+                          {"frames", done},
                           {"physics_steps", physics_steps},
+                          {"interrupted", interrupted},
                           {"tasks", nlohmann::json::array()}};
     for (const auto& e : entries) doc["tasks"].push_back(task_json(table, e));
     std::printf("%s\n", doc.dump(2).c_str());
   } else {
     std::printf("virtual run: %.3f s simulated, %llu frames of %.1f ms, %llu physics steps\n",
-                sim_s, static_cast<unsigned long long>(total_frames), ms(base_ns),
+                sim_s, static_cast<unsigned long long>(done), ms(base_ns),
                 static_cast<unsigned long long>(physics_steps));
     std::printf("%-3s %-11s %4s %7s %8s %6s %6s %9s %9s %9s %9s\n", "id", "task", "core", "runs",
                 "overruns", "missed", "policy", "worst_ms", "p99_ms", "analys_ms", "jitter_ms");
@@ -153,6 +166,11 @@ int run_demo(const DemoOptions& o) {
           ms(e.p99_response_ns), ms(e.analysed_response_ns), ms(e.worst_release_jitter_ns));
     }
   }
+  if (interrupted) {
+    std::fprintf(stderr, "labmm exec-demo: interrupted (signal %d) after %.3f s simulated\n",
+                 InterruptScope::signal_number(), sim_s);
+    return 1;
+  }
   return 0;
 }
 }  // namespace
@@ -163,13 +181,14 @@ void add_exec_demo_command(CLI::App& app, int& exit_code) {
       "exec-demo",
       "Run the executive with the reference task table in virtual time (stand-in tasks)");
   cmd->add_option("--duration", opts->duration_s, "Simulated seconds to run")
-      ->check(CLI::Range(0.002, 86400.0))
+      ->check(option_checks::finite_in(0.002, 86400.0))
       ->capture_default_str();
   cmd->add_option("--speed", opts->speed,
                   "Simulated seconds per wall second (0: as fast as possible)")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(option_checks::finite_in(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the stand-in workloads' cost variation")
+      ->check(option_checks::whole_in(0, UINT64_MAX))
       ->capture_default_str();
   cmd->add_flag("--inject-overruns", opts->inject_overruns,
                 "Make every 97th release of each task overrun its budget (shows the policies)");
@@ -179,6 +198,7 @@ void add_exec_demo_command(CLI::App& app, int& exit_code) {
       exit_code = run_demo(*opts);
     } catch (const core::runtime::WiringError& e) {
       std::fprintf(stderr, "labmm exec-demo: %s\n", e.what());
+      if (opts->json) print_json_error("configuration", e.what());
       exit_code = 2;  // a bad table is a configuration error
     }
   });

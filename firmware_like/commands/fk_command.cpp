@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/json_error.hpp"
 #include "commands/robot_cli.hpp"
 #include "labmm/core/robot/frames.hpp"
 
@@ -50,6 +51,7 @@ void add_fk_command(CLI::App& app, int& exit_code) {
       exit_code = 0;
     } catch (const robot_cli::BadInput& e) {
       std::fprintf(stderr, "labmm fk: %s\n", e.what());
+      if (opt->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     }
   });

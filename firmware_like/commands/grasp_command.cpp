@@ -13,6 +13,8 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/json_error.hpp"
+#include "commands/option_checks.hpp"
 #include "commands/robot_cli.hpp"
 #include "config/scene_config.hpp"
 #include "labmm/planners/collision/robot_link_frames.hpp"
@@ -61,7 +63,7 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
                   "Symmetry period about the normal (rad; π for a two-jaw grasp, 2π for none)");
   cmd->add_option("--offset-range", opt->offset_range_m,
                   "Approach offset searched within ± this (m)");
-  cmd->add_option("--seed", opt->seed, "NLopt seed");
+  cmd->add_option("--seed", opt->seed, "NLopt seed")->check(option_checks::whole_in(0, UINT64_MAX));
   cmd->add_option("--scene", opt->scene, "Scene YAML (default: the built-in lab scene)");
   cmd->add_flag("--no-scene", opt->no_scene, "No collision scene (reachability only)");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
@@ -196,6 +198,7 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
       exit_code = c.ok() ? 0 : 1;
     } catch (const robot_cli::BadInput& e) {
       std::fprintf(stderr, "labmm grasp: %s\n", e.what());
+      if (opt->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     }
   });

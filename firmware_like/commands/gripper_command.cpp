@@ -9,7 +9,8 @@
 // Exit codes: 0 done (a close on nothing is done: "holding": false); 1 the operation failed (the
 // gripper does not answer, reports a fault, is not activated, or an activation / motion timed
 // out: "error.kind" says which); 2 bad input or configuration (an argument out of range, a
-// device that cannot be opened).
+// device that cannot be opened). SIGINT/SIGTERM stop waiting: the status as it is then, with
+// "error.kind": "interrupted", exit 1.
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -19,6 +20,8 @@
 #include <thread>
 
 #include "commands/commands.hpp"
+#include "commands/interrupt_scope.hpp"
+#include "commands/option_checks.hpp"
 #include "labmm/drivers/gripper/hande_driver.hpp"
 #include "labmm/drivers/gripper/hande_faults.hpp"
 #include "labmm/drivers/gripper/modbus_rtu_port.hpp"
@@ -87,7 +90,7 @@ template <class Done>
 void run_until(g::HandeDriver& driver, std::chrono::steady_clock::time_point t0, double max_s,
                Done done) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_s);
-  while (std::chrono::steady_clock::now() < deadline) {
+  while (std::chrono::steady_clock::now() < deadline && !InterruptScope::requested()) {
     driver.step(
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
             .count());
@@ -120,6 +123,9 @@ int run(const GripperCli& o, const std::string& action) {
   if (!port) return fail_config(o, "--device: " + error);
   g::HandeDriver driver(*port, cfg);
   const auto t0 = std::chrono::steady_clock::now();
+  const InterruptScope interrupt;
+  std::fprintf(stderr, "labmm gripper: %s on %s (SIGINT stops)\n", action.c_str(),
+               o.simulated ? "the simulated Hand-E" : o.device.c_str());
   const double link_s = 1.0 + 4.0 * static_cast<double>(o.timeout_ms) / 1000.0;
 
   // Every action starts from a status read: the answer to `status`, and what open / close need
@@ -139,29 +145,39 @@ int run(const GripperCli& o, const std::string& action) {
                                                                        : s.error);
   };
   const double activation_s = static_cast<double>(cfg.activation_timeout_ns) * 1e-9 + link_s;
+  if (InterruptScope::requested()) ok = false;  // nothing more is sent to the gripper
   if (ok && (action == "activate" || (o.activate_first && !driver.status().activated))) {
+    std::fprintf(stderr, "labmm gripper: activating\n");
     driver.activate();
     run_command(activation_s);
   }
-  if (ok && (action == "open" || action == "close")) {
+  if (ok && !InterruptScope::requested() && (action == "open" || action == "close")) {
     const double target = action == "open" ? cfg.stroke_m : 0.0;
     if (!driver.move(target, o.speed_mps, o.force_n)) {
       return fail_config(o, "--speed or --force outside the configured range");
     }
+    std::fprintf(stderr, "labmm gripper: %s at %.3f m/s, %.0f N\n", action.c_str(), o.speed_mps,
+                 o.force_n);
     const double motion_s = cfg.stroke_m / o.speed_mps +
                             static_cast<double>(cfg.motion_timeout_margin_ns) * 1e-9 + link_s;
     run_command(motion_s);
   }
 
+  const bool interrupted = InterruptScope::requested();
+  if (interrupted) ok = false;
+  const std::string error_kind = interrupted ? std::string("interrupted") : g::error_name(err);
+  const std::string error_message =
+      interrupted ? "interrupted by signal " + std::to_string(InterruptScope::signal_number())
+                  : std::string(g::error_message(err));
   const auto& s = driver.status();
   if (o.json) {
     nlohmann::json out{{"command", action},
                        {"ok", ok},
                        {"device", o.simulated ? std::string("simulated") : o.device},
                        {"status", status_json(s)}};
-    out["error"] =
-        ok ? nlohmann::json(nullptr)
-           : nlohmann::json{{"kind", g::error_name(err)}, {"message", g::error_message(err)}};
+    out["error"] = ok ? nlohmann::json(nullptr)
+                      : nlohmann::json{{"kind", error_kind}, {"message", error_message}};
+    out["interrupted"] = interrupted;
     std::printf("%s\n", out.dump().c_str());
   } else {
     std::printf("%s: %s, state %s, opening %.4f m, %s, current %.2f A\n", action.c_str(),
@@ -172,7 +188,7 @@ int run(const GripperCli& o, const std::string& action) {
                   g::recovery_message(s.recovery));
     }
   }
-  if (!ok) std::fprintf(stderr, "labmm gripper: %s\n", g::error_message(err));
+  if (!ok) std::fprintf(stderr, "labmm gripper: %s\n", error_message.c_str());
   return ok ? 0 : 1;
 }
 
@@ -190,12 +206,12 @@ void add_gripper_command(CLI::App& app, int& exit_code) {
                 "Use the simulated Hand-E behind a pseudo-terminal instead of --device");
   cmd->add_option("--object-width-m", opts->object_width_m,
                   "With --simulated: width of an object between the fingers (0: none)")
-      ->check(CLI::Range(0.0, 0.05));
+      ->check(option_checks::finite_in(0.0, 0.05));
   cmd->add_option("--slave", opts->slave, "Modbus slave id")
-      ->check(CLI::Range(1, 247))
+      ->check(option_checks::whole_in(1, 247))
       ->capture_default_str();
   cmd->add_option("--timeout-ms", opts->timeout_ms, "Response timeout of one exchange")
-      ->check(CLI::Range(5, 5000))
+      ->check(option_checks::whole_in(5, 5000))
       ->capture_default_str();
   cmd->add_flag("--json", opts->json, "One JSON document on standard output");
 
@@ -211,10 +227,10 @@ void add_gripper_command(CLI::App& app, int& exit_code) {
   for (const char* name : {"open", "close"}) {
     auto* sub = add_action(name, name[0] == 'o' ? "Open fully" : "Close until contact or closed");
     sub->add_option("--speed", opts->speed_mps, "Finger speed, m/s")
-        ->check(CLI::Range(0.020, 0.150))
+        ->check(option_checks::finite_in(0.020, 0.150))
         ->capture_default_str();
     sub->add_option("--force", opts->force_n, "Grip force, N")
-        ->check(CLI::Range(20.0, 185.0))
+        ->check(option_checks::finite_in(20.0, 185.0))
         ->capture_default_str();
     sub->add_flag("--activate", opts->activate_first, "Activate first if not activated");
   }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/json_error.hpp"
 #include "commands/robot_cli.hpp"
 #include "labmm/core/robot/branch_selection.hpp"
 #include "labmm/core/robot/frames.hpp"
@@ -91,6 +92,7 @@ void add_ik_command(CLI::App& app, int& exit_code) {
       exit_code = sol.count == 0 ? 1 : 0;
     } catch (const robot_cli::BadInput& e) {
       std::fprintf(stderr, "labmm ik: %s\n", e.what());
+      if (opt->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     }
   });

@@ -12,6 +12,8 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/json_error.hpp"
+#include "commands/option_checks.hpp"
 #include "commands/robot_cli.hpp"
 #include "config/scene_config.hpp"
 #include "labmm/core/robot/frames.hpp"
@@ -46,6 +48,12 @@ std::string describe(const col::ArmCollisionChecker& checker, const col::Collisi
          (r.object >= 0 ? checker.world().object_name(r.object) : std::string("?")) + "'";
 }
 
+// --accel: below 0.01 rad/s^2 a move across the joint range lasts minutes and its 500 Hz samples
+// run into the millions; 40 rad/s^2 is above any UR joint's acceleration limit.
+constexpr double kMinAccelRadS2 = 0.01;
+constexpr double kMaxAccelRadS2 = 40.0;
+constexpr std::uint64_t kMaxIterations = 100000;
+
 }  // namespace
 
 void add_plan_command(CLI::App& app, int& exit_code) {
@@ -73,13 +81,18 @@ void add_plan_command(CLI::App& app, int& exit_code) {
                                   "Goal pose, 16 numbers row-major in the DH base frame");
   to->excludes(to_pose);
   cmd->add_option("--planner", opt->planner, "rrtconnect (default) or rrtstar");
-  cmd->add_option("--seed", opt->seed, "Random seed (the same seed gives the same plan)");
+  cmd->add_option("--seed", opt->seed, "Random seed (the same seed gives the same plan)")
+      ->check(option_checks::whole_in(0, UINT64_MAX));
   cmd->add_option("--frame", opt->frame, "Frame of --to-pose: flange (default) or tcp");
   cmd->add_option("--model", opt->model, "Arm model: ur5e (default) or ur5");
+  // RRT*'s neighbour search is linear in the tree: 100,000 iterations take minutes already.
   cmd->add_option("--iterations", opt->iterations,
-                  "Budget: RRT* iterations / RRT-Connect expansions (default per planner)");
-  cmd->add_option("--accel", opt->accel, "Joint acceleration limit (rad/s^2, default 4)");
-  cmd->add_option("--resolution", opt->resolution, "Motion check resolution (rad, default 0.05)");
+                  "Budget: RRT* iterations / RRT-Connect expansions (default per planner)")
+      ->check(option_checks::whole_in(1, kMaxIterations));
+  cmd->add_option("--accel", opt->accel, "Joint acceleration limit (rad/s^2, default 4)")
+      ->check(option_checks::finite_in(kMinAccelRadS2, kMaxAccelRadS2));
+  cmd->add_option("--resolution", opt->resolution, "Motion check resolution (rad, default 0.05)")
+      ->check(option_checks::finite_in(mo::kMinResolutionRad, mo::kMaxResolutionRad));
   cmd->add_flag("--samples", opt->samples, "Include the 500 Hz trajectory samples");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
   cmd->callback([opt, &exit_code] {
@@ -91,10 +104,6 @@ void add_plan_command(CLI::App& app, int& exit_code) {
       if (opt->planner != "rrtconnect" && opt->planner != "rrtstar") {
         throw robot_cli::BadInput("--planner: unknown planner '" + opt->planner +
                                   "' (expected rrtconnect or rrtstar)");
-      }
-      if (!(opt->accel > 0.0) || !(opt->resolution > 0.0) || opt->resolution > 0.5) {
-        throw robot_cli::BadInput(!(opt->accel > 0.0) ? "--accel: must be positive"
-                                                      : "--resolution: must be in (0, 0.5]");
       }
       const robot::ArmModel model = robot_cli::parse_model(opt->model);
       const mo::JointVector start = robot_cli::parse_joints(opt->from, "--from");
@@ -218,6 +227,7 @@ void add_plan_command(CLI::App& app, int& exit_code) {
       exit_code = status == "solved" ? 0 : 1;
     } catch (const robot_cli::BadInput& e) {
       std::fprintf(stderr, "labmm plan: %s\n", e.what());
+      if (opt->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     }
   });

@@ -41,8 +41,16 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count,
 
 core::robot::Joints parse_joints(const std::string& text, const std::string& option) {
   const auto v = parse_numbers(text, core::robot::kDof, option);
+  constexpr double kTwoPi = 6.283185307179586;
   core::robot::Joints q;
-  for (int i = 0; i < core::robot::kDof; ++i) q[i] = v[static_cast<std::size_t>(i)];
+  for (int i = 0; i < core::robot::kDof; ++i) {
+    const double a = v[static_cast<std::size_t>(i)];
+    if (!(std::abs(a) <= kTwoPi + 1e-9)) {
+      throw BadInput(option + ": angle " + std::to_string(i + 1) + " (" + std::to_string(a) +
+                     " rad) is outside ±2π rad");
+    }
+    q[i] = a;
+  }
   return q;
 }
 
@@ -60,6 +68,11 @@ core::robot::Pose parse_pose(const std::string& text, const std::string& option)
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
       R.determinant() < 0.0) {
     throw BadInput(option + ": the rotation part is not a rotation (orthonormal, det +1)");
+  }
+  for (int r = 0; r < 3; ++r) {
+    if (!(std::abs(M(r, 3)) <= kMaxPoseM)) {
+      throw BadInput(option + ": the position is more than 100 m from the base");
+    }
   }
   core::robot::Pose T = core::robot::Pose::Identity();
   T.matrix() = M;

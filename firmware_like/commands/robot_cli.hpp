@@ -17,8 +17,11 @@ struct BadInput : std::runtime_error {
 // `count` finite numbers separated by spaces or commas, else BadInput naming `option`.
 std::vector<double> parse_numbers(const std::string& text, std::size_t count,
                                   const std::string& option);
+// Six angles, each within ±2π rad (the range of every UR joint).
 core::robot::Joints parse_joints(const std::string& text, const std::string& option);
-// 16 numbers row-major; the last row must be 0 0 0 1 and the rotation orthonormal (1e-6).
+// 16 numbers row-major; the last row must be 0 0 0 1, the rotation orthonormal (1e-6) and each
+// coordinate of the position within ±kMaxPoseM.
+inline constexpr double kMaxPoseM = 100.0;
 core::robot::Pose parse_pose(const std::string& text, const std::string& option);
 core::robot::ArmModel parse_model(const std::string& name);
 std::vector<double> pose_to_row_major(const core::robot::Pose& T);

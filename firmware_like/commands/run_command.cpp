@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.hpp"
+#include "commands/option_checks.hpp"
 #include "commands/run_backends.hpp"
 #include "config/robot_config.hpp"
 #include "labmm/core/runtime/latest_reader.hpp"
@@ -63,7 +64,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--check", opt->check, "Check the configuration, print it resolved, and stop");
   cmd->add_option("--duration", opt->duration_s,
                   "Abort after this many seconds (0: the mission's own timeout)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(option_checks::finite_in(0.0, 86400.0));
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
   cmd->callback([opt, &exit_code] {
     const auto fail = [&](const std::string& kind, const std::string& message, int code) {

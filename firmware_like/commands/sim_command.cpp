@@ -4,7 +4,9 @@
 // the noise); with it, sample_trial(scenario, seed) draws the trial first (campaigns do).
 // Progress (the mission's events) goes to stderr; stdout holds the result: a readable summary,
 // or with --json exactly one JSON document. Exit 0 when the run completed (whatever the
-// outcome), 1 on an internal error, 2 on bad input (a bad scenario file names the key).
+// outcome), 1 on an internal error or when SIGINT/SIGTERM stopped the run (the result of the
+// frames run so far is still printed, outcome "interrupted"), 2 on bad input (a bad scenario
+// file names the key).
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -12,6 +14,8 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/interrupt_scope.hpp"
+#include "commands/option_checks.hpp"
 #include "mission/sim_trial.hpp"
 
 namespace labmm::firmware {
@@ -50,6 +54,9 @@ void print_summary(const nlohmann::json& j) {
               static_cast<unsigned long long>(j["seed"].get<std::uint64_t>()));
 }
 
+// A simulated day: far beyond any scenario (about a minute), still a bound.
+constexpr double kMaxDurationS = 86400.0;
+
 }  // namespace
 
 void add_sim_command(CLI::App& app, int& exit_code) {
@@ -58,12 +65,15 @@ void add_sim_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<mission::SimTrialOptions>();
   cmd->add_option("--scenario", opt->scenario, "Scenario YAML (default: the embedded scene)");
   cmd->add_option("--seed", opt->seed, "Trial seed (default: the scenario's)")
+      ->check(option_checks::whole_in(0, UINT64_MAX))
       ->each([opt](const std::string&) { opt->seed_given = true; });
   cmd->add_option("--duration", opt->duration_s, "Simulated seconds (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(option_checks::finite_above(0.0, kMaxDurationS));
   cmd->add_flag("--randomize", opt->randomize, "Draw the trial from the scenario's ranges");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
   cmd->callback([opt, &exit_code] {
+    const InterruptScope interrupt;
+    opt->stop = InterruptScope::flag();
     if (opt->json) {
       // The campaign's fork server runs this same function in its children.
       exit_code = mission::run_sim_trial_json(*opt, stdout, stderr);
@@ -71,8 +81,9 @@ void add_sim_command(CLI::App& app, int& exit_code) {
     }
     bool bad_input = false;
     try {
-      print_summary(mission::run_sim_trial(*opt, bad_input, stderr));
-      exit_code = 0;
+      const nlohmann::json j = mission::run_sim_trial(*opt, bad_input, stderr);
+      print_summary(j);
+      exit_code = j.contains("interrupted") ? 1 : 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "labmm sim: %s\n", e.what());
       exit_code = bad_input ? 2 : 1;

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands/commands.hpp"
+#include "commands/option_checks.hpp"
 #include "labmm/drivers/linux/tcp_client_stream.hpp"
 #include "labmm/drivers/linux/tcp_server_stream.hpp"
 #include "labmm/drivers/sim/ur_emulator/ur_emulator.hpp"
@@ -64,7 +65,7 @@ void add_ur_emulator_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0, 30000));
   cmd->add_flag("--running", opt->running, "Start powered on with the brakes released");
   cmd->add_option("--duration", opt->duration_s, "Stop after this many seconds (0: until a signal)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(option_checks::finite_in(0.0, 1e7));
   cmd->add_option("--urcap-host", opt->urcap_host,
                   "PC address the URCap fetches the program from on `play`");
   cmd->add_option("--urcap-port", opt->urcap_port, "Script-sender port for `play`")

@@ -2,6 +2,8 @@
 // Monte-Carlo reachable volume of the flange and a reachability map (fraction of sampled
 // orientations the flange reaches per voxel), plotted as two sections: the vertical plane
 // through joint 1 (x–z at y = 0) and the horizontal plane at shoulder height (x–y at z = d1).
+// SIGINT/SIGTERM stop the sampling: the figures of what was sampled are printed with
+// "interrupted": true (and no --png), exit 1.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +12,9 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/interrupt_scope.hpp"
+#include "commands/json_error.hpp"
+#include "commands/option_checks.hpp"
 #include "commands/png_writer.hpp"
 #include "commands/robot_cli.hpp"
 #include "labmm/core/robot/workspace.hpp"
@@ -62,6 +67,9 @@ bool plot(const core::robot::ReachabilityMap& map, const std::string& path) {
   return write_png_rgb(path, width, height, rgb);
 }
 
+// 25 times the default: about as long as anyone waits for a volume figure (and stoppable).
+constexpr std::uint64_t kMaxSamples = 100'000'000;
+
 }  // namespace
 
 void add_workspace_command(CLI::App& app, int& exit_code) {
@@ -78,12 +86,18 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--model", opt->model, "Arm model: ur5e (default) or ur5");
-  cmd->add_option("--samples", opt->samples, "Joint-space samples for the volume (default 4e6)");
-  cmd->add_option("--seed", opt->seed, "Generator seed (default 1)");
+  namespace oc = option_checks;
+  cmd->add_option("--samples", opt->samples, "Joint-space samples for the volume (default 4e6)")
+      ->check(oc::whole_in(1, kMaxSamples));
+  cmd->add_option("--seed", opt->seed, "Generator seed (default 1)")
+      ->check(oc::whole_in(0, INT64_MAX));
   cmd->add_option("--voxel", opt->voxel_m,
-                  "Cross-section cell edge for the volume in m (default 0.005)");
-  cmd->add_option("--map-voxel", opt->map_voxel_m, "Reachability-map voxel edge in m (0.05)");
-  cmd->add_option("--orientations", opt->orientations, "Orientations per map voxel (default 16)");
+                  "Cross-section cell edge for the volume in m (default 0.005)")
+      ->check(oc::finite_in(0.001, 0.5));
+  cmd->add_option("--map-voxel", opt->map_voxel_m, "Reachability-map voxel edge in m (0.05)")
+      ->check(oc::finite_in(0.01, 0.5));
+  cmd->add_option("--orientations", opt->orientations, "Orientations per map voxel (default 16)")
+      ->check(oc::whole_in(1, 4096));
   cmd->add_option("--png", opt->png, "Write the reachability-map sections to this PNG file");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
   cmd->callback([opt, &exit_code] {
@@ -102,14 +116,20 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
         throw robot_cli::BadInput("--orientations: must be within 1..4096");
       }
       const auto seed = static_cast<std::uint64_t>(opt->seed);
-      const robot::WorkspaceVolume vol = robot::reachable_volume(
-          model, static_cast<std::uint64_t>(opt->samples), seed, opt->voxel_m);
+      const InterruptScope interrupt;
+      const auto* stop = InterruptScope::flag();
+      std::fprintf(stderr, "labmm workspace: sampling %llu joint configurations (SIGINT stops)\n",
+                   static_cast<unsigned long long>(opt->samples));
+      const robot::WorkspaceVolume vol =
+          robot::reachable_volume(model, static_cast<std::uint64_t>(opt->samples), seed,
+                                  opt->voxel_m, robot::WorkspacePoint::kFlange, stop);
       const robot::WorkspaceVolume wrist =
           robot::reachable_volume(model, static_cast<std::uint64_t>(opt->samples), seed,
-                                  opt->voxel_m, robot::WorkspacePoint::kWrist);
+                                  opt->voxel_m, robot::WorkspacePoint::kWrist, stop);
       const double half = vol.max_reach_m + opt->map_voxel_m;
       const robot::ReachabilityMap map =
-          robot::reachability_map(model, half, opt->map_voxel_m, opt->orientations, seed + 1);
+          robot::reachability_map(model, half, opt->map_voxel_m, opt->orientations, seed + 1, stop);
+      const bool interrupted = InterruptScope::requested();
       double mean = 0.0;
       std::size_t reachable = 0;
       for (const float f : map.fraction) {
@@ -120,7 +140,7 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
       }
       if (reachable > 0) mean /= static_cast<double>(reachable);
       bool png_ok = true;
-      if (!opt->png.empty()) png_ok = plot(map, opt->png);
+      if (!opt->png.empty() && !interrupted) png_ok = plot(map, opt->png);
       const nlohmann::json out = {
           {"model", std::string(model.name)},
           {"volume_m3", vol.volume_m3},
@@ -138,7 +158,9 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
             {"reachable_volume_m3", map.volume_above(0.0F)},
             {"dexterous_volume_m3", map.volume_above(0.999F)},
             {"mean_fraction_reachable_voxels", mean}}},
-          {"png", opt->png.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->png)}};
+          {"png",
+           opt->png.empty() || interrupted ? nlohmann::json(nullptr) : nlohmann::json(opt->png)},
+          {"interrupted", interrupted}};
       if (opt->json) {
         std::printf("%s\n", out.dump().c_str());
       } else {
@@ -150,6 +172,12 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
             2.0 * vol.voxel_m, vol.max_reach_m, wrist.volume_m3,
             static_cast<unsigned long long>(vol.samples));
       }
+      if (interrupted) {
+        std::fprintf(stderr, "labmm workspace: interrupted (signal %d); the figures are partial\n",
+                     InterruptScope::signal_number());
+        exit_code = 1;
+        return;
+      }
       if (!png_ok) {
         std::fprintf(stderr, "labmm workspace: cannot write --png %s\n", opt->png.c_str());
         exit_code = 1;
@@ -158,6 +186,7 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
       exit_code = 0;
     } catch (const robot_cli::BadInput& e) {
       std::fprintf(stderr, "labmm workspace: %s\n", e.what());
+      if (opt->json) print_json_error("bad_input", e.what());
       exit_code = 2;
     }
   });

@@ -88,9 +88,15 @@ int run_sim_trial_json(const SimTrialOptions& opt, std::FILE* out, std::FILE* er
     const nlohmann::json j = run_sim_trial(opt, bad_input, err);
     std::fprintf(out, "%s\n", j.dump().c_str());
     std::fflush(out);
-    return 0;
+    return j.contains("interrupted") ? 1 : 0;
   } catch (const std::exception& e) {
     std::fprintf(err, "labmm sim: %s\n", e.what());
+    const nlohmann::json doc = {
+        {"ok", false},
+        {"error", {{"kind", bad_input ? "configuration" : "internal"}, {"message", e.what()}}}};
+    std::fprintf(out, "%s\n",
+                 doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    std::fflush(out);
     return bad_input ? 2 : 1;
   }
 }
@@ -137,7 +143,8 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
   // After the mission ends, a short tail lets the scorer see the hold settle (nothing changes
   // the controller's outputs any more).
   std::uint64_t tail = 0;
-  for (; f < frames && tail < 25; ++f) {
+  const auto stopped = [&opt] { return opt.stop != nullptr && *opt.stop != 0; };
+  for (; f < frames && tail < 25 && !stopped(); ++f) {
     exec.run_frames(1);
     if (cell.frames_rendered() != rendered) {
       rendered = cell.frames_rendered();
@@ -166,36 +173,41 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const TrialScore& s = scorer.score();
-  const std::string outcome = system.finished() ? std::string(system.outcome()) : "timeout";
+  const bool interrupted = f < frames && tail < 25;  // the loop ended on the stop flag
+  const std::string outcome = interrupted         ? std::string("interrupted")
+                              : system.finished() ? std::string(system.outcome())
+                                                  : "timeout";
 
   nlohmann::json events = nlohmann::json::array();
   for (const MissionEvent& e : system.events(exec.origin_ns())) {
     events.push_back({{"t_s", e.t_s}, {"state", e.state}, {"reason", e.reason}});
   }
-  return {{"hash", system.hash_hex()},
-          {"seed", seed},
-          {"scenario", sc.name},
-          {"randomized", opt.randomize},
-          {"trial_redraws", redraws},
-          {"object_present", present},
-          {"sim_time_s", static_cast<double>(f) * kFrameS},
-          {"wall_time_s", wall_s},
-          {"outcome", outcome},
-          {"grasp_success", s.grasp_success},
-          {"lift_m", s.lift_m},
-          {"held_s", s.held_s},
-          {"perception",
-           {{"frames", s.frames},
-            {"true_positives", s.true_positives},
-            {"false_positives", s.false_positives},
-            {"false_negatives", s.false_negatives},
-            {"true_negatives", s.true_negatives},
-            {"partial_frames", s.partial_frames},
-            {"tracking_frames", s.tracking_frames},
-            {"tracking_ok_frames", s.tracking_ok_frames},
-            {"pose_error_mm", s.pose_error_mm},
-            {"latency_ms", system.perception_latencies_ms()}}},
-          {"events", events}};
+  nlohmann::json doc = {{"hash", system.hash_hex()},
+                        {"seed", seed},
+                        {"scenario", sc.name},
+                        {"randomized", opt.randomize},
+                        {"trial_redraws", redraws},
+                        {"object_present", present},
+                        {"sim_time_s", static_cast<double>(f) * kFrameS},
+                        {"wall_time_s", wall_s},
+                        {"outcome", outcome},
+                        {"grasp_success", s.grasp_success},
+                        {"lift_m", s.lift_m},
+                        {"held_s", s.held_s},
+                        {"perception",
+                         {{"frames", s.frames},
+                          {"true_positives", s.true_positives},
+                          {"false_positives", s.false_positives},
+                          {"false_negatives", s.false_negatives},
+                          {"true_negatives", s.true_negatives},
+                          {"partial_frames", s.partial_frames},
+                          {"tracking_frames", s.tracking_frames},
+                          {"tracking_ok_frames", s.tracking_ok_frames},
+                          {"pose_error_mm", s.pose_error_mm},
+                          {"latency_ms", system.perception_latencies_ms()}}},
+                        {"events", events}};
+  if (interrupted) doc["interrupted"] = true;
+  return doc;
 }
 
 }  // namespace labmm::firmware::mission

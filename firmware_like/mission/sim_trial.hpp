@@ -3,6 +3,7 @@
 // scenario and seed, a MissionSystem wired to it, the VirtualExecutive on the cell's clock, run
 // until the mission ends or the duration is reached, scored against ground truth
 // (trial_scorer.hpp). Returns the §3 JSON document. In-process, so tests call it directly.
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,9 @@ struct SimTrialOptions {
   double duration_s = 0.0;  // 0: the scenario's
   bool randomize = false;   // sample_trial(scenario, seed) first
   bool json = false;        // (the command's output format; unused by the trial itself)
+  // A signal handler's flag: once non-zero the trial stops at the next frame and the document
+  // says "outcome": "interrupted", "interrupted": true (the figures of the frames run so far).
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 // Throws config::ConfigError for a bad scenario (bad_input set) and std::exception otherwise.
@@ -25,7 +29,8 @@ nlohmann::json run_sim_trial(const SimTrialOptions& options, bool& bad_input, st
 
 // `labmm sim --json` for one trial, callable in-process (the campaign's fork server runs it in a
 // forked child): the §3 document as one line on `out`, the progress and any error on `err`.
-// Returns the command's exit code: 0 done, 1 internal error, 2 bad input (a bad scenario).
+// Returns the command's exit code: 0 done, 1 internal error or interrupted, 2 bad input (a bad
+// scenario). On an error `out` holds {"ok": false, "error": {"kind", "message"}} instead.
 int run_sim_trial_json(const SimTrialOptions& options, std::FILE* out, std::FILE* err);
 
 // Fills the process-wide caches that a trial of `options` reads (the object template's

@@ -65,7 +65,8 @@ Eigen::Matrix3d random_rotation(SplitMixRng& rng) {
 }  // namespace
 
 WorkspaceVolume reachable_volume(const ArmModel& model, std::uint64_t samples, std::uint64_t seed,
-                                 double voxel_m, WorkspacePoint point) {
+                                 double voxel_m, WorkspacePoint point,
+                                 const volatile std::sig_atomic_t* stop) {
   // Reach bound: |a2| + |a3| plus the wrist offsets, with a margin; points are taken relative
   // to the shoulder point so the grid is symmetric.
   const double bound = std::abs(model.dh.a_m[1]) + std::abs(model.dh.a_m[2]) + model.dh.d_m[3] +
@@ -78,6 +79,10 @@ WorkspaceVolume reachable_volume(const ArmModel& model, std::uint64_t samples, s
   out.samples = samples;
   out.voxel_m = voxel_m;
   for (std::uint64_t n = 0; n < samples; ++n) {
+    if (stop != nullptr && (n & 4095U) == 0 && *stop != 0) {
+      out.samples = n;
+      break;
+    }
     Joints q = Joints::Zero();
     // θ1 only turns the point about the axis and θ6 does not move the flange origin.
     for (int i = 1; i < kDof - 1; ++i) q[i] = rng.uniform(model.q_min_rad[i], model.q_max_rad[i]);
@@ -107,7 +112,8 @@ double ReachabilityMap::volume_above(float threshold) const {
 }
 
 ReachabilityMap reachability_map(const ArmModel& model, double half_extent_m, double voxel_m,
-                                 int orientations, std::uint64_t seed) {
+                                 int orientations, std::uint64_t seed,
+                                 const volatile std::sig_atomic_t* stop) {
   ReachabilityMap map;
   map.n = static_cast<int>(std::ceil(2.0 * half_extent_m / voxel_m));
   map.voxel_m = voxel_m;
@@ -124,6 +130,10 @@ ReachabilityMap reachability_map(const ArmModel& model, double half_extent_m, do
   rotations.reserve(static_cast<std::size_t>(orientations));
   for (int k = 0; k < orientations; ++k) rotations.push_back(random_rotation(rng));
   for (int iz = 0; iz < map.n; ++iz) {
+    if (stop != nullptr && *stop != 0) {
+      map.complete = false;
+      break;
+    }
     for (int iy = 0; iy < map.n; ++iy) {
       for (int ix = 0; ix < map.n; ++ix) {
         Pose T = Pose::Identity();

@@ -101,7 +101,11 @@ bool MotionPlanner::trajectory_is_valid() {
   // itself at the planning resolution.
   const TimeOptimalTrajectory& traj = result_.trajectory;
   const double length = traj.path_length_rad();
-  const int n = static_cast<int>(std::ceil(length / config_.resolution_rad));
+  const std::optional<int> steps = motion_steps(length, config_.resolution_rad);
+  if (!steps) {
+    return false;  // not checkable: the caller falls back to the checked polyline
+  }
+  const int n = *steps;
   for (int i = 1; i < n; ++i) {
     if (!motions_.check_state(traj.position_at(length * i / n))) {
       return false;

@@ -248,7 +248,9 @@ TEST_F(CampaignCli, AnInterruptedCampaignLosesNoFinishedTrialAndResumes) {
   const auto out = dir_ / "i";
   const std::vector<std::string> args = {"--trials", "12", "--seed", "3",
                                          "--jobs",   "2",  "--out",  out.string()};
-  const pid_t pid = spawn(campaign(args, {"--sleep-ms", "300"}));
+  std::vector<std::string> json_args = args;
+  json_args.push_back("--json");
+  const pid_t pid = spawn(campaign(json_args, {"--sleep-ms", "300"}));
   // Interrupt once the first trial is on disk (a loaded machine starts processes slowly).
   labmm::test::wait_for_text(out / "trials.jsonl", "\n", std::chrono::seconds(30));
   ::kill(pid, SIGINT);
@@ -259,9 +261,25 @@ TEST_F(CampaignCli, AnInterruptedCampaignLosesNoFinishedTrialAndResumes) {
   EXPECT_GE(recs.size(), 1u);
   EXPECT_LT(recs.size(), 12u);
   for (const json& rec : recs) EXPECT_EQ(rec["status"], "ok") << rec.dump();  // none killed
+  // The interrupted run still prints its one JSON document and writes summary.json, both of
+  // exactly the trials on disk.
+  const json printed = json::parse(r.out);
+  const json summary = json::parse(read_text_file(out / "summary.json"));
+  for (const json& s : {printed, summary}) {
+    EXPECT_EQ(s["interrupted"], true);
+    EXPECT_EQ(s["trials"].get<std::size_t>(), recs.size());
+    EXPECT_EQ(s["trials_not_run"].get<std::size_t>(), 12u - recs.size());
+  }
   const CliResult resumed = labmm(campaign(args));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_EQ(lines(out / "trials.jsonl").size(), 12u);
+  const auto all = lines(out / "trials.jsonl");
+  EXPECT_EQ(all.size(), 12u);
+  std::set<std::uint64_t> indices;
+  for (const json& rec : all) indices.insert(rec["trial"].get<std::uint64_t>());
+  EXPECT_EQ(indices.size(), 12u);  // nothing run twice
+  const json complete = json::parse(read_text_file(out / "summary.json"));
+  EXPECT_EQ(complete["interrupted"], false);
+  EXPECT_EQ(complete["trials"].get<std::size_t>(), 12u);
 }
 
 TEST_F(CampaignCli, ShardsMergedEqualTheWholeCampaign) {

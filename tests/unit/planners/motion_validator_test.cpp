@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "labmm/planners/motion/motion_validator.hpp"
@@ -83,4 +85,39 @@ TEST(MotionValidator, AgreesWithADenseSweepOnTheSameGrid) {
     ASSERT_EQ(fast, dense) << "case " << c;
     EXPECT_LE(mv.state_checks(), static_cast<std::uint64_t>(n));
   }
+}
+
+// A step count that does not fit (a resolution far below the range, a non-finite joint value)
+// refuses the motion: it must never pass as "valid" without a check.
+TEST(MotionValidator, RefusesAMotionWhoseStepCountDoesNotFit) {
+  BallsValidator v;
+  mo::MotionValidator mv(v, mo::kMinResolutionRad);
+  const JointVector a = JointVector::Zero();
+  JointVector b = JointVector::Zero();
+  b[0] = 1e7;  // 1e10 steps: beyond kMaxMotionSteps (and beyond an int)
+  EXPECT_FALSE(mv.check_motion(a, b));
+  b[0] = std::nan("");
+  EXPECT_FALSE(mv.check_motion(a, b));
+  b[0] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(mv.check_motion(a, b));
+  EXPECT_EQ(v.asked.size(), 0U);  // refused, not checked at a wrapped count
+  // The longest motion within UR joint limits (every joint -2π to 2π) at the finest resolution
+  // is checked in full.
+  const JointVector lo = JointVector::Constant(-2.0 * M_PI);
+  const JointVector hi = JointVector::Constant(2.0 * M_PI);
+  EXPECT_TRUE(mv.check_motion(lo, hi));
+  EXPECT_EQ(v.asked.size(), static_cast<std::size_t>(std::ceil((hi - lo).norm() / 1e-3)));
+}
+
+TEST(MotionValidator, RefusesAResolutionOutsideItsRange) {
+  BallsValidator v;
+  for (const double r :
+       {0.0, -0.05, 1e-10, 9.99e-4, 0.51, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW(mo::MotionValidator(v, r), std::invalid_argument) << r;
+  }
+  EXPECT_NO_THROW(mo::MotionValidator(v, mo::kMinResolutionRad));
+  EXPECT_NO_THROW(mo::MotionValidator(v, mo::kMaxResolutionRad));
+  EXPECT_FALSE(mo::motion_steps(1.0, 1e-10).has_value());
+  EXPECT_EQ(mo::motion_steps(1.0, 0.05).value(), 20);
+  EXPECT_EQ(mo::motion_steps(0.0, 0.05).value(), 0);
 }

@@ -115,6 +115,18 @@ TEST(PlanCommand, BadInputExitsTwoNamingTheArgument) {
       {"--from " + kTable + to + " --scene /no/such/scene.yaml", "--scene"},
       {"--from " + kTable + to + " --accel -1", "--accel"},
       {"--to \"0 0 0 0 0 0\"", "--from"},
+      // A resolution this small made every motion check pass unchecked (issue 18, item 2).
+      {"--from \"0 -1.57 0 -1.57 0 0\" --to \"2.51 -0.60 1.59 -1.67 0.22 -1.34\" --seed 1 "
+       "--resolution 1e-10 --json",
+       "--resolution"},
+      {"--from " + kTable + to + " --resolution 0.0009", "--resolution"},
+      {"--from " + kTable + to + " --resolution nan", "--resolution"},
+      {"--from " + kTable + to + " --accel inf", "--accel"},
+      {"--from " + kTable + to + " --accel 1e-300", "--accel"},
+      {"--from " + kTable + to + " --accel nan", "--accel"},
+      {"--from " + kTable + to + " --seed -1", "--seed"},
+      {"--from " + kTable + to + " --iterations 18446744073709551616", "--iterations"},
+      {"--from \"0 0 0 0 0 100\"" + to, "--from"},
   };
   for (const auto& c : cases) {
     const CommandRun r = run(c.args, true);

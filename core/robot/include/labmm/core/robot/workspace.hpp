@@ -12,6 +12,11 @@
 //
 // reachability_map(): per voxel of a grid, the fraction of K seeded random orientations for which
 // the flange can reach the voxel centre (analytic IK has at least one branch).
+//
+// Both take an optional stop flag (a signal handler's): when it becomes non-zero they return what
+// they have, reachable_volume with `samples` the number actually drawn, reachability_map with
+// `complete` false and the voxels not reached yet at 0.
+#include <csignal>
 #include <cstdint>
 #include <vector>
 
@@ -25,7 +30,7 @@ struct WorkspaceVolume {
   double volume_coarse_m3 = 0.0;  // V(2h)
   double voxel_m = 0.0;           // h
   double max_reach_m = 0.0;       // largest distance of the point from the shoulder (0, 0, d1)
-  std::uint64_t samples = 0;
+  std::uint64_t samples = 0;      // drawn (fewer than asked when stopped)
 };
 
 // The point whose reachable set is measured: the flange origin, or the wrist centre (joint 4's
@@ -34,7 +39,8 @@ enum class WorkspacePoint : std::uint8_t { kFlange, kWrist };
 
 WorkspaceVolume reachable_volume(const ArmModel& model, std::uint64_t samples, std::uint64_t seed,
                                  double voxel_m = 0.005,
-                                 WorkspacePoint point = WorkspacePoint::kFlange);
+                                 WorkspacePoint point = WorkspacePoint::kFlange,
+                                 const volatile std::sig_atomic_t* stop = nullptr);
 
 // A cubic grid centred on the shoulder point (0, 0, d1), n voxels of edge voxel_m per axis.
 struct ReachabilityMap {
@@ -43,6 +49,7 @@ struct ReachabilityMap {
   double origin_m[3] = {0.0, 0.0, 0.0};  // centre of voxel (0, 0, 0)
   int orientations = 0;
   std::vector<float> fraction;  // index (iz * n + iy) * n + ix
+  bool complete = true;         // false: stopped before every voxel was computed
 
   float at(int ix, int iy, int iz) const {
     return fraction[static_cast<std::size_t>((iz * n + iy) * n + ix)];
@@ -52,6 +59,7 @@ struct ReachabilityMap {
 };
 
 ReachabilityMap reachability_map(const ArmModel& model, double half_extent_m, double voxel_m,
-                                 int orientations, std::uint64_t seed);
+                                 int orientations, std::uint64_t seed,
+                                 const volatile std::sig_atomic_t* stop = nullptr);
 
 }  // namespace labmm::core::robot

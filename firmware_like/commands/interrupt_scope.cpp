@@ -1,0 +1,44 @@
+#include "commands/interrupt_scope.hpp"
+
+#include <signal.h>
+
+namespace labmm::firmware {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+
+void on_signal(int signo) {
+  g_signal = signo;
+}
+
+}  // namespace
+
+InterruptScope::InterruptScope() {
+  g_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocking read or poll returns with EINTR
+  ::sigaction(SIGINT, &sa, &old_int_);
+  ::sigaction(SIGTERM, &sa, &old_term_);
+}
+
+InterruptScope::~InterruptScope() {
+  ::sigaction(SIGINT, &old_int_, nullptr);
+  ::sigaction(SIGTERM, &old_term_, nullptr);
+}
+
+bool InterruptScope::requested() {
+  return g_signal != 0;
+}
+
+int InterruptScope::signal_number() {
+  return static_cast<int>(g_signal);
+}
+
+const volatile std::sig_atomic_t* InterruptScope::flag() {
+  return &g_signal;
+}
+
+}  // namespace labmm::firmware
