@@ -51,30 +51,39 @@ void add_grasp_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--object-pose", opt->object_pose,
                   "Object frame, 16 numbers row-major, in the DH base frame (z: face normal)")
       ->required();
-  cmd->add_option("--near", opt->near,
-                  "Current joint angles (rad): distance term and the nearest ±2π variant");
+  auto* near_option = cmd->add_option(
+      "--near", opt->near, "Current joint angles (rad): distance term and the nearest ±2π variant");
   cmd->add_option("--model", opt->model, "Arm model: ur5e (default) or ur5");
-  cmd->add_option("--depth", opt->depth_m, "TCP depth beyond the face along the approach (m)");
-  cmd->add_option("--opening", opt->opening_m, "Finger opening before closing (m, 0..0.05)");
-  cmd->add_option("--stand-off", opt->stand_off_m, "Pre-grasp back-off along the approach (m)");
+  // The validators refuse what CLI11 would otherwise take (NaN, and "" as 0); the callback
+  // repeats the bounds with their reasons.
+  namespace oc = option_checks;
+  cmd->add_option("--depth", opt->depth_m, "TCP depth beyond the face along the approach (m)")
+      ->check(oc::finite_in(-0.2, 0.2));
+  cmd->add_option("--opening", opt->opening_m, "Finger opening before closing (m, 0..0.05)")
+      ->check(oc::finite_in(0.0, 0.05));
+  cmd->add_option("--stand-off", opt->stand_off_m, "Pre-grasp back-off along the approach (m)")
+      ->check(oc::finite_in(0.0, 0.5));
   cmd->add_option("--tilt-tolerance", opt->tilt_tolerance_rad,
-                  "Largest tilt of the approach from the normal (rad)");
+                  "Largest tilt of the approach from the normal (rad)")
+      ->check(oc::finite_in(0.0, 1.5));
   cmd->add_option("--yaw-period", opt->yaw_period_rad,
-                  "Symmetry period about the normal (rad; π for a two-jaw grasp, 2π for none)");
+                  "Symmetry period about the normal (rad; π for a two-jaw grasp, 2π for none)")
+      ->check(oc::finite_above(0.0, 6.2832));
   cmd->add_option("--offset-range", opt->offset_range_m,
-                  "Approach offset searched within ± this (m)");
+                  "Approach offset searched within ± this (m)")
+      ->check(oc::finite_in(0.0, 0.1));
   cmd->add_option("--seed", opt->seed, "NLopt seed")->check(option_checks::whole_in(0, UINT64_MAX));
   cmd->add_option("--scene", opt->scene, "Scene YAML (default: the built-in lab scene)");
   cmd->add_flag("--no-scene", opt->no_scene, "No collision scene (reachability only)");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
-  cmd->callback([opt, &exit_code] {
+  cmd->callback([opt, &exit_code, near_option] {
     namespace robot = core::robot;
     namespace grasp = planners::grasp;
     namespace col = planners::collision;
     try {
       const robot::ArmModel model = robot_cli::parse_model(opt->model);
       const robot::Pose T_o = robot_cli::parse_pose(opt->object_pose, "--object-pose");
-      const bool has_near = !opt->near.empty();
+      const bool has_near = near_option->count() > 0;  // an empty --near is refused
       const robot::Joints near =
           has_near ? robot_cli::parse_joints(opt->near, "--near") : robot::Joints::Zero();
       if (!(opt->opening_m >= 0.0 && opt->opening_m <= 0.05)) {

@@ -29,11 +29,12 @@ void add_ik_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--model", opt->model, "Arm model: ur5e (default) or ur5");
   cmd->add_option("--T", opt->T, "Pose, 16 numbers row-major, in the DH base frame")->required();
   cmd->add_option("--frame", opt->frame, "Frame the pose is of: flange (default) or tcp");
-  cmd->add_option("--near", opt->near,
-                  "Current joint angles: picks the nearest branch and θ6 at a wrist singularity");
+  auto* near_option = cmd->add_option(
+      "--near", opt->near,
+      "Current joint angles: picks the nearest branch and θ6 at a wrist singularity");
   cmd->add_flag("--aliases", opt->aliases, "Add the ±2π variants within the joint limits");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
-  cmd->callback([opt, &exit_code] {
+  cmd->callback([opt, &exit_code, near_option] {
     namespace robot = core::robot;
     try {
       const robot::ArmModel model = robot_cli::parse_model(opt->model);
@@ -43,7 +44,7 @@ void add_ik_command(CLI::App& app, int& exit_code) {
         throw robot_cli::BadInput("--frame: unknown frame '" + opt->frame +
                                   "' (expected flange or tcp)");
       }
-      const bool has_near = !opt->near.empty();
+      const bool has_near = near_option->count() > 0;  // an empty --near is refused
       const robot::Joints near =
           has_near ? robot_cli::parse_joints(opt->near, "--near") : robot::Joints::Zero();
       const robot::Pose T = robot::flange_target_for(robot::ArmFrames{}, T_in, *frame);

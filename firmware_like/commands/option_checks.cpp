@@ -1,5 +1,6 @@
 #include "commands/option_checks.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,10 @@ std::string in_quotes(const std::string& text) {
 std::optional<double> parse_finite(const std::string& text, std::string& why) {
   if (text.empty()) {
     why = "an empty value is not a number";
+    return std::nullopt;
+  }
+  if (std::isspace(static_cast<unsigned char>(text.front())) != 0) {
+    why = in_quotes(text) + " is not a number";  // strtod would skip the blanks
     return std::nullopt;
   }
   errno = 0;

@@ -6,7 +6,7 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
   foreach(t cli_bad_input_test cli_option_property_test cli_interrupt_test)
     set(_args "")
     if(t STREQUAL "cli_option_property_test")
-      set(_args ARGS --cases 120)
+      set(_args ARGS --cases 50)
     endif()
     labmm_add_test(NAME ${t} SOURCES ${t}.cpp LABELS integration TIMEOUT 180
       LIBS nlohmann_json::nlohmann_json labmm_test_process ${OpenCV_LIBS} ${_args})

@@ -241,8 +241,13 @@ TEST(CliOptionProperty, EveryBadNumberExitsTwoNamingTheOption) {
   const std::vector<OptionSpec> specs = options();
   const std::uint64_t cases = labmm::test::case_count(specs.size() * kBadClasses);
   std::mt19937_64 rng(labmm::test::seed());
-  std::uint64_t failures = 0;
-  for (std::uint64_t k = 0; k < cases && failures < 10; ++k) {
+  struct Drawn {
+    std::vector<std::string> args;
+    std::string option;
+    bool json;
+  };
+  std::vector<Drawn> drawn;
+  for (std::uint64_t k = 0; k < cases; ++k) {
     const OptionSpec& s = specs[k % specs.size()];
     // Round r gives option i the class (r + i) mod 7: seven rounds give every option every class.
     const Bad bad = static_cast<Bad>((k / specs.size() + k % specs.size()) % kBadClasses);
@@ -250,9 +255,10 @@ TEST(CliOptionProperty, EveryBadNumberExitsTwoNamingTheOption) {
     const std::string value = list ? bad_list(s.kind, bad, rng)
                                    : bad_scalar(bad, s.kind == Kind::kWhole, s.lo, s.hi, rng);
     std::vector<std::string> args = s.before;
-    // Both spellings: "--opt value" and "--opt=value" (a value starting with '-' needs the
-    // second for some parsers; both must be refused).
-    if (rng() % 2 == 0) {
+    // Both spellings, "--opt value" and "--opt=value" (a value starting with '-' may be taken
+    // for an option in the first): both must be refused.
+    // ("--opt=" with nothing after it makes CLI11 take the next argument as the value.)
+    if (rng() % 2 == 0 && !value.empty()) {
       args.push_back(s.option + "=" + value);
     } else {
       args.insert(args.end(), {s.option, value});
@@ -260,14 +266,21 @@ TEST(CliOptionProperty, EveryBadNumberExitsTwoNamingTheOption) {
     args.insert(args.end(), s.after.begin(), s.after.end());
     const bool json = s.json && rng() % 2 == 0;
     if (json) args.push_back("--json");
-    const auto r = labmm.run(args, std::chrono::seconds(20));
-    const bool named = r.err.find(s.option) != std::string::npos;
-    const auto doc = json ? one_document(r.out) : nlohmann::json();
-    const bool json_ok =
-        !json || (doc.is_object() && doc.value("ok", true) == false && doc.contains("error"));
+    drawn.push_back({args, s.option, json});
+  }
+  std::vector<std::vector<std::string>> all;
+  for (const Drawn& d : drawn) all.push_back(d.args);
+  const auto runs = labmm.run_all(all, 4);
+  std::uint64_t failures = 0;
+  for (std::size_t k = 0; k < drawn.size() && failures < 10; ++k) {
+    const auto& r = runs[k];
+    const bool named = r.err.find(drawn[k].option) != std::string::npos;
+    const auto doc = drawn[k].json ? one_document(r.out) : nlohmann::json();
+    const bool json_ok = !drawn[k].json || (doc.is_object() && doc.value("ok", true) == false &&
+                                            doc.contains("error"));
     if (r.exit_code != 2 || !named || !json_ok) {
       ++failures;
-      ADD_FAILURE() << "case " << k << ": " << show(args) << "\n  exit " << r.exit_code
+      ADD_FAILURE() << "case " << k << ": " << show(drawn[k].args) << "\n  exit " << r.exit_code
                     << (r.timed_out ? " (hung: killed)" : "") << "\n  stderr: " << r.err
                     << "\n  stdout: " << r.out;
     }

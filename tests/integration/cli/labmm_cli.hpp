@@ -82,6 +82,52 @@ class Labmm {
     return finish(spawn(args), limit);
   }
 
+  // Runs every argv, `parallel` at a time (the binary's start-up, mostly the dynamic loader,
+  // dominates a refused command), each with its own output files and the same limit.
+  std::vector<Run> run_all(const std::vector<std::vector<std::string>>& all, std::size_t parallel,
+                           std::chrono::milliseconds limit = std::chrono::seconds(20)) {
+    struct Child {
+      pid_t pid;
+      std::size_t index;
+      std::chrono::steady_clock::time_point deadline;
+    };
+    std::vector<Run> runs(all.size());
+    std::vector<Child> children;
+    std::size_t next = 0;
+    const auto out = [this](std::size_t i) { return dir_ / ("out_" + std::to_string(i)); };
+    const auto err = [this](std::size_t i) { return dir_ / ("err_" + std::to_string(i)); };
+    while (next < all.size() || !children.empty()) {
+      while (next < all.size() && children.size() < parallel) {
+        std::vector<std::string> argv = {bin_};
+        argv.insert(argv.end(), all[next].begin(), all[next].end());
+        children.push_back({spawn_process(argv, out(next), err(next)), next,
+                            std::chrono::steady_clock::now() + limit});
+        ++next;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      for (auto it = children.begin(); it != children.end();) {
+        Run& r = runs[it->index];
+        int status = 0;
+        pid_t w = ::waitpid(it->pid, &status, WNOHANG);
+        if (w == 0 && std::chrono::steady_clock::now() > it->deadline) {
+          r.timed_out = true;
+          ::kill(it->pid, SIGKILL);
+          while ((w = ::waitpid(it->pid, &status, 0)) < 0 && errno == EINTR) {
+          }
+        }
+        if (w == 0) {
+          ++it;
+          continue;
+        }
+        if (w == it->pid && !r.timed_out && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+        r.out = read_text_file(out(it->index));
+        r.err = read_text_file(err(it->index));
+        it = children.erase(it);
+      }
+    }
+    return runs;
+  }
+
  private:
   std::string bin_;
   std::filesystem::path dir_;
