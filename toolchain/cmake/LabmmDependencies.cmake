@@ -22,23 +22,43 @@ pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
 find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)   # independent FK/IK reference for core/robot tests
 
-# Benchmarks. Peers that exist only for comparison are optional: `./toolchain/dev bench`
-# installs them, and a benchmark that needs one is built only when it is found.
-find_package(benchmark QUIET)
-find_package(Boost 1.74 QUIET)                                   # Boost.Lockfree (headers)
-find_path(LABMM_CONCURRENTQUEUE_DIR concurrentqueue/concurrentqueue.h)  # <concurrentqueue/concurrentqueue.h>
-find_package(ompl QUIET)
-# ViSP's config sets CMAKE_CXX_STANDARD to 17 and appends -fopenmp to CMAKE_CXX_FLAGS in our
-# scope; neither may leak into labmm's targets, so both are restored after it.
-set(_labmm_cxx_flags "${CMAKE_CXX_FLAGS}")
-set(_labmm_cxx_standard "${CMAKE_CXX_STANDARD}")
-find_package(VISP QUIET COMPONENTS vision)
-set(CMAKE_CXX_FLAGS "${_labmm_cxx_flags}")
-set(CMAKE_CXX_STANDARD "${_labmm_cxx_standard}")
-find_program(LABMM_CYCLICTEST cyclictest)
-
+# Benchmarks. Peers that exist only for comparison are looked for only with LABMM_WITH_PEERS
+# (`./toolchain/dev bench` installs them and turns it on); a benchmark that needs one is built
+# only when it is found. Without the option every LABMM_HAVE_* stays OFF, whatever the machine
+# has installed.
 set(LABMM_HAVE_BOOST_LOCKFREE OFF)
-if(Boost_FOUND AND EXISTS "${Boost_INCLUDE_DIRS}/boost/lockfree/spsc_queue.hpp")
-  set(LABMM_HAVE_BOOST_LOCKFREE ON)
+set(LABMM_HAVE_CONCURRENTQUEUE OFF)
+set(LABMM_HAVE_OMPL OFF)
+set(LABMM_HAVE_VISP OFF)
+set(LABMM_HAVE_CYCLICTEST OFF)
+if(LABMM_WITH_PEERS)
+  find_package(Boost 1.74 QUIET)                                   # Boost.Lockfree (headers)
+  if(Boost_FOUND AND EXISTS "${Boost_INCLUDE_DIRS}/boost/lockfree/spsc_queue.hpp")
+    set(LABMM_HAVE_BOOST_LOCKFREE ON)
+  endif()
+  find_path(LABMM_CONCURRENTQUEUE_DIR concurrentqueue/concurrentqueue.h)  # <concurrentqueue/concurrentqueue.h>
+  if(LABMM_CONCURRENTQUEUE_DIR)
+    set(LABMM_HAVE_CONCURRENTQUEUE ON)
+  endif()
+  find_package(ompl QUIET)
+  if(ompl_FOUND)
+    set(LABMM_HAVE_OMPL ON)
+  endif()
+  # ViSP's config sets CMAKE_CXX_STANDARD to 17 and appends -fopenmp to CMAKE_CXX_FLAGS in our
+  # scope; neither may leak into labmm's targets, so both are restored after it.
+  set(_labmm_cxx_flags "${CMAKE_CXX_FLAGS}")
+  set(_labmm_cxx_standard "${CMAKE_CXX_STANDARD}")
+  find_package(VISP QUIET COMPONENTS vision)
+  set(CMAKE_CXX_FLAGS "${_labmm_cxx_flags}")
+  set(CMAKE_CXX_STANDARD "${_labmm_cxx_standard}")
+  if(VISP_FOUND)
+    set(LABMM_HAVE_VISP ON)
+  endif()
+  find_program(LABMM_CYCLICTEST cyclictest)
+  if(LABMM_CYCLICTEST)
+    set(LABMM_HAVE_CYCLICTEST ON)
+  endif()
 endif()
-message(STATUS "labmm peers: boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE} concurrentqueue=${LABMM_CONCURRENTQUEUE_DIR} ompl=${ompl_FOUND} visp=${VISP_FOUND} cyclictest=${LABMM_CYCLICTEST}")
+# The same list as a file, for `./toolchain/dev test`'s peer tree to check.
+file(WRITE "${CMAKE_BINARY_DIR}/labmm-peers.txt" "boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE}\nconcurrentqueue=${LABMM_HAVE_CONCURRENTQUEUE}\nompl=${LABMM_HAVE_OMPL}\nvisp=${LABMM_HAVE_VISP}\ncyclictest=${LABMM_HAVE_CYCLICTEST}\n")
+message(STATUS "labmm peers (LABMM_WITH_PEERS=${LABMM_WITH_PEERS}): boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE} concurrentqueue=${LABMM_HAVE_CONCURRENTQUEUE} ompl=${LABMM_HAVE_OMPL} visp=${LABMM_HAVE_VISP} cyclictest=${LABMM_HAVE_CYCLICTEST}")

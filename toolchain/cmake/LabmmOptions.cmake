@@ -17,3 +17,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 # targets of tests marked SANITIZE (target labmm_sanitize_tests), to keep CI short.
 set(LABMM_SANITIZE "" CACHE STRING "Sanitizers for project targets (address,undefined | thread)")
 option(LABMM_BENCHMARKS "Build benchmark targets (build/bin/bench_*)" ON)
+# The benchmark peers (OMPL, ViSP, Boost.Lockfree, concurrentqueue, cyclictest) are looked for
+# only when this is ON (`./toolchain/dev bench` turns it on). OFF, the tree is the same whatever
+# else the machine has installed, so a developer's and CI's default build is a fresh machine's.
+option(LABMM_WITH_PEERS "Look for the benchmark peers and build the benchmarks that need them" OFF)

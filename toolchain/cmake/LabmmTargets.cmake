@@ -31,6 +31,9 @@ function(labmm_add_library)
 endfunction()
 
 add_custom_target(labmm_sanitize_tests)
+# The benchmarks that compile only beside a peer (LABMM_WITH_PEERS): `./toolchain/dev test`
+# builds this target in a tree of its own, so peer-only code keeps compiling.
+add_custom_target(labmm_peer_benchmarks)
 
 function(labmm_add_test)
   cmake_parse_arguments(A "SERIAL;SANITIZE" "NAME;TIMEOUT" "SOURCES;LABELS;LIBS;ARGS" ${ARGN})
@@ -50,7 +53,10 @@ function(labmm_add_test)
     list(APPEND _labels sanitize)
     add_dependencies(labmm_sanitize_tests ${A_NAME})
   endif()
-  set_tests_properties(${A_NAME} PROPERTIES LABELS "${_labels}" TIMEOUT ${A_TIMEOUT})
+  # The shared test main prints this line when a test skipped and none failed, so CTest (and
+  # `./toolchain/dev test`'s summary) count the binary as skipped, never as passed.
+  set_tests_properties(${A_NAME} PROPERTIES LABELS "${_labels}" TIMEOUT ${A_TIMEOUT}
+                       SKIP_REGULAR_EXPRESSION "labmm test skipped: ")
   if(A_SERIAL)
     set_tests_properties(${A_NAME} PROPERTIES RUN_SERIAL TRUE)
   endif()

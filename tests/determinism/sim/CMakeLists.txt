@@ -8,5 +8,5 @@ endif()
 if(TARGET sim_determinism_test)
   add_test(NAME sim_determinism_bullet_test COMMAND sim_determinism_test)
   set_tests_properties(sim_determinism_bullet_test PROPERTIES LABELS determinism TIMEOUT 300
-    ENVIRONMENT LABMM_SIM_ENGINE=bullet)
+    ENVIRONMENT LABMM_SIM_ENGINE=bullet SKIP_REGULAR_EXPRESSION "labmm test skipped: ")
 endif()

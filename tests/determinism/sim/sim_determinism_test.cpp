@@ -90,23 +90,22 @@ TEST(SimDeterminism, SameSeedSameTrajectoryAnotherSeedAnother) {
 }
 
 // The child half of the cross-process check: prints the digest and nothing else matters.
-TEST(SimDeterminism, ChildPrintsDigest) {
-  if (std::getenv("LABMM_SIM_DETERMINISM_CHILD") == nullptr) {
-    GTEST_SKIP() << "run by AcrossProcesses";
-  }
+// Disabled, so that only AcrossProcesses runs it (a skip in every normal run would mark the
+// binary as skipped).
+TEST(SimDeterminism, DISABLED_ChildPrintsDigest) {
   std::printf("DIGEST %016" PRIx64 "\n", digest(trajectory(7, kSeconds, engine_from_env())));
 }
 
 TEST(SimDeterminism, AcrossProcesses) {
   const std::uint64_t here = digest(trajectory(7, kSeconds, engine_from_env()));
-  setenv("LABMM_SIM_DETERMINISM_CHILD", "1", 1);
   // This binary's own path (popen's shell would read its own /proc/self/exe).
   char exe[4096];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   ASSERT_GT(n, 0);
   exe[n] = '\0';
   const std::string cmd =
-      std::string("'") + exe + "' --gtest_filter=SimDeterminism.ChildPrintsDigest";
+      std::string("'") + exe +
+      "' --gtest_also_run_disabled_tests --gtest_filter=SimDeterminism.DISABLED_ChildPrintsDigest";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   char line[256];
@@ -116,7 +115,6 @@ TEST(SimDeterminism, AcrossProcesses) {
     if (l.rfind("DIGEST ", 0) == 0) child = l.substr(7, 16);
   }
   EXPECT_EQ(pclose(p), 0);
-  unsetenv("LABMM_SIM_DETERMINISM_CHILD");
   char want[17];
   std::snprintf(want, sizeof want, "%016" PRIx64, here);
   EXPECT_EQ(child, std::string(want));

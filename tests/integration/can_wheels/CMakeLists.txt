@@ -10,7 +10,8 @@ if(NOT LABMM_SANITIZE)
   add_test(NAME can_qemu
     COMMAND "${PROJECT_SOURCE_DIR}/toolchain/qemu/run_can_qemu.sh"
             $<TARGET_FILE:can_qemu_guest_test> "${CMAKE_CURRENT_BINARY_DIR}/qemu")
-  set_tests_properties(can_qemu PROPERTIES LABELS can-qemu TIMEOUT 240 SKIP_RETURN_CODE 77)
+  set_tests_properties(can_qemu PROPERTIES LABELS can-qemu TIMEOUT 240 SKIP_RETURN_CODE 77
+    SKIP_REGULAR_EXPRESSION "labmm test skipped: ")
 endif()
 
 labmm_add_test(NAME base_sim_scenario_test SOURCES base_sim_scenario_test.cpp

@@ -16,5 +16,6 @@ if(NOT LABMM_SANITIZE)
   add_test(NAME v4l2_qemu
     COMMAND "${PROJECT_SOURCE_DIR}/toolchain/qemu/run_qemu_guest.sh" v4l2
             $<TARGET_FILE:v4l2_qemu_guest_test> "${CMAKE_CURRENT_BINARY_DIR}/qemu" --cases 60)
-  set_tests_properties(v4l2_qemu PROPERTIES LABELS v4l2-qemu TIMEOUT 240 SKIP_RETURN_CODE 77)
+  set_tests_properties(v4l2_qemu PROPERTIES LABELS v4l2-qemu TIMEOUT 240 SKIP_RETURN_CODE 77
+    SKIP_REGULAR_EXPRESSION "labmm test skipped: ")
 endif()
