@@ -8,6 +8,16 @@ file(GLOB_RECURSE _firmware_sources CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/mission/*.cpp"
   "${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp")
 add_library(labmm_firmware STATIC ${_firmware_sources})
+# The sub-commands compile in batches of six (a unity build): each includes CLI11, whose header
+# alone costs ~8 s of CPU per translation unit at -O3 (its validators are namespace-scope objects
+# built in every unit), a third of the labmm binary's compile on a fresh machine. Six keeps an
+# edit's rebuild short; other folders compile file by file.
+set_target_properties(labmm_firmware PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+foreach(_src ${_firmware_sources})
+  if(NOT _src MATCHES "/commands/[^/]+[.]cpp$")
+    set_source_files_properties(${_src} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
+endforeach()
 target_include_directories(labmm_firmware PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(labmm_firmware PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
   PRIVATE labmm_build)
