@@ -2,7 +2,8 @@
 # Every key is checked before anything moves: an unknown or missing key, a bad address, a value
 # out of range, a transform that is not rigid, or a file/device that does not exist is refused
 # with its key path (`robot.arm.host: '300.1.2.3' is not an IPv4 address or host name`), exit 2.
-# `labmm run --config robot.yaml --check` prints the resolved configuration and stops.
+# `labmm run --config robot.yaml --check` prints the resolved configuration and stops; it checks
+# the file against this machine (devices, files, CPUs), so run it on the robot PC.
 # Relative paths are relative to this file's folder. Poses: 16 numbers, row-major, metres.
 robot:
   arm:
@@ -53,19 +54,24 @@ robot:
       width_m: 0.170           # metric size of the template image's full width / height
       height_m: 0.240
   hand_eye:                    # camera optical frame (x right, y down, z forward) in the flange
+                               # (at most 0.3 m from it)
     flange_T_camera: [1, 0, 0, 0.0,
                       0, 1, 0, -0.07,
                       0, 0, 1, 0.035,
                       0, 0, 0, 1]
-  base_T_arm: [1, 0, 0, 0.28,  # the arm's DH base frame on the Ridgeback's deck
+  base_T_arm: [1, 0, 0, 0.28,  # the arm's DH base frame on the Ridgeback's deck (at most 2 m)
                0, 1, 0, 0.0,
                0, 0, 1, 0.42,
                0, 0, 0, 1]
   task_table:
     name: two_core             # the mission's table (ARCHITECTURE.md's rates, two cores)
-    cpus: [2, 3]               # CPU of table core 0 (arm, CAN, wheels, gripper) and core 1
+    cpus: [2, 3]               # CPU of table core 0 (arm, CAN, wheels, gripper) and core 1:
+                               # two different CPUs this process may run on (isolcpus=2,3 on
+                               # the robot PC keeps them for the executives)
     fifo_priority: 80          # SCHED_FIFO where permitted (1-98)
     lock_memory: true          # mlockall where permitted
+  bring_up_timeout_s: 5        # at start each device must answer within this (arm, gripper,
+                               # camera, then the base), else exit 1 naming it; 0.1-60 s
   mission:                     # optional; absent keys keep the mission's defaults
     drive_base: true           # drive to the workstation first (false: already there)
     workstation_x_m: 0.30      # workstation pose in the odometry frame (start = origin)

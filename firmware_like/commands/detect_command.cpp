@@ -22,6 +22,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands/commands.hpp"
+#include "config/yaml_document.hpp"
 #include "labmm/core/vision/image_files.hpp"
 #include "labmm/core/vision/planar_detector.hpp"
 
@@ -83,6 +84,12 @@ bool read_matrix_node(const YAML::Node& m, vision::CameraIntrinsics& k) {
 }
 
 vision::CameraIntrinsics read_intrinsics(const std::string& path) {
+  // A directory or a device opens as a stream and fails deep in the readers: refused by name.
+  try {
+    config::read_config_file(path, "--intrinsics");
+  } catch (const config::ConfigError& e) {
+    throw BadInput(e.what());
+  }
   vision::CameraIntrinsics k;
   bool ok = false;
   try {

@@ -1,6 +1,7 @@
 #include "config/robot_config.hpp"
 
 #include <arpa/inet.h>
+#include <sched.h>
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
@@ -15,6 +16,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "config/yaml_document.hpp"
 #include "labmm/drivers/camera/recorded_sequence_source.hpp"
 
 namespace labmm::firmware::config {
@@ -157,6 +159,18 @@ Eigen::Isometry3d pose_of(const YAML::Node& n, const std::string& where) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.matrix() = m;
   return t;
+}
+
+constexpr double kMaxHandEyeOffsetM = 0.3;
+constexpr double kMaxBaseToArmM = 2.0;
+
+void require_within(const Eigen::Isometry3d& t, const std::string& where, double max_m,
+                    const char* what, const char* from) {
+  const double d = t.translation().norm();
+  if (d > max_m) {
+    throw ConfigError(where + ": " + what + " " + show(d) + " m " + from + " (at most " +
+                      show(max_m) + " m; metres, not millimetres)");
+  }
 }
 
 std::string host_of(const Section& s, const char* key) {
@@ -357,10 +371,33 @@ RobotTaskTableConfig parse_task_table(const YAML::Node& n) {
       t.cpus.push_back(
           Section::integer_of(c[i], s.at("cpus") + "[" + std::to_string(i) + "]", 0, 1023));
     }
+    if (t.cpus[0] == t.cpus[1]) {
+      throw ConfigError(s.at("cpus") + ": both table cores on CPU " + std::to_string(t.cpus[0]) +
+                        " (each core's executive needs a CPU of its own)");
+    }
   }
   t.fifo_priority = s.integer("fifo_priority", 1, 98, 80);  // 99 is the watchdogs'
   t.lock_memory = s.boolean("lock_memory", true);
   return t;
+}
+
+// The executives are pinned to the table's CPUs: one this process may not run on (absent,
+// offline, or outside its cpuset) cannot be pinned, so the file does not fit this machine.
+void require_cpus_here(const RobotTaskTableConfig& t) {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (::sched_getaffinity(0, sizeof allowed, &allowed) != 0) return;
+  std::string here;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &allowed)) here += (here.empty() ? "" : ", ") + std::to_string(cpu);
+  }
+  for (std::size_t i = 0; i < t.cpus.size(); ++i) {
+    if (!CPU_ISSET(t.cpus[i], &allowed)) {
+      throw ConfigError("robot.task_table.cpus[" + std::to_string(i) + "]: CPU " +
+                        std::to_string(t.cpus[i]) +
+                        " is not one this process may run on (CPUs here: " + here + ")");
+    }
+  }
 }
 
 RobotMissionConfig parse_mission(const YAML::Node& n) {
@@ -420,13 +457,7 @@ bool is_host_address(const std::string& v) {
 }
 
 RobotConfig parse_robot_config(const std::string& text, const std::string& base_dir) {
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("robot: not valid YAML: " + e.msg + " (line " +
-                      std::to_string(e.mark.line + 1) + ")");
-  }
+  const YAML::Node doc = load_yaml_document(text, "", "robot");
   if (!doc || !doc.IsMap()) throw ConfigError("robot: missing (the document is `robot: {...}`)");
   for (const auto& kv : doc) {
     const std::string key = kv.first.as<std::string>();
@@ -434,7 +465,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& base_
   }
   const Section root(doc["robot"], "robot",
                      {"arm", "base", "camera", "gripper", "objects", "hand_eye", "base_T_arm",
-                      "task_table", "mission"});
+                      "task_table", "mission", "bring_up_timeout_s"});
   RobotConfig c;
   c.arm = parse_arm(root.required("arm"));
   c.base = parse_base(root.required("base"));
@@ -443,18 +474,24 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& base_
   c.objects = parse_objects(root.required("objects"), base_dir);
   const Section he(root.required("hand_eye"), "robot.hand_eye", {"flange_T_camera"});
   c.flange_T_camera = pose_of(he.required("flange_T_camera"), he.at("flange_T_camera"));
+  // A wrist camera sits on the flange or the gripper, centimetres away: a bigger offset is a
+  // calibration in millimetres or the inverse transform.
+  require_within(c.flange_T_camera, he.at("flange_T_camera"), kMaxHandEyeOffsetM, "the camera is",
+                 "from the flange");
   c.base_T_arm = pose_of(root.required("base_T_arm"), root.at("base_T_arm"));
+  // The arm stands on the base's deck: within a robot's size of the base's origin.
+  require_within(c.base_T_arm, root.at("base_T_arm"), kMaxBaseToArmM, "the arm is",
+                 "from the base's origin");
+  c.bring_up_timeout_s = root.number("bring_up_timeout_s", 0.1, 60.0, c.bring_up_timeout_s);
   c.task_table = parse_task_table(root.node("task_table"));
+  require_cpus_here(c.task_table);
   c.mission = parse_mission(root.node("mission"));
   return c;
 }
 
 RobotConfig load_robot_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("--config: cannot read '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_robot_config(ss.str(), fs::path(path).parent_path().string());
+  return parse_robot_config(read_config_file(path, "--config"),
+                            fs::path(path).parent_path().string());
 }
 
 nlohmann::json RobotConfig::to_json() const {
@@ -516,6 +553,7 @@ nlohmann::json RobotConfig::to_json() const {
           {"objects", objs},
           {"hand_eye", {{"flange_T_camera", pose(flange_T_camera)}}},
           {"base_T_arm", pose(base_T_arm)},
+          {"bring_up_timeout_s", bring_up_timeout_s},
           {"task_table",
            {{"name", task_table.name},
             {"cpus", task_table.cpus},

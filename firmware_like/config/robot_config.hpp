@@ -99,6 +99,8 @@ struct RobotConfig {
   Eigen::Isometry3d base_T_arm = Eigen::Isometry3d::Identity();
   RobotTaskTableConfig task_table;
   RobotMissionConfig mission;
+  // How long each device may take to answer when `run` starts (docs/robot.md, bring-up).
+  double bring_up_timeout_s = 5.0;
 
   nlohmann::json to_json() const;  // the resolved configuration (`labmm run --check`)
 };

@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <set>
-#include <sstream>
+
+#include "config/yaml_document.hpp"
+#include "labmm/core/vision/image_files.hpp"
 
 namespace labmm::firmware::config {
 
@@ -137,15 +139,39 @@ class MapReader {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kBig = 100.0;  // metres: anything in a lab cell
+constexpr std::size_t kMaxInstruments = 64;
+constexpr std::size_t kMaxDistractors = 32;
+constexpr std::size_t kMaxWaypoints = 1024;
 
-// A list of maps under `key`, each read by `read(reader, item)`.
+// Textures are opencv-doc's example images, by file name (docs/sim.md): one that is not
+// installed would fail every trial when its world is built, so it is refused here.
+void require_texture(const std::string& key_path, const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::path(core::vision::kOpenCvDocData) / name;
+  std::error_code ec;
+  const bool plain = fs::is_regular_file(file, ec);
+  const bool packed = fs::is_regular_file(file.string() + ".gz", ec);
+  if (name.empty() || name.find("..") != std::string::npos || (!plain && !packed)) {
+    throw ConfigError(key_path + ": texture '" + name + "' is not an image in " +
+                      core::vision::kOpenCvDocData);
+  }
+}
+
+// A list of at most `max_items` maps under `key`, each read by `read(reader, item)`. The bound
+// keeps the world's build time (a Bullet body and a rendered plane per item) to what a lab cell
+// needs, and refuses a runaway list at load time instead of minutes into the trial.
 template <typename T, typename F>
-void list(MapReader& parent, const std::string& key, std::vector<T>& out, F read) {
+void list(MapReader& parent, const std::string& key, std::vector<T>& out, std::size_t max_items,
+          F read) {
   const YAML::Node n = parent.take(key);
   if (!n) return;
   const std::string p = parent.key_path(key);
   if (!n.IsSequence()) {
     throw ConfigError(p + ": expected a list");
+  }
+  if (n.size() > max_items) {
+    throw ConfigError(p + ": " + std::to_string(n.size()) + " items, at most " +
+                      std::to_string(max_items));
   }
   out.clear();
   for (std::size_t i = 0; i < n.size(); ++i) {
@@ -184,6 +210,9 @@ void read_camera(MapReader& r, sw::CameraSpec& c) {
   r.number("cy_px", c.cy_px, 0.0, 1e4);
   r.integer("width_px", c.width_px, 16, 4096);
   r.integer("height_px", c.height_px, 16, 4096);
+  // The principal point lies inside the image (whichever of the keys the file sets).
+  MapReader::check(r.key_path("cx_px"), c.cx_px, 0.0, c.width_px);
+  MapReader::check(r.key_path("cy_px"), c.cy_px, 0.0, c.height_px);
   r.number("fps", c.fps, 1.0, 120.0);
   r.number("mount_x_m", c.mount_x_m, -0.5, 0.5);
   r.number("mount_y_m", c.mount_y_m, -0.5, 0.5);
@@ -262,9 +291,10 @@ sw::Scenario read_scenario(const YAML::Node& root) {
     t.number("height_m", s.table.height_m, 0.1, 2.0);
     t.number("top_thickness_m", s.table.top_thickness_m, 0.005, 0.2);
   });
-  list(r, "instruments", s.instruments, read_box);
+  list(r, "instruments", s.instruments, kMaxInstruments, read_box);
   section(r, "object", [&](MapReader& o) {
     o.text("texture", s.object.texture);
+    require_texture(o.key_path("texture"), s.object.texture);
     o.number("width_m", s.object.width_m, 0.02, 1.0);
     o.number("height_m", s.object.height_m, 0.02, 1.0);
     o.number("thickness_m", s.object.thickness_m, 0.002, 0.05);
@@ -275,7 +305,7 @@ sw::Scenario read_scenario(const YAML::Node& root) {
     o.number("yaw_rad", s.object.yaw_rad, -2 * kPi, 2 * kPi);
   });
   section(r, "motion", [&](MapReader& m) {
-    list(m, "waypoints", s.motion.waypoints, [](MapReader& w, sw::Waypoint& p) {
+    list(m, "waypoints", s.motion.waypoints, kMaxWaypoints, [](MapReader& w, sw::Waypoint& p) {
       w.number("t_s", p.t_s, 0.0, 3600.0);
       w.number("dx_m", p.dx_m, -2.0, 2.0);
       w.number("dy_m", p.dy_m, -2.0, 2.0);
@@ -289,8 +319,9 @@ sw::Scenario read_scenario(const YAML::Node& root) {
       }
     }
   });
-  list(r, "distractors", s.distractors, [](MapReader& d, sw::DistractorSpec& p) {
+  list(r, "distractors", s.distractors, kMaxDistractors, [](MapReader& d, sw::DistractorSpec& p) {
     d.text("texture", p.texture);
+    require_texture(d.key_path("texture"), p.texture);
     d.number("x_m", p.x_m, -kBig, kBig);
     d.number("y_m", p.y_m, -kBig, kBig);
     d.number("yaw_rad", p.yaw_rad, -2 * kPi, 2 * kPi);
@@ -303,6 +334,7 @@ sw::Scenario read_scenario(const YAML::Node& root) {
     o.number("fraction", s.occluder.fraction, 0.0, 1.0);
     o.number("height_above_m", s.occluder.height_above_m, 0.005, 1.0);
     o.text("texture", s.occluder.texture);
+    require_texture(o.key_path("texture"), s.occluder.texture);
   });
   section(r, "camera", [&](MapReader& c) { read_camera(c, s.camera); });
   section(r, "robot", [&](MapReader& b) { read_robot(b, s.robot); });
@@ -330,26 +362,15 @@ sw::Scenario read_scenario(const YAML::Node& root) {
 }  // namespace
 
 sw::Scenario parse_scenario_yaml(const std::string& text) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(std::string("scenario: not valid YAML: ") + e.what());
-  }
-  if (root.IsNull()) {
+  const YAML::Node root = load_yaml_document(text, "scenario", "scenario");
+  if (!root || root.IsNull()) {
     return sw::Scenario{};  // an empty file: the default scene
   }
   return read_scenario(root);
 }
 
 sw::Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError("scenario: cannot read file '" + path + "'");
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scenario_yaml(ss.str());
+  return parse_scenario_yaml(read_config_file(path, "--scenario"));
 }
 
 }  // namespace labmm::firmware::config

@@ -8,3 +8,8 @@ if(TARGET labmm_firmware)
       LABMM_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
   endif()
 endif()
+# The strict YAML reading under every configuration file (duplicate keys, documents, UTF-8).
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME yaml_document_test SOURCES yaml_document_test.cpp LABELS unit
+    LIBS labmm_firmware)
+endif()

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -175,6 +176,50 @@ TEST_F(RobotConfigTest, TransformsMustBeRigid) {
   // A reflection is orthonormal but not a rotation.
   expect_refused(with("base_T_arm: \\[0, -1, 0, 0.28, 1, 0", "base_T_arm: [0, 1, 0, 0.28, 1, 0"),
                  "robot.base_T_arm", "right-handed");
+}
+
+// The probe's cases (issue 18, items 8 and 9): a file yaml-cpp reads, or values each in range,
+// that a robot must still refuse, each naming the key.
+TEST_F(RobotConfigTest, ConfigurationsThatLookFineButAreNotAreRefusedNamingTheKey) {
+  struct Case {
+    std::string text;
+    std::string key;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      // yaml-cpp keeps the first of two equal keys: a robot file must not be half-read.
+      {with("host: 127.0.0.1", "host: 127.0.0.1, host: 10.0.0.9"), "robot.arm.host",
+       "duplicate key"},
+      {good() + "  task_table: {cpus: [0, 1]}\n", "robot.task_table", "duplicate key"},
+      {good() + "---\nrobot: {}\n", "robot", "2 YAML documents"},
+      {good() + "  ? [a, b]\n  : 1\n", "robot", "a key must be a plain string"},
+      {with("name: book", "name: b\xE9k"), "robot.objects[0].name", "not valid UTF-8"},
+      // Rigid transforms in metres, but not where a camera or an arm can be.
+      {with("0, 1, 0, -0.07", "0, 1, 0, -5.07"), "robot.hand_eye.flange_T_camera",
+       "m from the flange (at most 0.3 m"},
+      {with("0, -1, 0, 0.28", "0, -1, 0, 999"), "robot.base_T_arm",
+       "m from the base's origin (at most 2 m"},
+      // Two executives on one CPU, and a CPU this process cannot be pinned to.
+      {with("cpus: \\[0, 1\\]", "cpus: [1, 1]"), "robot.task_table.cpus", "both table cores"},
+      {with("cpus: \\[0, 1\\]", "cpus: [0, 1023]"), "robot.task_table.cpus[1]",
+       "CPU 1023 is not one this process may run on"},
+      {good() + "  bring_up_timeout_s: 0\n", "robot.bring_up_timeout_s", "outside [0.1, 60]"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.key + " / " + c.says);
+    expect_refused(c.text, c.key, c.says);
+  }
+}
+
+TEST_F(RobotConfigTest, OnlyARegularFileIsAConfiguration) {
+  try {
+    load_robot_config(dir_.string());
+    ADD_FAILURE() << "accepted a directory";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--config: '" + dir_.string() + "' is not a regular", 0),
+              0u)
+        << e.what();
+  }
 }
 
 TEST_F(RobotConfigTest, FilesAndDevicesMustExist) {

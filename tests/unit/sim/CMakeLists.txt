@@ -4,6 +4,7 @@ labmm_add_test(NAME memory_can_bus_test SOURCES memory_can_bus_test.cpp
   LABELS unit LIBS labmm_sim SANITIZE)
 labmm_add_test(NAME scenario_file_test
   SOURCES scenario_file_test.cpp ${PROJECT_SOURCE_DIR}/firmware_like/config/scenario_file.cpp
+    ${PROJECT_SOURCE_DIR}/firmware_like/config/yaml_document.cpp
   LABELS unit LIBS labmm_sim yaml-cpp SANITIZE)
 if(TARGET scenario_file_test)
   target_include_directories(scenario_file_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware_like)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "config/scenario_file.hpp"
 #include "labmm/drivers/sim/world/scenario.hpp"
@@ -77,6 +78,46 @@ TEST(ScenarioFile, WrongTypesAreNamed) {
             "scenario.robot.arm_q_rad: expected a list of 6 joint angles");
   EXPECT_NE(error_of("object: {mass_kg: [").find("scenario: not valid YAML"), std::string::npos);
   EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), ConfigError);
+}
+
+// The probe's cases (issue 18, items 8 and 9): each refused when the file is read, naming the
+// key, not a failure minutes into a trial (or a campaign of failed trials).
+TEST(ScenarioFile, WhatWouldFailLaterOrMisleadIsRefusedAtLoadNamingTheKey) {
+  std::string many = "instruments:\n";
+  for (int i = 0; i < 20000; ++i) many += "  - {name: i" + std::to_string(i) + "}\n";
+  struct Case {
+    std::string yaml;
+    std::string message_starts;
+  };
+  const std::vector<Case> cases = {
+      {"object: {texture: no_such_texture.png}",
+       "scenario.object.texture: texture 'no_such_texture.png' is not an image in"},
+      {"distractors: [{texture: ../etc/passwd}]",
+       "scenario.distractors[0].texture: texture '../etc/passwd' is not an image"},
+      {"occluder: {texture: nope.png}", "scenario.occluder.texture: texture 'nope.png'"},
+      {many, "scenario.instruments: 20000 items, at most 64"},
+      {"camera: {cx_px: 9999}", "scenario.camera.cx_px: 9999.0 is outside [0.0, 640.0]"},
+      {"camera: {width_px: 320, height_px: 240, cy_px: 300}",
+       "scenario.camera.cy_px: 300.0 is outside [0.0, 240.0]"},
+      {"name: caf\xE9", "scenario.name: not valid UTF-8"},
+      {"object: {mass_kg: 0.4, mass_kg: 0.9}", "scenario.object.mass_kg: duplicate key"},
+      {"name: a\n---\nname: b\n", "scenario: 2 YAML documents"},
+      {"? [a, b]\n: 1\n", "scenario: a key must be a plain string"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(c.yaml);
+    EXPECT_EQ(e.rfind(c.message_starts, 0), 0u) << c.yaml.substr(0, 80) << " -> " << e;
+  }
+  // A principal point on the image's edge is still inside it.
+  EXPECT_EQ(error_of("camera: {width_px: 320, height_px: 240, cx_px: 160, cy_px: 120}"),
+            "(no error)");
+  try {
+    load_scenario("/tmp");
+    ADD_FAILURE() << "a directory read as the default scene";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--scenario: '/tmp' is not a regular file", 0), 0u)
+        << e.what();
+  }
 }
 
 TEST(SampleTrial, IsAPureFunctionOfScenarioAndSeed) {
