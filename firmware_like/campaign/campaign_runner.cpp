@@ -21,6 +21,7 @@
 #include "campaign/progress_bar.hpp"
 #include "campaign/trial_log.hpp"
 #include "campaign/trial_record.hpp"
+#include "config/scenario_file.hpp"
 #include "mission/sim_trial.hpp"
 
 namespace labmm::firmware::campaign {
@@ -182,8 +183,14 @@ std::vector<std::string> child_argv(const CampaignOptions& o, std::uint64_t seed
 int run_campaign(const CampaignOptions& o) {
   if (o.trials == 0) throw CampaignInputError("--trials: must be at least 1");
   if (o.jobs == 0) throw CampaignInputError("--jobs: must be at least 1");
-  if (!o.scenario.empty() && ::access(o.scenario.c_str(), R_OK) != 0) {
-    throw CampaignInputError("--scenario: cannot read '" + o.scenario + "'");
+  if (!o.scenario.empty()) {
+    // Checked whole here (keys, ranges, textures): a scenario every trial would refuse is one
+    // error now, not a campaign of failed trials.
+    try {
+      config::load_scenario(o.scenario);
+    } catch (const config::ConfigError& e) {
+      throw CampaignInputError(e.what());
+    }
   }
   if (!o.child_command.empty() && ::access(o.child_command.front().c_str(), X_OK) != 0) {
     throw CampaignInputError("--child-command: '" + o.child_command.front() +

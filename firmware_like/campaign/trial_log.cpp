@@ -37,7 +37,10 @@ TrialLogContents parse_log(const std::string& text, const std::string& path) {
   while (pos < text.size()) {
     ++line_no;
     const std::size_t nl = text.find('\n', pos);
-    const bool last = nl == std::string::npos || nl + 1 == text.size();
+    // Only a line without its newline is torn: append() writes the line and its newline in one
+    // write(), so an interrupted write loses the end of the line, newline included. A whole
+    // line that is not a valid record is damage, wherever it is.
+    const bool last = nl == std::string::npos;
     const std::string line =
         text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
     std::string error;
@@ -85,12 +88,19 @@ TrialLog::TrialLog(const std::string& path) : path_(path) {
     fd_ = -1;
     throw TrialLogError(path + ": in use by another campaign (locked)");
   }
-  contents_ = read_trial_log(path);
-  if (contents_.torn_tail) {
-    if (::ftruncate(fd_, static_cast<off_t>(contents_.good_bytes)) != 0) {
-      throw TrialLogError(path + ": cannot cut the torn last line: " + errno_text());
+  // The destructor does not run when the constructor throws: close (and unlock) here.
+  try {
+    contents_ = read_trial_log(path);
+    if (contents_.torn_tail) {
+      if (::ftruncate(fd_, static_cast<off_t>(contents_.good_bytes)) != 0) {
+        throw TrialLogError(path + ": cannot cut the torn last line: " + errno_text());
+      }
+      ::fsync(fd_);
     }
-    ::fsync(fd_);
+  } catch (...) {
+    ::close(fd_);
+    fd_ = -1;
+    throw;
   }
 }
 

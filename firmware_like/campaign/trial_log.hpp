@@ -1,9 +1,12 @@
 #pragma once
 // trials.jsonl: one TrialRecord per line, appended and fsync'd as each trial ends, so a campaign
 // killed at any moment loses at most the trials that were running. Reading tolerates exactly the
-// damage an interruption can do: a last line without its newline (or cut inside the JSON) is
-// ignored, and cut off before the next append, so that trial is run again. Damage anywhere else
-// is reported, never skipped silently. An exclusive flock keeps two campaigns out of one file.
+// damage an interruption can do: a last line without its newline (append() writes a line and
+// its newline in one write(), so a cut write lacks the newline) is ignored, and cut off before
+// the next append, so that trial is run again. A whole line that is not a valid record (not
+// JSON, a missing key, a seed that does not match its index), the last one too, is damage: an
+// error naming file:line, never skipped silently. An exclusive flock keeps two campaigns out of one
+// file.
 #include <cstdint>
 #include <map>
 #include <stdexcept>

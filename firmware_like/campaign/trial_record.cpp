@@ -1,5 +1,7 @@
 #include "campaign/trial_record.hpp"
 
+#include "campaign/trial_set.hpp"
+
 namespace labmm::firmware::campaign {
 
 using nlohmann::json;
@@ -39,6 +41,14 @@ std::optional<TrialRecord> TrialRecord::from_json(const json& j, std::string& er
   r.campaign_seed = j["campaign_seed"].get<std::uint64_t>();
   r.scenario = j["scenario"].get<std::string>();
   r.wall_time_s = j["wall_time_s"].get<double>();
+  // The seed is a function of the campaign seed and the index (trial_set.hpp): a record whose
+  // seed does not match its index is not a trial of that campaign (a hand-edit, another file).
+  if (r.trial_seed != campaign::trial_seed(r.campaign_seed, r.trial)) {
+    error = "trial " + std::to_string(r.trial) + " of campaign seed " +
+            std::to_string(r.campaign_seed) + " has trial_seed " + std::to_string(r.trial_seed) +
+            ", not " + std::to_string(campaign::trial_seed(r.campaign_seed, r.trial));
+    return std::nullopt;
+  }
   const std::string status = j["status"].get<std::string>();
   if (status == "ok") {
     if (!need("result", &json::is_object)) return std::nullopt;

@@ -5,7 +5,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 #include "campaign/trial_log.hpp"
 #include "campaign/trial_set.hpp"
@@ -114,6 +116,51 @@ TEST_F(TrialLogTest, DamageBeforeTheLastLineIsAnErrorNamingTheLine) {
     FAIL() << "no error";
   } catch (const TrialLogError& e) {
     EXPECT_NE(std::string(e.what()).find("perception.latency_ms"), std::string::npos) << e.what();
+  }
+}
+
+// Only a line without its newline is torn (append() writes line and newline in one write()):
+// a whole last line that is not a valid record is damage, named file:line, in read_trial_log
+// (merge) and in TrialLog (resume) alike, and so is a seed that does not match its index.
+TEST_F(TrialLogTest, AWholeInvalidLastLineIsAnErrorNotATornTail) {
+  const std::string first = ok_record(0).to_json().dump() + "\n";
+  auto missing = failed_record(1).to_json();
+  missing.erase("wall_time_s");
+  auto wrong_seed = failed_record(1).to_json();
+  wrong_seed["trial_seed"] = trial_seed(9, 1) + 1;
+  auto huge_index = failed_record(1).to_json();
+  huge_index["trial"] = std::numeric_limits<std::uint64_t>::max();
+  struct Case {
+    std::string name;
+    std::string text;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"missing field", first + missing.dump() + "\n", "wall_time_s"},
+      {"wrong seed", first + wrong_seed.dump() + "\n", "has trial_seed"},
+      {"index that is not the seed's", first + huge_index.dump() + "\n", "has trial_seed"},
+      {"wrong seed, not last", wrong_seed.dump() + "\n" + first, "has trial_seed"},
+      {"not JSON", first + "{\"trial\": 1,\n", "not JSON"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::ofstream(path_, std::ios::trunc) << c.text;
+    const std::string line = c.name == "wrong seed, not last" ? ":1: " : ":2: ";
+    for (int reader = 0; reader < 2; ++reader) {
+      try {
+        if (reader == 0) {
+          read_trial_log(path_);
+        } else {
+          TrialLog log(path_);
+        }
+        ADD_FAILURE() << "accepted (reader " << reader << ")";
+      } catch (const TrialLogError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("trials.jsonl" + line), std::string::npos) << msg;
+        EXPECT_NE(msg.find(c.says), std::string::npos) << msg;
+      }
+    }
+    EXPECT_EQ(text(), c.text);  // nothing was cut
   }
 }
 
