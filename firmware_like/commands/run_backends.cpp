@@ -1,8 +1,12 @@
 #include "commands/run_backends.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <thread>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -11,6 +15,7 @@
 #include "labmm/drivers/camera/depth_pairing_source.hpp"
 #include "labmm/drivers/camera/recorded_sequence_source.hpp"
 #include "labmm/drivers/gripper/hande_config.hpp"
+#include "labmm/drivers/gripper/hande_registers.hpp"
 #include "labmm/drivers/gripper/modbus_rtu_port.hpp"
 #include "labmm/drivers/linux/monotonic_clock.hpp"
 #include "labmm/drivers/linux/pty_pair.hpp"
@@ -132,22 +137,18 @@ std::unique_ptr<rt::RgbdSource> paired_with_depth(const config::RobotCameraConfi
 }  // namespace
 
 RunBackends::RunBackends(const config::RobotConfig& config, const rt::Clock& clock)
-    : config_(config) {
+    : config_(config),
+      clock_(clock),
+      bring_up_timeout_ns_(
+          static_cast<std::int64_t>(std::llround(config.bring_up_timeout_s * 1e9))) {
   const config::RobotObjectConfig& target = config.objects.front();
   object_template_ = cv::imread(target.template_path, cv::IMREAD_COLOR);
   if (object_template_.empty()) {
     throw DeviceError("robot.objects[0].template: cannot read '" + target.template_path + "'");
   }
-  open_arm(config.arm);
-  open_base(config.base);
-  open_gripper(config.gripper);
-  open_camera(config.camera, clock);
 }
 
-RunBackends::~RunBackends() {
-  stop_ = true;
-  if (sim_base_thread_.joinable()) sim_base_thread_.join();
-}
+RunBackends::~RunBackends() = default;
 
 void RunBackends::open_arm(const config::RobotArmConfig& arm) {
   const auto port = [&](int p) { return static_cast<std::uint16_t>(p + arm.port_offset); };
@@ -181,6 +182,94 @@ void RunBackends::open_arm(const config::RobotArmConfig& arm) {
   }
 }
 
+void RunBackends::bring_up() {
+  open_arm(config_.arm);
+  bring_up_arm(config_.arm);
+  std::fprintf(stderr, "labmm run: arm %s answers\n", config_.arm.host.c_str());
+  open_gripper(config_.gripper);
+  std::fprintf(stderr, "labmm run: gripper answers\n");
+  open_camera(config_.camera, clock_);
+  std::fprintf(stderr, "labmm run: camera delivers frames\n");
+  open_base(config_.base);
+}
+
+namespace {
+
+constexpr std::chrono::milliseconds kBringUpPoll{2};
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", s);
+  return buf;
+}
+
+const char* open_status_text(rt::OpenStatus st, int err) {
+  switch (st) {
+    case rt::OpenStatus::kRefused:
+      return "refused the connection (nothing listens there)";
+    case rt::OpenStatus::kUnreachable:
+      return err == 0 ? "cannot be resolved (no such host)" : "is unreachable";
+    default:
+      return "cannot be connected to";
+  }
+}
+
+}  // namespace
+
+void RunBackends::bring_up_arm(const config::RobotArmConfig& arm) {
+  // The UR driver connects from the arm task without blocking and retries for ever; here the
+  // controller must first accept all three client channels and the dashboard must greet, each
+  // within the timeout, or the run stops before anything moves. The driver then opens its own
+  // connections (its start closes these).
+  const std::int64_t deadline_ns = clock_.now_ns() + bring_up_timeout_ns_;
+  const std::pair<lx::TcpClientStream*, const char*> channels[] = {
+      {rtde_.get(), "RTDE"},
+      {primary_.get(), "primary interface"},
+      {dashboard_.get(), "dashboard"}};
+  for (const auto& [stream, name] : channels) {
+    const std::string where =
+        "robot.arm.host: " + arm.host + ":" + std::to_string(stream->port()) + " (" + name + ")";
+    for (;;) {
+      const rt::OpenStatus st = stream->open_step();
+      if (st == rt::OpenStatus::kConnected) break;
+      if (st != rt::OpenStatus::kInProgress) {
+        throw DeviceError(where + " " + open_status_text(st, stream->last_errno()) +
+                          (stream->last_errno() != 0
+                               ? " (errno " + std::to_string(stream->last_errno()) + ")"
+                               : std::string()));
+      }
+      if (clock_.now_ns() > deadline_ns) {
+        throw DeviceError(where + " does not accept the connection within " +
+                          seconds_text(config_.bring_up_timeout_s));
+      }
+      std::this_thread::sleep_for(kBringUpPoll);
+    }
+  }
+  // A port that accepts is not yet a UR controller: its dashboard greets every new client.
+  std::string greeting;
+  for (;;) {
+    std::array<std::byte, 256> buf{};
+    const rt::IoResult r = dashboard_->read_some(buf);
+    if (r.status == rt::IoStatus::kOk) {
+      for (std::size_t i = 0; i < r.bytes; ++i) greeting += static_cast<char>(buf[i]);
+      if (greeting.find('\n') != std::string::npos) break;
+      if (greeting.size() > 4096) break;
+    } else if (r.status != rt::IoStatus::kWouldBlock) {
+      throw DeviceError("robot.arm.host: " + arm.host + ":" + std::to_string(dashboard_->port()) +
+                        " (dashboard) closed the connection without a greeting");
+    }
+    if (clock_.now_ns() > deadline_ns) {
+      throw DeviceError("robot.arm.host: " + arm.host + ":" + std::to_string(dashboard_->port()) +
+                        " (dashboard) accepts but does not answer within " +
+                        seconds_text(config_.bring_up_timeout_s));
+    }
+    std::this_thread::sleep_for(kBringUpPoll);
+  }
+  rtde_->close();
+  primary_->close();
+  dashboard_->close();
+}
+
 void RunBackends::open_base(const config::RobotBaseConfig& base) {
   base_config_.interface.fill('\0');
   base.can_interface.copy(base_config_.interface.data(), base_config_.interface.size() - 1);
@@ -201,12 +290,23 @@ void RunBackends::open_base(const config::RobotBaseConfig& base) {
   }
   sim_bus_ = std::make_unique<drivers::sim::puma::SimPumaBus>(*drive_can_, base_config_);
   // The simulated drives on their own thread at 1 kHz of wall time; they share nothing with
-  // the executive but the socketpair, which is what a real bus would be.
-  sim_base_thread_ = std::thread([this] {
+  // the executive but the socketpair, which is what a real bus would be. What they receive is
+  // kept for simulated_base().
+  sim_base_started_ = true;
+  sim_base_thread_ = std::jthread([this](std::stop_token stop) {
     lx::MonotonicClock clock;
     std::int64_t t = clock.now_ns();
-    while (!stop_) {
+    while (!stop.stop_requested()) {
       sim_bus_->step(clock.now_ns());
+      double rpm = sim_base_max_rpm_.load(std::memory_order_relaxed);
+      bool enabled = false;
+      for (std::size_t w = 0; w < 4; ++w) {
+        rpm = std::max(rpm, std::abs(sim_bus_->drive(w).setpoint_rpm()));
+        enabled = enabled || sim_bus_->drive(w).enabled();
+      }
+      sim_base_max_rpm_.store(rpm, std::memory_order_relaxed);
+      if (enabled) sim_base_enabled_.store(true, std::memory_order_relaxed);
+      sim_base_frames_in_.store(sim_bus_->stats().frames_in, std::memory_order_relaxed);
       t += 1'000'000;
       clock.sleep_until_ns(t);
     }
@@ -232,6 +332,28 @@ void RunBackends::open_gripper(const config::RobotGripperConfig& g) {
   std::string error;
   gripper_ = drivers::gripper::ModbusRtuPort::open(hc, error);
   if (!gripper_) throw DeviceError("robot.gripper.port: " + error);
+  // One status read must come back: a serial port with nothing (or something else) on it opens
+  // just as well as one with the Hand-E.
+  const std::int64_t deadline_ns = clock_.now_ns() + bring_up_timeout_ns_;
+  rt::RegisterRequest status;
+  status.op = rt::RegisterOp::kReadHolding;
+  status.address = drivers::gripper::kStatusAddress;
+  status.count = drivers::gripper::kBlockRegisters;
+  rt::RegisterReply reply;
+  reply.status = rt::RegisterStatus::kTimeout;
+  while (reply.status != rt::RegisterStatus::kOk && clock_.now_ns() <= deadline_ns) {
+    if (!gripper_->busy()) gripper_->try_start(status, clock_.now_ns());
+    std::this_thread::sleep_for(kBringUpPoll);
+    gripper_->try_complete(reply, clock_.now_ns());
+  }
+  while (gripper_->busy() && !gripper_->try_complete(reply, clock_.now_ns())) {
+    std::this_thread::sleep_for(kBringUpPoll);  // bounded by the response timeout
+  }
+  if (reply.status != rt::RegisterStatus::kOk) {
+    throw DeviceError("robot.gripper.port: the Hand-E (slave " + std::to_string(g.slave_id) +
+                      " on '" + hc.device + "') does not answer a status read within " +
+                      seconds_text(config_.bring_up_timeout_s));
+  }
 }
 
 void RunBackends::open_camera(const config::RobotCameraConfig& c, const rt::Clock& clock) {
@@ -260,8 +382,25 @@ void RunBackends::open_camera(const config::RobotCameraConfig& c, const rt::Cloc
     inner = std::make_unique<GrabbingCapture>(std::move(capture));
     if (!c.depth_device.empty()) inner = paired_with_depth(c, std::move(inner));
   }
-  camera_ = std::make_unique<ThreadedRgbdSource>(std::move(inner), clock, period_ns, c.width_px,
-                                                 c.height_px);
+  auto threaded = std::make_unique<ThreadedRgbdSource>(std::move(inner), clock, period_ns,
+                                                       c.width_px, c.height_px);
+  // The first frame of the configured size (a frame of another size is dropped, never
+  // published) shows the camera delivers what the perception expects.
+  const std::int64_t deadline_ns = clock_.now_ns() + bring_up_timeout_ns_;
+  while (threaded->frames_published() == 0) {
+    const std::string device = c.backend == "recorded"
+                                   ? "robot.camera.recorded_dir: '" + c.recorded_dir + "'"
+                                   : "robot.camera.colour_device: '" + c.colour_device + "'";
+    if (threaded->stopped()) throw DeviceError(device + " failed before its first frame");
+    if (clock_.now_ns() > deadline_ns) {
+      throw DeviceError(device + " delivers no " + std::to_string(c.width_px) + "x" +
+                        std::to_string(c.height_px) + " frame within " +
+                        std::to_string(config_.bring_up_timeout_s) + " s (" +
+                        std::to_string(threaded->frames_dropped()) + " of another size)");
+    }
+    std::this_thread::sleep_for(kBringUpPoll);
+  }
+  camera_ = std::move(threaded);
 }
 
 std::optional<RunBackends::SimulatedGripperView> RunBackends::simulated_gripper() {
@@ -273,6 +412,16 @@ std::optional<RunBackends::SimulatedGripperView> RunBackends::simulated_gripper(
     v.position = h.command().position;
     v.opening_m = h.opening_m();
   });
+  return v;
+}
+
+std::optional<RunBackends::SimulatedBaseView> RunBackends::simulated_base() const {
+  if (config_.base.backend != "simulated") return std::nullopt;
+  SimulatedBaseView v;
+  v.started = sim_base_started_.load();
+  v.frames_in = sim_base_frames_in_.load();
+  v.max_abs_setpoint_rpm = sim_base_max_rpm_.load();
+  v.any_enabled = sim_base_enabled_.load();
   return v;
 }
 

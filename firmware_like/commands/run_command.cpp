@@ -1,7 +1,8 @@
 // `labmm run --config robot.yaml`: the mission on the robot. The configuration is read and
 // checked completely first (config/robot_config); an error names the key and exits 2 before any
 // device is opened. `--check` stops there and prints the resolved configuration. Then the
-// devices are opened (run_backends: a device that cannot be opened exits 1), the MissionSystem
+// devices are brought up (run_backends: each must answer within robot.bring_up_timeout_s, the
+// base last; one that does not exits 1 naming it, before anything moved), the MissionSystem
 // is built on them and runs on the WallClockExecutive (one pinned thread per table core) until
 // the mission ends, --duration passes, or SIGINT/SIGTERM (an operator abort: the mission stops
 // the arm and ends as `aborted`). Progress on stderr; with --json one document on stdout.
@@ -46,6 +47,13 @@ struct CloseSnapshot {
   std::array<double, 6> target_q_rad{};
   std::array<double, 6> tcp_pose{};
 };
+
+json simulated_base_json(const RunBackends::SimulatedBaseView& v) {
+  return {{"started", v.started},
+          {"frames_in", v.frames_in},
+          {"max_abs_setpoint_rpm", v.max_abs_setpoint_rpm},
+          {"any_enabled", v.any_enabled}};
+}
 
 }  // namespace
 
@@ -92,8 +100,20 @@ void add_run_command(CLI::App& app, int& exit_code) {
     std::unique_ptr<RunBackends> backends;
     try {
       backends = std::make_unique<RunBackends>(cfg, clock);
+      backends->bring_up();  // every device answers, the base last, before anything moves
     } catch (const DeviceError& e) {
-      fail("device", e.what(), 1);
+      const auto base = backends ? backends->simulated_base() : std::nullopt;
+      if (opt->json && base) {  // what the simulated drives were told: nothing, here
+        std::fprintf(stderr, "labmm run: %s\n", e.what());
+        std::printf("%s\n", json({{"ok", false},
+                                  {"error", {{"kind", "device"}, {"message", e.what()}}},
+                                  {"simulated_base", simulated_base_json(*base)}})
+                                .dump()
+                                .c_str());
+        exit_code = 1;
+      } else {
+        fail("device", e.what(), 1);
+      }
       return;
     }
     MissionBackends mb = backends->mission_backends();
@@ -200,6 +220,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
                     {"q_rad", close.q_rad},
                     {"target_q_rad", close.target_q_rad},
                     {"tcp_pose", close.tcp_pose}};
+    }
+    if (const auto base = backends->simulated_base()) {
+      j["simulated_base"] = simulated_base_json(*base);
     }
     if (gripper_view) {
       j["simulated_gripper"] = {{"activate", gripper_view->activate},

@@ -32,6 +32,8 @@ class ThreadedRgbdSource final : public core::runtime::RgbdSource {
 
   std::uint64_t frames_published() const { return published_.load(); }
   std::uint64_t frames_dropped() const { return dropped_.load(); }
+  // The inner source failed or its recording ended: no frame will come any more.
+  bool stopped() const { return failed_.load() || ended_.load(); }
 
  private:
   struct Slot {
