@@ -3,8 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "config/yaml_document.hpp"
 
 namespace labmm::firmware::config {
 
@@ -30,6 +30,13 @@ double number(const YAML::Node& node, const std::string& object, const std::stri
     throw SceneError(where(object, key) + " must be finite");
   }
   return v;
+}
+
+std::string string_of(const YAML::Node& node, const std::string& object, const std::string& key) {
+  if (!node.IsScalar()) {
+    throw SceneError(where(object, key) + " must be a string");
+  }
+  return node.Scalar();
 }
 
 Eigen::Vector3d vec3(const YAML::Node& node, const std::string& object, const std::string& key) {
@@ -59,16 +66,16 @@ Eigen::Isometry3d pose_of(const YAML::Node& obj, const std::string& name,
 col::Scene parse_scene_yaml(const std::string& text) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw SceneError(std::string("scene: not valid YAML: ") + e.what());
+    root = load_yaml_document(text, "scene", "scene");  // one document, unique plain keys
+  } catch (const ConfigError& e) {
+    throw SceneError(e.what());
   }
   if (!root.IsMap()) {
     throw SceneError("scene: the document must be a map with key 'objects'");
   }
   col::Scene scene;
-  scene.name = root["name"] ? root["name"].as<std::string>() : "scene";
-  if (root["frame"] && root["frame"].as<std::string>() != "dh_base") {
+  scene.name = root["name"] ? string_of(root["name"], "scene", "name") : "scene";
+  if (root["frame"] && string_of(root["frame"], "scene", "frame") != "dh_base") {
     throw SceneError("scene: key 'frame' must be dh_base (poses in the arm's DH base frame)");
   }
   const YAML::Node objects = root["objects"];
@@ -78,14 +85,14 @@ col::Scene parse_scene_yaml(const std::string& text) {
   int index = 0;
   for (const YAML::Node& obj : objects) {
     std::string name = std::to_string(index);  // unnamed objects are named by their index
-    if (obj["name"]) {
-      name = obj["name"].as<std::string>();
+    if (obj.IsMap() && obj["name"]) {
+      name = string_of(obj["name"], name, "name");
     }
     ++index;
     if (!obj.IsMap() || !obj["type"]) {
       throw SceneError(where(name, "type") + " is required (box, frustum or mesh)");
     }
-    const std::string type = obj["type"].as<std::string>();
+    const std::string type = string_of(obj["type"], name, "type");
     if (type == "box") {
       col::SceneObject box;
       box.name = name;
@@ -132,14 +139,14 @@ col::Scene parse_scene_yaml(const std::string& text) {
 }
 
 col::Scene load_scene_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw SceneError("--scene: cannot read '" + path + "'");
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  std::string text;
   try {
-    return parse_scene_yaml(buffer.str());
+    text = read_config_file(path, "--scene");
+  } catch (const ConfigError& e) {
+    throw SceneError(e.what());
+  }
+  try {
+    return parse_scene_yaml(text);
   } catch (const SceneError& e) {
     throw SceneError("--scene " + path + ": " + e.what());
   }

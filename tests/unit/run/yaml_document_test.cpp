@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "config/scene_config.hpp"
 #include "config/yaml_document.hpp"
 
 namespace {
@@ -82,6 +83,42 @@ TEST(YamlDocument, Utf8ValidationFollowsTheStandard) {
   for (const char* bad : {"\xE9", "\xC0\xAF", "\xE0\x80\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80",
                           "\xE6\x97", "\x80", "\xF8\x88\x80\x80\x80"}) {
     EXPECT_FALSE(is_utf8(bad)) << bad;
+  }
+}
+
+// Planning scene files (`plan --scene`, `grasp --scene`) are read the same way.
+TEST(YamlDocument, SceneFilesAreReadStrictlyToo) {
+  using labmm::firmware::config::load_scene_file;
+  using labmm::firmware::config::parse_scene_yaml;
+  using labmm::firmware::config::SceneError;
+  const std::string box = "{name: t, type: box, center: [0, 0, 0], size: [1, 1, 1]}";
+  const struct {
+    std::string yaml;
+    std::string says;
+  } cases[] = {
+      {"objects: []\nobjects: [" + box + "]\n", "scene.objects: duplicate key"},
+      {"objects: []\n---\nobjects: []\n", "scene: 2 YAML documents"},
+      {"objects: [{name: [a], type: box, center: [0, 0, 0], size: [1, 1, 1]}]",
+       "key 'name' must be a string"},
+      {"objects: [{name: t, type: {a: 1}, center: [0, 0, 0], size: [1, 1, 1]}]",
+       "key 'type' must be a string"},
+      {"objects: [3]", "is required"},
+  };
+  for (const auto& c : cases) {
+    try {
+      parse_scene_yaml(c.yaml);
+      ADD_FAILURE() << "accepted: " << c.yaml;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse_scene_yaml("objects: [" + box + "]").objects.size(), 1u);
+  try {
+    load_scene_file("/tmp");
+    ADD_FAILURE() << "a directory read as a scene";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--scene: '/tmp' is not a regular file", 0), 0u)
+        << e.what();
   }
 }
 
