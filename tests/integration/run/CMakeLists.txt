@@ -24,7 +24,8 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
 endif()
 
 # Bad configuration files at the command line (run, sim, campaign, detect): a table of argv and
-# file content -> exit 2 and the key or file named. About 2 s.
+# file content -> exit 2 and the key or file named. About 15 s (20 labmm starts of ~0.6 s on the
+# loaded 2-core machine).
 if(TARGET labmm)
   labmm_add_test(NAME config_cli_test SOURCES config_cli_test.cpp LABELS integration
     TIMEOUT 120 LIBS labmm_firmware nlohmann_json::nlohmann_json labmm_test_process ${OpenCV_LIBS})
