@@ -22,7 +22,6 @@ namespace {
 // trial list (8 bytes a trial) stays small.
 constexpr std::uint64_t kMaxTrials = 1'000'000;
 constexpr std::uint64_t kMaxJobs = 1024;
-constexpr double kMaxDurationS = 86400.0;       // labmm sim's bound
 constexpr double kMaxTrialTimeoutS = 604800.0;  // a week
 
 }  // namespace
@@ -60,7 +59,7 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--scenario", opt->scenario, "Scenario file passed to every trial");
   cmd->add_option("--duration", opt->duration_s, "Simulated seconds per trial (labmm sim's)")
-      ->check(oc::finite_above(0.0, kMaxDurationS));
+      ->check(oc::finite_above(0.0, oc::kMaxSimDurationS));
   cmd->add_option("--trial-timeout", opt->trial_timeout_s,
                   "Wall seconds before a trial's child is killed (recorded as failed)")
       ->check(oc::finite_above(0.0, kMaxTrialTimeoutS))

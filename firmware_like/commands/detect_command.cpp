@@ -25,6 +25,7 @@
 #include "commands/commands.hpp"
 #include "commands/image_input.hpp"
 #include "commands/json_error.hpp"
+#include "config/yaml_document.hpp"
 #include "labmm/core/vision/planar_detector.hpp"
 
 namespace labmm::firmware {
@@ -85,6 +86,12 @@ bool read_matrix_node(const YAML::Node& m, vision::CameraIntrinsics& k) {
 }
 
 vision::CameraIntrinsics read_intrinsics(const std::string& path) {
+  // A directory or a device opens as a stream and fails deep in the readers: refused by name.
+  try {
+    config::read_config_file(path, "--intrinsics");
+  } catch (const config::ConfigError& e) {
+    throw BadInput(e.what());
+  }
   vision::CameraIntrinsics k;
   bool ok = false;
   try {

@@ -6,18 +6,18 @@ namespace labmm::firmware {
 
 namespace {
 
-volatile std::sig_atomic_t g_signal = 0;
+volatile std::sig_atomic_t g_interrupt_signal = 0;
 
-void on_signal(int signo) {
-  g_signal = signo;
+void on_interrupt_signal(int signo) {
+  g_interrupt_signal = signo;
 }
 
 }  // namespace
 
 InterruptScope::InterruptScope() {
-  g_signal = 0;
+  g_interrupt_signal = 0;
   struct sigaction sa {};
-  sa.sa_handler = on_signal;
+  sa.sa_handler = on_interrupt_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: a blocking read or poll returns with EINTR
   ::sigaction(SIGINT, &sa, &old_int_);
@@ -30,15 +30,15 @@ InterruptScope::~InterruptScope() {
 }
 
 bool InterruptScope::requested() {
-  return g_signal != 0;
+  return g_interrupt_signal != 0;
 }
 
 int InterruptScope::signal_number() {
-  return static_cast<int>(g_signal);
+  return static_cast<int>(g_interrupt_signal);
 }
 
 const volatile std::sig_atomic_t* InterruptScope::flag() {
-  return &g_signal;
+  return &g_interrupt_signal;
 }
 
 }  // namespace labmm::firmware

@@ -12,6 +12,10 @@
 
 namespace labmm::firmware::option_checks {
 
+// Simulated seconds of one `labmm sim` trial (also a campaign's --duration): a simulated day, far
+// beyond any scenario (about a minute), still a bound.
+inline constexpr double kMaxSimDurationS = 86400.0;
+
 // A finite number within [lo, hi].
 CLI::Validator finite_in(double lo, double hi);
 // A finite number within (lo, hi]: positive durations, accelerations, resolutions.

@@ -54,9 +54,6 @@ void print_summary(const nlohmann::json& j) {
               static_cast<unsigned long long>(j["seed"].get<std::uint64_t>()));
 }
 
-// A simulated day: far beyond any scenario (about a minute), still a bound.
-constexpr double kMaxDurationS = 86400.0;
-
 }  // namespace
 
 void add_sim_command(CLI::App& app, int& exit_code) {
@@ -68,7 +65,7 @@ void add_sim_command(CLI::App& app, int& exit_code) {
       ->check(option_checks::whole_in(0, UINT64_MAX))
       ->each([opt](const std::string&) { opt->seed_given = true; });
   cmd->add_option("--duration", opt->duration_s, "Simulated seconds (default: the scenario's)")
-      ->check(option_checks::finite_above(0.0, kMaxDurationS));
+      ->check(option_checks::finite_above(0.0, option_checks::kMaxSimDurationS));
   cmd->add_flag("--randomize", opt->randomize, "Draw the trial from the scenario's ranges");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout");
   cmd->callback([opt, &exit_code] {
