@@ -124,7 +124,8 @@ TEST(DetectCli, PoseFromARenderWithDepthAndIntrinsics) {
       run(base + write_text("labmm_cli_k0.yaml", "fx: 0\nfy: 615\ncx: 320\ncy: 240\n") + " --json");
   EXPECT_EQ(r3.exit_code, 2);
   EXPECT_NE(r3.err.find("--intrinsics"), std::string::npos) << r3.err;
-  EXPECT_TRUE(r3.out.empty());
+  // With --json, the error is the one document on stdout.
+  EXPECT_EQ(nlohmann::json::parse(r3.out)["error"]["kind"], "bad_input");
   // Depth of another size than the scene.
   cv::Mat small;
   cv::resize(f.depth_mm, small, cv::Size(320, 240), 0, 0, cv::INTER_NEAREST);

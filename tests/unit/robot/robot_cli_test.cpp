@@ -105,7 +105,10 @@ TEST(RobotCli, FkBadInputExitsTwoNamingTheProblem) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--q"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("expected 6"), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty());
+  // With --json, the error is the one document on stdout.
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["ok"], false);
+  EXPECT_EQ(doc["error"]["kind"], "bad_input");
   r = run("fk --q \"1 2 3 4 5 nan\" --json");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
