@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "commands/commands.hpp"
 #include "commands/json_error.hpp"
@@ -19,6 +21,27 @@ bool json_requested(int argc, char** argv) {
     if (std::strcmp(argv[i], "--json") == 0) return true;
   }
   return false;
+}
+
+// "--name=" with nothing after the '=' is an empty value; CLI11 2.1 would take the next argument
+// as the value instead (`--q= --json` read "--json" as the angles). Splitting it into "--name" and
+// "" makes both spellings of an empty value the same.
+std::vector<std::string> split_empty_values(int argc, char** argv) {
+  std::vector<std::string> args;
+  bool positional = false;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--") positional = true;
+    if (!positional && i > 0 && a.size() > 3 && a.rfind("--", 0) == 0 && a.back() == '=' &&
+        a.find('=') == a.size() - 1) {
+      a.pop_back();
+      args.push_back(a);
+      args.emplace_back();
+      continue;
+    }
+    args.push_back(a);
+  }
+  return args;
 }
 
 }  // namespace
@@ -47,8 +70,11 @@ int main(int argc, char** argv) {
   fw::add_run_command(app, exit_code);
   fw::add_sim_command(app, exit_code);
 
+  std::vector<std::string> args = split_empty_values(argc, argv);
+  std::vector<char*> arg_ptrs;
+  for (std::string& a : args) arg_ptrs.push_back(a.data());
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(arg_ptrs.size()), arg_ptrs.data());
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -116,6 +116,9 @@ TEST(CliBadInput, EveryJsonCommandPrintsOneDocumentOnBadInput) {
        "--duration"},
       {{"gripper", "--simulated", "--slave", "0", "status", "--json"}, 2, "--slave"},
       {{"fk", "--json"}, 2, "--q"},
+      // "--q=" is an empty value, not a request to read the next argument as one.
+      {{"fk", "--q=", "--json"}, 2, "--q"},
+      {{"plan", "--from", "0 0 0 0 0 0", "--to=", "--json"}, 2, "--to"},
       // Refused by the command itself.
       {{"fk", "--q", "1 2 3", "--json"}, 2, "--q"},
       {{"ik", "--T", "1 2 3", "--json"}, 2, "--T"},

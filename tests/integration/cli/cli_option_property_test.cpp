@@ -257,8 +257,7 @@ TEST(CliOptionProperty, EveryBadNumberExitsTwoNamingTheOption) {
     std::vector<std::string> args = s.before;
     // Both spellings, "--opt value" and "--opt=value" (a value starting with '-' may be taken
     // for an option in the first): both must be refused.
-    // ("--opt=" with nothing after it makes CLI11 take the next argument as the value.)
-    if (rng() % 2 == 0 && !value.empty()) {
+    if (rng() % 2 == 0) {
       args.push_back(s.option + "=" + value);
     } else {
       args.insert(args.end(), {s.option, value});
