@@ -110,7 +110,7 @@ TEST(CliBadInput, EveryJsonCommandPrintsOneDocumentOnBadInput) {
       {{"exec-demo", "--duration", "nan", "--json"}, 2, "--duration"},
       {{"sim", "--duration", "-1", "--json"}, 2, "--duration"},
       {{"workspace", "--samples", "-1", "--json"}, 2, "--samples"},
-      {{"campaign", "--trials", "-1", "--seed", "1", "--json"}, 2, "--trials"},
+      {{"campaign", "--trials", "-1", "--seed", "1", "--out", out, "--json"}, 2, "--trials"},
       {{"run", "--config", "/nonexistent/robot.yaml", "--duration", "inf", "--json"},
        2,
        "--duration"},
