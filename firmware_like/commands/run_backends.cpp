@@ -364,6 +364,9 @@ void RunBackends::open_camera(const config::RobotCameraConfig& c, const rt::Cloc
     drivers::camera::RecordedSequenceConfig rc;
     rc.folder = c.recorded_dir;
     rc.period_ns = period_ns;
+    // The recording plays on the executive's clock from now: its frames' stamps are exposure
+    // times that the perception compares with the arm's.
+    rc.first_stamp_ns = clock.now_ns();
     rc.intrinsics = k;
     rc.loop = c.loop;
     rc.depth_unit_m = c.depth_unit_m;

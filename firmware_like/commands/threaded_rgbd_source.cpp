@@ -62,7 +62,6 @@ bool ThreadedRgbdSource::copy_into(Slot& slot, const rt::RgbdFrame& in) {
 
 void ThreadedRgbdSource::run() {
   auto next = std::chrono::steady_clock::now();
-  std::uint64_t sequence = 0;
   while (!stop_) {
     rt::RgbdFrame in;
     const rt::FrameStatus st = inner_->try_next(in);
@@ -77,8 +76,10 @@ void ThreadedRgbdSource::run() {
     if (st == rt::FrameStatus::kOk) {
       Slot& slot = slots_[static_cast<std::size_t>(write_)];
       if (copy_into(slot, in)) {
-        slot.frame.stamp_ns = clock_->now_ns();  // exposure on the executive's clock
-        slot.frame.sequence = sequence++;
+        // The device's stamp and sequence stay: the object's velocity is computed from the
+        // exposure times, and a sequence gap is how a reader sees a frame the device dropped.
+        // Only a source without a stamp gets the copy time on the executive's clock.
+        if (slot.frame.stamp_ns == 0) slot.frame.stamp_ns = clock_->now_ns();
         const int previous = latest_.exchange(write_ | kFresh, std::memory_order_acq_rel);
         if (previous & kFresh) ++dropped_;  // the reader never took the previous one
         write_ = previous & 3;

@@ -19,8 +19,9 @@ namespace labmm::firmware {
 
 class ThreadedRgbdSource final : public core::runtime::RgbdSource {
  public:
-  // `clock` stamps the frames (the executive's clock); width/height size the buffers (a frame
-  // of another size is dropped and counted).
+  // Frames keep the inner source's stamp and sequence (the device's, on the executive's clock);
+  // `clock` stamps only a frame that has none. width/height size the buffers (a frame of another
+  // size is dropped and counted).
   ThreadedRgbdSource(std::unique_ptr<core::runtime::RgbdSource> inner,
                      const core::runtime::Clock& clock, std::int64_t period_ns, int width_px,
                      int height_px);

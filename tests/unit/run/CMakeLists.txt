@@ -13,3 +13,8 @@ if(TARGET labmm_firmware)
   labmm_add_test(NAME yaml_document_test SOURCES yaml_document_test.cpp LABELS unit
     LIBS labmm_firmware)
 endif()
+# The camera thread of `labmm run` keeps the device's stamps and sequence numbers.
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME threaded_rgbd_source_test SOURCES threaded_rgbd_source_test.cpp LABELS unit
+    LIBS labmm_firmware Threads::Threads)
+endif()
