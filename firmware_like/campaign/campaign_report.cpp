@@ -112,7 +112,11 @@ std::string format_report_md(const CampaignSummary& s, const ReportContext& ctx)
         " partly visible frames (not scored)\n";
   md += "- frames processed: " + std::to_string(s.frames) + "; tracking frames " +
         std::to_string(s.tracking_frames) + "; simulated time " + fixed(s.sim_time_s_total, 1) +
-        " s; mean trial wall time " + fixed(s.trial_wall_time_s_mean, 2) + " s\n\n";
+        " s; mean trial wall time " + fixed(s.trial_wall_time_s_mean, 2) + " s\n";
+  // What a batch job's memory limit (sbatch --mem) must cover: the campaign plus J such children.
+  md += "- peak memory per trial (the child's resident set): max " +
+        with_unit(s.trial_peak_rss_mb_max, 0, "MiB") + ", p95 " +
+        with_unit(s.trial_peak_rss_mb_p95, 0, "MiB") + "\n\n";
   md += "## The source's table\n\n" + format_table(metric_rows(s)) + "\n";
   md += "Further figures: pose error p50 " + with_unit(s.pose_error_mm_p50, 2, "mm") + ", p95 " +
         with_unit(s.pose_error_mm_p95, 2, "mm") + ", max " +

@@ -133,6 +133,15 @@ void add_unique(std::map<std::uint64_t, TrialRecord>& by_index, TrialRecord r,
   }
 }
 
+// A child ended by SIGTERM, SIGINT or SIGHUP that the campaign did not send (its own kills are
+// the timeout's SIGKILL and terminate_all's, whose results are dropped): a batch scheduler ending
+// the whole job (scancel, a time limit, pre-emption signal every process of it) or a terminal's
+// Ctrl-C on the group. That interrupts the campaign; it says nothing about the trial.
+bool ended_from_outside(const ChildResult& c) {
+  return c.spawned && !c.exited && !c.timed_out &&
+         (c.signal == SIGTERM || c.signal == SIGINT || c.signal == SIGHUP);
+}
+
 // What child_argv() asks `labmm sim` to run, for the fork server's in-process trial.
 mission::SimTrialOptions trial_options(const CampaignOptions& o, std::uint64_t seed) {
   mission::SimTrialOptions t;
@@ -254,6 +263,7 @@ int run_campaign(const CampaignOptions& o) {
       r.trial_seed = trial_seed(o.seed, c.tag);
       r.scenario = scenario_name;
       r.wall_time_s = c.wall_time_s;
+      if (c.peak_rss_mb > 0.0) r.peak_rss_mb = c.peak_rss_mb;
       if (c.success()) {
         std::string why;
         if (auto doc = parse_sim_result(c.out, r.trial_seed, why)) {
@@ -265,6 +275,9 @@ int run_campaign(const CampaignOptions& o) {
       } else if (c.exited && c.exit_code == 2 && !c.timed_out) {
         refused = one_line(c.err_tail);
         break;
+      } else if (ended_from_outside(c)) {
+        g_interrupted = 1;  // not the trial's outcome: it runs again on resume
+        continue;
       } else {
         r.reason = c.describe();
         const std::string tail = one_line(c.err_tail);
@@ -320,6 +333,7 @@ int run_campaign(const CampaignOptions& o) {
                      {"wall_time_s", wall_s},
                      {"jobs", o.jobs},
                      {"children", forked ? "fork" : "exec"},
+                     {"campaign_peak_rss_mb", self_peak_rss_mb()},
                      {"trials_per_min",
                       ran > 0 ? 60.0 * static_cast<double>(ran) / std::max(wall_s, 1e-9) : 0.0}}}};
   write_outputs(o.out_dir, in_set, ctx, identity, o.json);

@@ -31,9 +31,11 @@ std::pair<double, double> wilson_interval(std::uint64_t k, std::uint64_t n) {
 CampaignSummary summarise(const std::vector<TrialRecord>& records) {
   CampaignSummary s;
   double wall = 0.0;
+  std::vector<double> rss_mb;
   for (const TrialRecord& r : records) {
     ++s.trials;
     wall += r.wall_time_s;
+    if (r.peak_rss_mb) rss_mb.push_back(*r.peak_rss_mb);
     if (!r.ok) {
       ++s.grasp_trials;
       ++s.failed_trials;
@@ -72,6 +74,10 @@ CampaignSummary summarise(const std::vector<TrialRecord>& records) {
   std::sort(s.trial_outcomes.begin(), s.trial_outcomes.end());
   if (s.trials > 0) {
     s.trial_wall_time_s_mean = wall / static_cast<double>(s.trials);
+  }
+  if (!rss_mb.empty()) {
+    s.trial_peak_rss_mb_max = *std::max_element(rss_mb.begin(), rss_mb.end());
+    s.trial_peak_rss_mb_p95 = percentile(rss_mb, 0.95);
   }
   if (s.grasp_trials > 0) {
     s.grasp_success_rate =
@@ -137,7 +143,9 @@ json CampaignSummary::to_json() const {
           {"tracking_frames", tracking_frames},
           {"tracking_ok_frames", tracking_ok_frames},
           {"sim_time_s_total", sim_time_s_total},
-          {"trial_wall_time_s_mean", trial_wall_time_s_mean}};
+          {"trial_wall_time_s_mean", trial_wall_time_s_mean},
+          {"trial_peak_rss_mb_max", opt(trial_peak_rss_mb_max)},
+          {"trial_peak_rss_mb_p95", opt(trial_peak_rss_mb_p95)}};
 }
 
 }  // namespace labmm::firmware::campaign

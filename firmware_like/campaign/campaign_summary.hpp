@@ -48,6 +48,9 @@ struct CampaignSummary {
                 true_negatives = 0, partial_frames = 0, tracking_frames = 0, tracking_ok_frames = 0;
   double sim_time_s_total = 0.0;
   double trial_wall_time_s_mean = 0.0;
+  // Peak resident set of the trials' children (MiB; the records that have it), for choosing a
+  // batch job's memory limit. Measured, like the wall times: it varies between runs.
+  std::optional<double> trial_peak_rss_mb_max, trial_peak_rss_mb_p95;
   std::vector<std::uint64_t> failed_trial_indices;
 
   // The pooled samples (for the plots) and the per-trial outcomes in trial order.

@@ -5,6 +5,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,6 +27,12 @@ std::size_t process_thread_count() {
   }
   ::closedir(d);
   return n;
+}
+
+double self_peak_rss_mb() {
+  rusage usage{};
+  if (::getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
 double monotonic_s() {
@@ -225,9 +232,11 @@ void ChildPool::drain(int& fd, std::string& into, std::size_t cap, bool keep_tai
 void ChildPool::reap(Running& r, bool block) {
   if (r.reaped) return;
   for (;;) {
-    const pid_t w = ::waitpid(r.pid, &r.status, block ? 0 : WNOHANG);
+    rusage usage{};
+    const pid_t w = ::wait4(r.pid, &r.status, block ? 0 : WNOHANG, &usage);
     if (w == r.pid) {
       r.reaped = true;
+      r.max_rss_kb = usage.ru_maxrss;
       return;
     }
     if (w < 0 && errno == EINTR) continue;
@@ -285,6 +294,7 @@ std::vector<ChildResult> ChildPool::wait(int timeout_ms) {
     ChildResult res = std::move(it->result);
     res.wall_time_s = now - it->start_s;
     res.timed_out = it->timed_out;
+    res.peak_rss_mb = static_cast<double>(it->max_rss_kb) / 1024.0;
     if (WIFEXITED(it->status)) {
       res.exited = true;
       res.exit_code = WEXITSTATUS(it->status);

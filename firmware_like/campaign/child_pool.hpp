@@ -27,6 +27,10 @@ struct ChildResult {
   std::string err_tail;  // the last kErrTailBytes of stderr
   std::string failure;   // exec failure text
   double wall_time_s = 0.0;
+  // The child's peak resident set (ru_maxrss from wait4: the largest of it and its reaped
+  // descendants), in MiB; 0 when unknown. A forked child counts the pages it shares with the
+  // campaign, so this is an upper bound of what the trial adds.
+  double peak_rss_mb = 0.0;
 
   bool success() const { return spawned && exited && exit_code == 0 && !timed_out; }
   // "exit code 1", "killed by signal 6 (Aborted)", "timed out after 600 s", ...
@@ -72,6 +76,7 @@ class ChildPool {
     double start_s = 0.0;
     bool reaped = false;
     int status = 0;
+    long max_rss_kb = 0;
     bool timed_out = false;
     ChildResult result;
   };
@@ -91,6 +96,10 @@ class ChildPool {
 
 // Threads of this process (/proc/self/task); 0 if it cannot be read. A fork server needs 1.
 std::size_t process_thread_count();
+
+// This process's own peak resident set (getrusage RUSAGE_SELF), MiB: the campaign's share of a
+// batch task's memory, beside its children's.
+double self_peak_rss_mb();
 
 // Seconds on CLOCK_MONOTONIC (the campaign's own clock for rates and timeouts).
 double monotonic_s();

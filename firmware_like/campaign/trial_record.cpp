@@ -8,6 +8,7 @@ json TrialRecord::to_json() const {
   json j = {
       {"trial", trial},       {"trial_seed", trial_seed},       {"campaign_seed", campaign_seed},
       {"scenario", scenario}, {"status", ok ? "ok" : "failed"}, {"wall_time_s", wall_time_s}};
+  if (peak_rss_mb) j["peak_rss_mb"] = *peak_rss_mb;
   if (ok) {
     j["result"] = result;
   } else {
@@ -39,6 +40,10 @@ std::optional<TrialRecord> TrialRecord::from_json(const json& j, std::string& er
   r.campaign_seed = j["campaign_seed"].get<std::uint64_t>();
   r.scenario = j["scenario"].get<std::string>();
   r.wall_time_s = j["wall_time_s"].get<double>();
+  if (j.contains("peak_rss_mb")) {  // absent in logs written before it was measured
+    if (!need("peak_rss_mb", &json::is_number)) return std::nullopt;
+    r.peak_rss_mb = j["peak_rss_mb"].get<double>();
+  }
   const std::string status = j["status"].get<std::string>();
   if (status == "ok") {
     if (!need("result", &json::is_object)) return std::nullopt;

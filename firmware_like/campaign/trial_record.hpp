@@ -19,6 +19,8 @@ struct TrialRecord {
   std::string reason;               // why not (empty when ok)
   double wall_time_s = 0.0;         // child's lifetime, measured by the campaign
   nlohmann::json result;            // the child's document (null when not ok)
+  // The child's peak resident set in MiB (ru_maxrss), when measured (logs before it lack it).
+  std::optional<double> peak_rss_mb;
 
   nlohmann::json to_json() const;
   // Parses one line; nullopt (and the reason in `error`) when it is not a record.

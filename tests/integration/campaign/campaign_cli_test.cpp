@@ -354,4 +354,25 @@ TEST_F(CampaignCli, BadArgumentsExitTwoNamingTheArgument) {
   EXPECT_NE(r.err.find("scenario.objekt: unknown key"), std::string::npos) << r.err;
 }
 
+// A batch scheduler ends a job by signalling all its processes (Slurm's scancel and time limit:
+// SIGTERM to each): a child that dies of SIGTERM it did not get from the campaign was
+// interrupted, not a failed trial. The campaign stops as interrupted, records nothing for it,
+// and the resumed run gives every trial its real result.
+TEST_F(CampaignCli, AChildEndedBySigtermFromOutsideIsNotAFailedTrial) {
+  const auto out = dir_ / "term";
+  const std::vector<std::string> args = {"--trials", "6", "--seed", "3",
+                                         "--jobs",   "1", "--out",  out.string()};
+  const CliResult r = labmm(campaign(args, {"--term-mod", "1"}));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  const std::string log =
+      fs::exists(out / "trials.jsonl") ? read_text_file(out / "trials.jsonl") : "";
+  EXPECT_EQ(log, "") << "a trial ended by the job's SIGTERM was recorded";
+  const CliResult resumed = labmm(campaign(args));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const auto recs = lines(out / "trials.jsonl");
+  EXPECT_EQ(recs.size(), 6u);
+  for (const json& rec : recs) EXPECT_EQ(rec["status"], "ok") << rec.dump();
+}
+
 }  // namespace

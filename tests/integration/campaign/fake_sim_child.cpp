@@ -8,6 +8,7 @@
 //   --fail-mod M         seed % M == 1: a message on stderr, exit 1
 //   --garbage-mod M      seed % M == 3: text that is not JSON, exit 0
 //   --sleep-ms T         sleep T ms before answering
+//   --term-mod M         seed % M == 0: die of SIGTERM (as a batch scheduler ends a job)
 //   --invocations FILE   append the seed to FILE (one line per run), to count what was run
 // Options come before the sub-command `sim`; everything after it is what the campaign passes.
 #include <fcntl.h>
@@ -15,6 +16,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +26,7 @@
 #include "fake_sim_model.hpp"
 
 int main(int argc, char** argv) {
-  std::uint64_t hang = 0, crash = 0, fail = 0, garbage = 0, seed = 0;
+  std::uint64_t hang = 0, crash = 0, fail = 0, garbage = 0, term = 0, seed = 0;
   long sleep_ms = 0;
   bool refuse = false, have_seed = false, randomize = false, json = false;
   std::string invocations;
@@ -41,6 +43,8 @@ int main(int argc, char** argv) {
       fail = std::stoull(next());
     else if (a == "--garbage-mod")
       garbage = std::stoull(next());
+    else if (a == "--term-mod")
+      term = std::stoull(next());
     else if (a == "--sleep-ms")
       sleep_ms = std::stol(next());
     else if (a == "--invocations")
@@ -72,6 +76,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
+  if (term > 0 && seed % term == 0) std::raise(SIGTERM);
   switch (labmm::test::fake_behaviour(seed, hang, crash, fail, garbage)) {
     case labmm::test::FakeBehaviour::kHang:
       std::this_thread::sleep_for(std::chrono::seconds(600));
