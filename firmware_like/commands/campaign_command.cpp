@@ -17,6 +17,7 @@ namespace labmm::firmware {
 void add_campaign_command(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "campaign", "Run N randomised simulated trials in parallel and summarise them");
+  add_campaign_submit_command(*cmd, exit_code);
   struct Options {
     std::uint64_t trials = 0;
     std::uint64_t seed = 0;
@@ -61,7 +62,8 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       ->group("");
   cmd->add_flag("--json", opt->json, "One JSON document on stdout instead of the table");
   merge->excludes("--shard")->excludes("--scenario")->excludes("--duration")->excludes("--jobs");
-  cmd->callback([opt, &exit_code, trials, seed, merge, jobs] {
+  cmd->callback([opt, &exit_code, trials, seed, merge, jobs, cmd] {
+    if (cmd->got_subcommand("submit")) return;  // `campaign submit` did the work
     try {
       if (merge->count() > 0) {
         if (seed->count() > 0) throw campaign::CampaignInputError("--seed: not used with --merge");

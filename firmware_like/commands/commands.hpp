@@ -17,6 +17,8 @@ void add_detect_command(CLI::App& app, int& exit_code);
 void add_grasp_command(CLI::App& app, int& exit_code);
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_campaign_command(CLI::App& app, int& exit_code);
+// `campaign submit`, registered by add_campaign_command on its sub-command.
+void add_campaign_submit_command(CLI::App& campaign, int& exit_code);
 void add_run_command(CLI::App& app, int& exit_code);
 void add_sim_command(CLI::App& app, int& exit_code);
 

@@ -9,3 +9,8 @@ if(TARGET labmm_firmware)
   labmm_add_test(NAME campaign_summary_test SOURCES campaign_summary_test.cpp
     LABELS unit LIBS labmm_firmware)
 endif()
+# `labmm campaign submit`'s scripts, chunking and resubmission against a fake Slurm.
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME campaign_slurm_submitter_test SOURCES slurm_submitter_test.cpp
+    LABELS unit LIBS labmm_firmware)
+endif()
