@@ -7,7 +7,11 @@
 #     for field (wall times and peak memory aside), and every trial's peak memory is recorded;
 #  2. a second campaign whose task 1 is cancelled while it runs: the merge stays unrun (pending
 #     on a dependency never satisfied), and a second submit sends only shard 1 and a new merge,
-#     which completes and equals the local run.
+#     which completes and equals the local run;
+#  3. with MaxArraySize lowered to 2 (scontrol reconfigure), the 3 shards go as two array jobs
+#     (the second with index offset 2) and the merge equals the local run;
+#  4. a chunk that sbatch refuses (an unknown partition) fails the submit with exit 1, naming
+#     the chunk and quoting sbatch.
 # Slurm that does not come up is a failure with the daemons' logs, never a skip. The daemons
 # are ended by their PIDs on every exit (trap).
 #
@@ -235,4 +239,31 @@ local_run "$T/local12" 12
   fail "the merged summary after the resubmission differs from the local run's"
 out=$(submit "$C2" 12 100) || fail "third submit failed: $out"
 [ "$("$JT" get <(echo "$out") /complete)" = true ] || fail "a complete campaign resubmitted: $out"
+# 3. The array cap is on the index: with MaxArraySize 2 the 3 shards are two array jobs (indices
+#    0-1, and 0 with offset 2), and the merge still equals the local run.
+echo "MaxArraySize=2" >>"$SLURM_CONF"
+scontrol reconfigure || fail "scontrol reconfigure failed"
+for ((i = 0; i < 50; ++i)); do
+  [ "$(scontrol show config | awk '/^MaxArraySize/ {print $3}')" = 2 ] && break
+  sleep 0.2
+done
+[ "$(scontrol show config | awk '/^MaxArraySize/ {print $3}')" = 2 ] || fail "MaxArraySize is not 2"
+C3=$T/camp3
+out=$(submit "$C3" 11 100) || fail "submit failed: $out"
+[ "$("$JT" get <(echo "$out") /array_jobs/1/offset)" = 2 ] || fail "no second chunk at offset 2: $out"
+[ "$("$JT" get <(echo "$out") /array_jobs/1/array)" = "0%3" ] || fail "second chunk: $out"
+MERGE4=$("$JT" get "$C3/slurm/jobs.json" /merge_job)
+say "campaign 3 (MaxArraySize 2) submitted: $out"
+wait_state "$MERGE4" COMPLETED 120
+"$JT" same-summary "$C3/summary.json" "$T/local11/summary.json" ||
+  fail "the merged summary of the chunked campaign differs from the local run's"
+
+# 4. A chunk sbatch refuses (no such partition): exit 1 naming the chunk, with sbatch's words.
+rc=0
+"$LABMM" campaign submit --trials 9 --seed 13 --shards 3 --out "$T/camp4" --partition nosuch \
+  --child-command "$FAKE" >"$T/camp4.out" 2>"$T/camp4.err" || rc=$?
+[ $rc = 1 ] || fail "a refused chunk exited $rc: $(cat "$T/camp4.err")"
+grep -q "chunk 0 .*refused by sbatch: .*nvalid partition" "$T/camp4.err" ||
+  fail "the refusal does not name the chunk and sbatch's message: $(cat "$T/camp4.err")"
+say "refused chunk: $(cat "$T/camp4.err")"
 say "PASS in $((SECONDS - START)) s"
