@@ -46,6 +46,21 @@ bool slurm_mem(const std::string& m) {
   return std::regex_match(m, re);
 }
 
+// An integer option's lower bound, with a message that says so (CLI11 prefixes the option name).
+CLI::Validator at_least(long long min) {
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const long long v = std::stoll(text, &used);
+          if (used == text.size() && v >= min) return "";
+        } catch (const std::exception&) {
+        }
+        return "must be an integer >= " + std::to_string(min) + ", not '" + text + "'";
+      },
+      "INT>=" + std::to_string(min));
+}
+
 }  // namespace
 
 void add_campaign_submit_command(CLI::App& campaign, int& exit_code) {
@@ -79,20 +94,22 @@ void add_campaign_submit_command(CLI::App& campaign, int& exit_code) {
                   "summary (default campaign-<seed>)");
   cmd->add_option("--scenario", opt->scenario, "Scenario file passed to every trial");
   cmd->add_option("--duration", opt->duration_s, "Simulated seconds per trial (labmm sim's)")
-      ->check(CLI::PositiveNumber);
+      ->check(at_least(1));
   cmd->add_option("--trial-timeout", opt->trial_timeout_s,
                   "Wall seconds before a trial's child is killed (recorded as failed)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--cpus-per-task", opt->cpus_per_task,
                   "CPUs of each task (sbatch --cpus-per-task), also its --jobs")
+      ->check(at_least(1))
       ->capture_default_str();
   cmd->add_option("--partition", opt->partition, "sbatch --partition (default: the cluster's)");
   cmd->add_option("--time", opt->time_limit, "sbatch --time per task, e.g. 02:00:00");
   cmd->add_option("--mem", opt->mem,
                   "sbatch --mem per task, e.g. 4G (summary.json's trial_peak_rss_mb_max helps)");
   cmd->add_option("--max-running", opt->max_running,
-                  "At most N tasks of an array at once (sbatch --array=...%N)");
+                  "At most N tasks of an array at once (sbatch --array=...%N)")
+      ->check(at_least(1));
   cmd->add_option("--job-name", opt->job_name, "sbatch --job-name (default labmm-<seed>)");
   cmd->add_option("--labmm", opt->labmm,
                   "The labmm binary the tasks run, as the nodes see it (default: this one)");
