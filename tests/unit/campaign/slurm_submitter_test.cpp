@@ -317,4 +317,23 @@ TEST_F(SlurmSubmitter, AnotherCampaignInTheSameOutIsRefused) {
   EXPECT_THROW(submit_campaign(o_, slurm.runner()), CampaignInputError);  // more shards than trials
 }
 
+// The primitive the Slurm tools run through: both streams, the exit code, a timeout that kills,
+// a program that is not there.
+TEST(RunProcess, ReportsOutputExitCodeTimeoutAndMissingPrograms) {
+  using labmm::drivers::linux::run_process;
+  const auto r = run_process({"sh", "-c", "echo out; echo err >&2; exit 3"}, 20.0);
+  EXPECT_TRUE(r.started && r.exited) << r.describe();
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.out, "out\n");
+  EXPECT_EQ(r.err, "err\n");
+  EXPECT_EQ(r.describe(), "exit code 3: err");
+  const auto slow = run_process({"sleep", "30"}, 0.3);
+  EXPECT_TRUE(slow.timed_out);
+  EXPECT_FALSE(slow.ok());
+  EXPECT_EQ(slow.signal, 9);
+  const auto none = run_process({"/nonexistent/sbatch"}, 5.0);
+  EXPECT_FALSE(none.started);
+  EXPECT_NE(none.describe().find("/nonexistent/sbatch"), std::string::npos) << none.describe();
+}
+
 }  // namespace
