@@ -25,6 +25,7 @@ START=$SECONDS
 T=$(mktemp -d /tmp/labmm_slurm_test_XXXXXX)
 chmod 755 "$T"  # munged wants its socket's directory reachable
 PIDS=()
+declare -A NAME_OF  # pid -> daemon, for the messages
 
 say() { printf '[slurm test %3ds] %s\n' $((SECONDS - START)) "$*"; }
 
@@ -105,6 +106,7 @@ munged --foreground --force --socket="$MUNGE_SOCK" --key-file="$T/munge/munge.ke
   --log-file="$T/munge/munged.log" --pid-file="$T/munge/munged.pid" \
   --seed-file="$T/munge/munged.seed" >"$T/log/munged.out" 2>&1 &
 PIDS+=($!)
+NAME_OF[$!]=munged
 for ((i = 0; i < 50; ++i)); do [ -S "$MUNGE_SOCK" ] && break; sleep 0.1; done
 [ -S "$MUNGE_SOCK" ] || fail "munged did not create its socket"
 
@@ -151,13 +153,15 @@ export SLURM_CONF=$T/slurm.conf
 
 slurmctld -D -f "$SLURM_CONF" >"$T/log/slurmctld.out" 2>&1 &
 PIDS+=($!)
+NAME_OF[$!]=slurmctld
 slurmd -D -f "$SLURM_CONF" >"$T/log/slurmd.out" 2>&1 &
 PIDS+=($!)
+NAME_OF[$!]=slurmd
 state=""
 for ((i = 0; i < 150; ++i)); do
   state=$(sinfo --noheader --format=%T 2>/dev/null || true)
   [ "$state" = idle ] && break
-  for pid in "${PIDS[@]}"; do kill -0 "$pid" 2>/dev/null || fail "a daemon (pid $pid) died"; done
+  for pid in "${PIDS[@]}"; do kill -0 "$pid" 2>/dev/null || fail "${NAME_OF[$pid]} (pid $pid) died"; done
   sleep 0.2
 done
 [ "$state" = idle ] || fail "the node is not idle after 30 s (sinfo: '$state')"
