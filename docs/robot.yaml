@@ -8,8 +8,12 @@ robot:
   arm:
     model: ur5e                # ur5e (500 Hz) | ur5 (CB3, 125 Hz)
     host: 192.168.56.101       # the controller (IPv4 or host name)
-    port_offset: 0             # added to 29999/30001/30002/30004 and to the PC's 50001-50004
+    port_offset: 0             # added to 29999/30001/30002/30004 and to the PC's 50001-50004;
+                               # [0, 15531] so that 50004 + offset is still a port
     pc_host: 192.168.56.1      # this PC as the controller reaches it (the program connects back)
+    # listen_host: 0.0.0.0     # the interface the PC's servers bind (default: pc_host; 0.0.0.0
+                               # when pc_host is not this PC's own address, e.g. behind NAT)
+    # accept_from: any         # the only client address the PC's servers take (default: host)
     headless: true             # upload the program over 30001; false: the URCap fetches it (50002)
     read_timeout_ms: 20        # keepalive of the program's reverse socket [2, 200]
   base:

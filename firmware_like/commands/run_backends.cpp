@@ -1,5 +1,6 @@
 #include "commands/run_backends.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -154,13 +155,16 @@ void RunBackends::open_arm(const config::RobotArmConfig& arm) {
   rtde_ = std::make_unique<lx::TcpClientStream>(arm.host, port(30004));
   primary_ = std::make_unique<lx::TcpClientStream>(arm.host, port(30001));
   dashboard_ = std::make_unique<lx::TcpClientStream>(arm.host, port(29999));
-  // The PC's servers listen on every interface: pc_host is where the controller connects to,
-  // which behind NAT or on a multi-homed PC is not necessarily a local address.
-  reverse_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50001));
-  trajectory_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50003));
-  script_command_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50004));
+  // The PC's servers bind listen_host (pc_host unless set; 0.0.0.0 behind NAT) and take only
+  // the controller's address (accept_from), so nobody else can take or stall them.
+  const auto server = [&](int p) {
+    return std::make_unique<lx::TcpServerStream>(arm.listen_host, port(p), arm.accept_from);
+  };
+  reverse_ = server(50001);
+  trajectory_ = server(50003);
+  script_command_ = server(50004);
   if (!arm.headless) {
-    script_sender_ = std::make_unique<lx::TcpServerStream>("0.0.0.0", port(50002));
+    script_sender_ = server(50002);
   }
   ur_config_.script.pc_host = arm.pc_host;
   ur_config_.script.reverse_port = port(50001);
@@ -173,7 +177,15 @@ void RunBackends::open_arm(const config::RobotArmConfig& arm) {
        {reverse_.get(), trajectory_.get(), script_command_.get(), script_sender_.get()}) {
     if (s == nullptr) continue;
     const rt::OpenStatus st = s->open_step();  // binds and listens now, so a taken port fails here
-    if (st == rt::OpenStatus::kError || st == rt::OpenStatus::kUnreachable) {
+    if (st == rt::OpenStatus::kUnreachable) {
+      throw DeviceError("robot.arm.listen_host / accept_from: '" + arm.listen_host + "' / '" +
+                        arm.accept_from + "' do not resolve to IPv4 addresses");
+    }
+    if (st == rt::OpenStatus::kError && s->last_errno() == EADDRNOTAVAIL) {
+      throw DeviceError("robot.arm.listen_host: '" + arm.listen_host +
+                        "' is not an address of this PC (set listen_host: 0.0.0.0 behind NAT)");
+    }
+    if (st == rt::OpenStatus::kError) {
       throw DeviceError("robot.arm.port_offset: cannot listen on port " +
                         std::to_string(s->port()) + " (errno " + std::to_string(s->last_errno()) +
                         ")");

@@ -184,12 +184,21 @@ void require_char_device(const Section& s, const char* key, const std::string& p
 
 RobotArmConfig parse_arm(const YAML::Node& n) {
   const Section s(n, "robot.arm",
-                  {"model", "host", "port_offset", "pc_host", "headless", "read_timeout_ms"});
+                  {"model", "host", "port_offset", "pc_host", "headless", "read_timeout_ms",
+                   "listen_host", "accept_from"});
   RobotArmConfig a;
   a.model = s.one_of("model", {"ur5e", "ur5"}, std::string("ur5e"));
   a.host = host_of(s, "host");
-  a.port_offset = s.integer("port_offset", 0, 30000, 0);
+  // The highest port, the PC's 50004 + offset, must still be a 16-bit port.
+  a.port_offset = s.integer("port_offset", 0, 65535 - 50004, 0);
   a.pc_host = host_of(s, "pc_host");
+  a.listen_host = s.has("listen_host") ? host_of(s, "listen_host") : a.pc_host;
+  const std::string from = s.text("accept_from", a.host);
+  if (from != "any" && !is_host_address(from)) {
+    throw ConfigError(s.at("accept_from") + ": '" + from +
+                      "' is not an IPv4 address, a host name or 'any'");
+  }
+  a.accept_from = from == "any" ? std::string() : from;
   a.headless = s.boolean("headless", true);
   a.read_timeout_ms = s.integer("read_timeout_ms", 2, 200, 20);
   return a;
@@ -487,6 +496,8 @@ nlohmann::json RobotConfig::to_json() const {
             {"host", arm.host},
             {"port_offset", arm.port_offset},
             {"pc_host", arm.pc_host},
+            {"listen_host", arm.listen_host},
+            {"accept_from", arm.accept_from.empty() ? std::string("any") : arm.accept_from},
             {"headless", arm.headless},
             {"read_timeout_ms", arm.read_timeout_ms}}},
           {"base", {{"backend", base.backend}, {"can_interface", base.can_interface}}},

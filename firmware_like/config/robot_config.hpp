@@ -20,6 +20,8 @@ struct RobotArmConfig {
   std::string host;            // the controller
   int port_offset = 0;         // added to the robot's ports and to the PC's 50001-50004
   std::string pc_host;         // this PC, as the controller reaches it (reverse connections)
+  std::string listen_host;     // the interface the PC's servers bind (default: pc_host)
+  std::string accept_from;     // the only client the PC's servers accept (default: host; "" any)
   bool headless = true;        // upload the program; false: the URCap fetches it (50002)
   int read_timeout_ms = 20;    // the program's keepalive
 };

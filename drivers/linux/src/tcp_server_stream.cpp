@@ -1,12 +1,9 @@
 #include "labmm/drivers/linux/tcp_server_stream.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
 
 #include "tcp_socket_io.hpp"
@@ -17,8 +14,24 @@ using core::runtime::IoResult;
 using core::runtime::IoStatus;
 using core::runtime::OpenStatus;
 
-TcpServerStream::TcpServerStream(std::string bind_host, std::uint16_t port)
-    : host_(std::move(bind_host)), port_(port) {}
+namespace {
+
+// True if the peer has shut down its side or the connection failed (its last bytes may still
+// be unread): the client is leaving, so a newcomer is not refused on its account.
+bool peer_leaving(int fd) {
+  pollfd p{fd, POLLRDHUP, 0};
+  return ::poll(&p, 1, 0) == 1 && (p.revents & (POLLRDHUP | POLLHUP | POLLERR)) != 0;
+}
+
+}  // namespace
+
+TcpServerStream::TcpServerStream(std::string bind_host, std::uint16_t port,
+                                 std::string allowed_peer)
+    : owned_(std::make_unique<TcpListener>(std::move(bind_host), port, std::move(allowed_peer), 1)),
+      listener_(owned_.get()),
+      single_client_(true) {}
+
+TcpServerStream::TcpServerStream(TcpListener& shared) : listener_(&shared), single_client_(false) {}
 
 TcpServerStream::~TcpServerStream() {
   shutdown();
@@ -33,15 +46,17 @@ void TcpServerStream::close() {
 
 void TcpServerStream::shutdown() {
   close();
-  if (listen_fd_ >= 0) {
-    ::close(listen_fd_);
+  if (owned_) {
+    owned_->shutdown();
   }
-  listen_fd_ = -1;
 }
 
 void TcpServerStream::refuse_extra_clients() {
-  while (true) {
-    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+  if (!listener_->pending() || peer_leaving(client_fd_)) {
+    return;  // the newcomer waits until the departing client's last bytes are read
+  }
+  for (int i = 0; i < 16; ++i) {
+    const int fd = listener_->accept_fd();
     if (fd < 0) {
       return;
     }
@@ -50,45 +65,27 @@ void TcpServerStream::refuse_extra_clients() {
     std::fprintf(
         stderr,
         "Connection attempt on port %u while maximum number of clients (1) is already connected\n",
-        static_cast<unsigned>(port_));
+        static_cast<unsigned>(listener_->port()));
   }
 }
 
 OpenStatus TcpServerStream::open_step() {
-  if (listen_fd_ < 0) {
-    sockaddr_in sa{};
-    sa.sin_family = AF_INET;
-    sa.sin_port = htons(port_);
-    if (inet_pton(AF_INET, host_.c_str(), &sa.sin_addr) != 1) {
-      return OpenStatus::kUnreachable;  // the interface address must be numeric
-    }
-    listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (listen_fd_ < 0) {
-      last_errno_ = errno;
-      return OpenStatus::kError;
-    }
-    const int one = 1;
-    ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0 ||
-        ::listen(listen_fd_, 1) != 0) {
-      last_errno_ = errno;
-      ::close(listen_fd_);
-      listen_fd_ = -1;
-      return OpenStatus::kError;
-    }
+  const auto st = listener_->listen_step();
+  if (st != OpenStatus::kConnected) {
+    return st;
   }
   if (client_fd_ >= 0) {
-    refuse_extra_clients();
+    if (single_client_) {
+      refuse_extra_clients();
+    }
     return OpenStatus::kConnected;
   }
-  const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+  const int fd = listener_->accept_fd();
   if (fd < 0) {
     return OpenStatus::kInProgress;
   }
-  const int one = 1;
-  ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-  ::setsockopt(fd, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
   client_fd_ = fd;
+  last_errno_ = 0;
   return OpenStatus::kConnected;
 }
 

@@ -39,7 +39,9 @@ bool ControlServer::step() {
     tx_.clear();
     rlen_ = 0;
   }
-  while (true) {
+  // Bounded: a peer sending without pause cannot hold the arm task's cycle (results are a few
+  // per trajectory; what is left waits for the next step).
+  for (int i = 0; i < kReadsPerStep; ++i) {
     const auto r = stream_.read_some(std::span<std::byte>(rbuf_).subspan(rlen_));
     if (r.status == IoStatus::kWouldBlock) {
       break;

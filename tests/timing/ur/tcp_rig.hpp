@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -54,7 +55,7 @@ struct TcpRig {
     drivers::sim::UrEmulatorConfig ecfg;
     ecfg.start_running = true;
     emulator = std::make_unique<drivers::sim::UrEmulator>(
-        ecfg, drivers::sim::UrEmulatorStreams{dash_s, prim_s, sec_s, rtde_s, factory});
+        ecfg, drivers::sim::UrEmulatorStreams{dash_v, prim_v, sec_v, rtde_v, factory});
     drivers::ur::UrDriverConfig cfg;
     cfg.read_timeout_ms = read_timeout_ms;
     cfg.script.reverse_port = port(50001, offset);
@@ -122,6 +123,8 @@ struct TcpRig {
   }
 
   drivers::linux::TcpServerStream dash_s, prim_s, sec_s, rtde_s;
+  std::array<core::runtime::ConnectableStream*, 1> dash_v{&dash_s}, prim_v{&prim_s}, sec_v{&sec_s},
+      rtde_v{&rtde_s};
   drivers::linux::TcpClientStream rtde_c, prim_c, dash_c;
   drivers::linux::TcpServerStream reverse, trajectory, script_command;
   TcpFactory factory;

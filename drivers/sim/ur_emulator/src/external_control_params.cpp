@@ -1,7 +1,9 @@
 #include "labmm/drivers/sim/ur_emulator/external_control_params.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <map>
 
 namespace labmm::drivers::sim {
 namespace {
@@ -27,7 +29,9 @@ struct Cursor {
     if (i >= s.size() || s[i] != '"') {
       return std::nullopt;
     }
-    const std::size_t end = s.find('"', i + 1);
+    // Host names and socket names are short: an unclosed quote costs a bounded look, so a
+    // program of many `("` stays linear to read.
+    const std::size_t end = s.substr(0, std::min(s.size(), i + 1 + 256)).find('"', i + 1);
     if (end == std::string_view::npos) {
       return std::nullopt;
     }
@@ -85,13 +89,43 @@ std::string_view identifier_at(std::string_view s, std::size_t pos) {
   return s.substr(pos, end - pos);
 }
 
+bool ident_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+}
+
+// Every `name = <number>` assignment of the program (the first one of each name), found in one
+// pass, so that resolving a keyword's variable is a lookup, not another scan of the program.
+std::map<std::string_view, double> numeric_assignments(std::string_view prog) {
+  std::map<std::string_view, double> out;
+  for (std::size_t i = 0; i < prog.size();) {
+    if (!ident_char(prog[i]) || (i > 0 && ident_char(prog[i - 1]))) {
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < prog.size() && ident_char(prog[end])) {
+      ++end;
+    }
+    std::size_t p = end;
+    while (p < prog.size() && prog[p] == ' ') {
+      ++p;
+    }
+    if (p + 1 < prog.size() && prog[p] == '=' && prog[p + 1] != '=') {
+      if (auto v = number_at(prog, p + 1)) {
+        out.emplace(prog.substr(i, end - i), *v);
+      }
+    }
+    i = end;
+  }
+  return out;
+}
+
 // The value of `key=<number>` or `key=<name>` where the program assigns `name = <number>`.
-std::optional<double> keyword_value(std::string_view prog, std::string_view key) {
+std::optional<double> keyword_value(std::string_view prog, std::string_view key,
+                                    const std::map<std::string_view, double>& assigned) {
   std::size_t at = 0;
   while ((at = prog.find(key, at)) != std::string_view::npos) {
-    const bool word_start =
-        at == 0 ||
-        (std::isalnum(static_cast<unsigned char>(prog[at - 1])) == 0 && prog[at - 1] != '_');
+    const bool word_start = at == 0 || !ident_char(prog[at - 1]);
     std::size_t p = at + key.size();
     at = p;
     while (p < prog.size() && prog[p] == ' ') {
@@ -105,24 +139,8 @@ std::optional<double> keyword_value(std::string_view prog, std::string_view key)
       return v;
     }
     const auto name = identifier_at(prog, p + 1);
-    if (name.empty()) {
-      continue;
-    }
-    // Find an assignment `name = <number>`.
-    std::size_t q = 0;
-    while ((q = prog.find(name, q)) != std::string_view::npos) {
-      std::size_t r = q + name.size();
-      const bool starts = q == 0 || (std::isalnum(static_cast<unsigned char>(prog[q - 1])) == 0 &&
-                                     prog[q - 1] != '_');
-      q = r;
-      while (r < prog.size() && prog[r] == ' ') {
-        ++r;
-      }
-      if (starts && r + 1 < prog.size() && prog[r] == '=' && prog[r + 1] != '=') {
-        if (auto v = number_at(prog, r + 1)) {
-          return v;
-        }
-      }
+    if (const auto it = assigned.find(name); !name.empty() && it != assigned.end()) {
+      return it->second;
     }
   }
   return std::nullopt;
@@ -168,13 +186,14 @@ std::optional<ExternalControlParams> parse_external_control(std::string_view pro
   if (!rev || !traj || !cmd) {
     return std::nullopt;
   }
-  if (auto v = keyword_value(prog, "lookahead_time")) {
+  const auto assigned = numeric_assignments(prog);
+  if (auto v = keyword_value(prog, "lookahead_time", assigned)) {
     p.lookahead_s = *v;
   }
-  if (auto v = keyword_value(prog, "gain")) {
+  if (auto v = keyword_value(prog, "gain", assigned)) {
     p.gain = *v;
   }
-  if (auto v = keyword_value(prog, "t")) {
+  if (auto v = keyword_value(prog, "t", assigned)) {
     if (*v > 0.0 && *v < 1.0) {
       p.steptime_s = *v;
     }

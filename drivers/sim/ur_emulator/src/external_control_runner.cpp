@@ -48,8 +48,7 @@ void ExternalControlRunner::start(const ExternalControlParams& p, std::int64_t n
   deadline_ns_ = 0;
   rlen_ = tlen_ = clen_ = 0;
   mode_ = ControlMode::kIdle;
-  points_.clear();
-  traj_active_ = false;
+  traj_ = {};
   halt_reason_.clear();
   servo_q_ = model_.q();
   servo_qd_ = {};
@@ -134,25 +133,27 @@ void ExternalControlRunner::apply(const control::ReverseMessage& m) {
     case ControlMode::kSpeedj:
       model_.speedj(m.values, 40.0);
       break;
-    case ControlMode::kForward:
-      if (static_cast<int>(m.values[0]) == static_cast<int>(control::TrajectoryAction::kStart)) {
-        points_expected_ = static_cast<std::int32_t>(m.values[1]);
-        if (!traj_active_) {
-          traj_active_ = true;
-          traj_t_ = 0.0;
-          traj_from_ = model_.q();
+    case ControlMode::kForward: {
+      const auto action = static_cast<int>(m.values[0]);
+      const auto count = static_cast<std::int32_t>(m.values[1]);
+      if (action == static_cast<int>(control::TrajectoryAction::kStart)) {
+        if (!traj_.active()) {
+          traj_.start(count, model_.q());
         }
-      } else if (static_cast<int>(m.values[0]) ==
-                     static_cast<int>(control::TrajectoryAction::kCancel) &&
-                 traj_active_) {
-        traj_active_ = false;
-        points_.clear();
-        model_.stopj(4.0);
-        std::array<std::byte, 4> out{};
-        control::write_result(out, static_cast<std::int32_t>(control::TrajectoryResult::kCanceled));
-        socks_[0]->write_some(out);
+      } else if (action == static_cast<int>(control::TrajectoryAction::kStreamStart)) {
+        if (!traj_.active()) {
+          traj_.stream_start(model_.q());
+        }
+      } else if (action == static_cast<int>(control::TrajectoryAction::kStreamEnd)) {
+        traj_.stream_end(count);
+      } else if (action == static_cast<int>(control::TrajectoryAction::kCancel)) {
+        if (const auto r = traj_.cancel()) {
+          model_.stopj(4.0);
+          send_result(*r);
+        }
       }
       break;
+    }
     case ControlMode::kIdle:
     case ControlMode::kUninitialized:
       if (prev != ControlMode::kIdle) {
@@ -212,7 +213,7 @@ void ExternalControlRunner::read_trajectory() {
     }
     tlen_ = 0;
     if (auto p = control::parse_trajectory_point(tbuf_)) {
-      points_.push_back(*p);
+      traj_.push(*p);
     }
   }
 }
@@ -233,33 +234,28 @@ void ExternalControlRunner::read_script_commands() {
   }
 }
 
+void ExternalControlRunner::send_result(control::TrajectoryResult r) {
+  std::array<std::byte, 4> out{};
+  control::write_result(out, static_cast<std::int32_t>(r));
+  socks_[0]->write_some(out);
+  if (r == control::TrajectoryResult::kSuccess) {
+    ++trajectories_done_;
+  }
+}
+
 void ExternalControlRunner::run_trajectory(double dt) {
-  if (!traj_active_) {
+  if (!traj_.active()) {
     return;
   }
-  if (points_.empty()) {
-    if (points_expected_ <= 0) {
-      traj_active_ = false;
-      ++trajectories_done_;
-      std::array<std::byte, 4> out{};
-      control::write_result(out, static_cast<std::int32_t>(control::TrajectoryResult::kSuccess));
-      socks_[0]->write_some(out);
-    }
-    return;  // waiting for points
-  }
-  const auto& p = points_.front();
-  traj_t_ += dt;
-  const double u = p.duration_s > 0.0 ? std::min(1.0, traj_t_ / p.duration_s) : 1.0;
   Joints q{};
-  for (std::size_t i = 0; i < 6; ++i) {
-    q[i] = traj_from_[i] + (p.target[i] - traj_from_[i]) * u;
+  const auto result = traj_.step(dt, q);
+  if (result == control::TrajectoryResult::kFailure) {
+    model_.stopj(4.0);  // as the program does before it reports the failure
+  } else {
+    model_.servoj(q, params_.lookahead_s, params_.gain);
   }
-  model_.servoj(q, params_.lookahead_s, params_.gain);
-  if (u >= 1.0) {
-    traj_from_ = p.target;
-    traj_t_ = 0.0;
-    points_.pop_front();
-    --points_expected_;
+  if (result) {
+    send_result(*result);
   }
 }
 

@@ -21,45 +21,57 @@ void PrimaryServer::send_key(std::uint64_t ts, std::string_view title, std::stri
   }
 }
 
-void PrimaryServer::send_runtime_exception(std::uint64_t ts, std::string_view text) {
+void PrimaryServer::send_runtime_exception(std::uint64_t ts, std::string_view text,
+                                           std::uint32_t line, std::uint32_t column) {
   if (connected_) {
-    send(ur::primary::write_runtime_exception(scratch_, ts, {0, 0, text}));
+    send(ur::primary::write_runtime_exception(scratch_, ts, {line, column, text}));
   }
 }
 
+void PrimaryServer::close() {
+  stream_.close();
+  connected_ = false;
+}
+
 void PrimaryServer::step(std::uint64_t cycle, std::uint64_t state_every,
-                         const ur::primary::RobotModeData& mode) {
-  if (stream_.open_step() != OpenStatus::kConnected) {
+                         const ur::primary::RobotModeData& mode, bool may_accept) {
+  if ((!connected_ && !may_accept) || stream_.open_step() != OpenStatus::kConnected) {
     connected_ = false;
     return;
   }
   if (!connected_) {
     connected_ = true;
+    idle_ = 0;
     tx_.clear();
     assembler_.reset();
     send(ur::primary::write_version(scratch_, mode.timestamp, id_.version));
     send(ur::primary::write_robot_state(scratch_, mode, &id_.config, &id_.kinematics));
   }
-  for (int i = 0; i < 64; ++i) {
+  bool active = false;
+  for (std::size_t got = 0; got < kReadBytesPerCycle;) {
     const auto r = stream_.read_some(rx_);
     if (r.status == IoStatus::kOk) {
       assembler_.feed(std::string_view(reinterpret_cast<const char*>(rx_.data()), r.bytes));
+      got += r.bytes;
+      active = true;
       continue;
     }
     if (r.status == IoStatus::kWouldBlock) {
       break;
     }
-    stream_.close();
-    connected_ = false;
+    close();
     return;
   }
   if (state_every > 0 && cycle % state_every == 0) {
     send(ur::primary::write_robot_state(scratch_, mode, &id_.config, &id_.kinematics));
   }
+  const std::size_t before = tx_.pending();
   if (tx_.flush(stream_) != IoStatus::kOk) {
-    stream_.close();
-    connected_ = false;
+    close();
+    return;
   }
+  active = active || tx_.pending() < before;
+  idle_ = active ? 0 : idle_ + 1;
 }
 
 }  // namespace labmm::drivers::sim

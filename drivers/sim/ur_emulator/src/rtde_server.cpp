@@ -1,6 +1,8 @@
 #include "labmm/drivers/sim/ur_emulator/rtde_server.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include "labmm/drivers/ur/wire.hpp"
 
@@ -11,10 +13,22 @@ using core::runtime::IoStatus;
 using core::runtime::OpenStatus;
 
 RtdeServer::RtdeServer(core::runtime::ConnectableStream& stream, ControllerIo& io,
-                       rtde::ControllerVersion version, double max_rate_hz)
-    : stream_(stream), io_(io), version_(version), max_rate_hz_(max_rate_hz) {}
+                       rtde::ControllerVersion version, double max_rate_hz, RtdeInputOwners& owners)
+    : stream_(stream), io_(io), version_(version), max_rate_hz_(max_rate_hz), owners_(owners) {}
+
+RtdeServer::~RtdeServer() {
+  owners_.release(this);
+}
+
+void RtdeServer::close() {
+  stream_.close();
+  connected_ = false;
+  streaming_ = false;
+  owners_.release(this);
+}
 
 void RtdeServer::reset() {
+  owners_.release(this);
   rx_.clear();
   tx_.clear();
   protocol_ = 1;
@@ -24,37 +38,39 @@ void RtdeServer::reset() {
   send_phase_ = 0.0;
 }
 
-void RtdeServer::step() {
-  if (stream_.open_step() != OpenStatus::kConnected) {
+void RtdeServer::step(bool may_accept) {
+  if ((!connected_ && !may_accept) || stream_.open_step() != OpenStatus::kConnected) {
     if (connected_) {
       connected_ = false;
+      streaming_ = false;
+      owners_.release(this);
     }
     return;
   }
   if (!connected_) {
     reset();
     connected_ = true;
+    idle_ = 0;
   }
+  const std::size_t unread = rx_.data().size();
   if (rx_.fill(stream_) != IoStatus::kOk) {
-    stream_.close();
-    connected_ = false;
+    close();
     return;
   }
-  while (true) {
+  bool active = rx_.data().size() > unread;
+  for (int frames = 0; frames < kFramesPerCycle; ++frames) {
     rtde::FrameView f;
     std::size_t used = 0;
     const auto res = rtde::next_frame(rx_.data(), f, used);
     if (res == rtde::FrameResult::kNeedMore) {
       if (rx_.full()) {
-        stream_.close();  // a frame larger than the controller accepts
-        connected_ = false;
+        close();  // a frame larger than the controller accepts
         return;
       }
       break;
     }
     if (res == rtde::FrameResult::kInvalid) {
-      stream_.close();
-      connected_ = false;
+      close();
       return;
     }
     handle(f);
@@ -67,16 +83,41 @@ void RtdeServer::step() {
       send_outputs();
     }
   }
+  const std::size_t before = tx_.pending();
   if (tx_.flush(stream_) != IoStatus::kOk) {
-    stream_.close();
-    connected_ = false;
+    close();
+    return;
   }
+  active = active || tx_.pending() < before;
+  idle_ = active ? 0 : idle_ + 1;
 }
 
 void RtdeServer::reply(std::size_t n) {
   if (n > 0) {
     tx_.append(std::span<const std::byte>(scratch_).first(n));
   }
+}
+
+void RtdeServer::refuse_setup(std::uint8_t type, std::string_view why) {
+  reply(rtde::write_text_message(scratch_, protocol_, why, "RTDE", 1));
+  reply(
+      rtde::write_setup_reply(scratch_, type, type == rtde::kSetupInputs || protocol_ >= 2, 0, ""));
+}
+
+bool RtdeServer::setup_reply(std::uint8_t type, bool with_id, std::uint8_t id,
+                             std::string_view types) {
+  const std::size_t n = rtde::write_setup_reply(scratch_, type, with_id, id, types);
+  if (n == 0) {
+    // The list of types does not fit one package (many unknown names): the setup is refused
+    // with a reply that fits, never left without one.
+    if (type == rtde::kSetupOutputs) {
+      outputs_.clear();
+    }
+    refuse_setup(type, "RTDE setup reply would exceed 4096 bytes; recipe refused");
+    return false;
+  }
+  reply(n);
+  return true;
 }
 
 void RtdeServer::handle(const rtde::FrameView& f) {
@@ -98,69 +139,95 @@ void RtdeServer::handle(const rtde::FrameView& f) {
       if (!req) {
         break;
       }
-      std::string types;
       outputs_.clear();
+      if (req->names.size() > ur::RtdeRecipe::kMaxNamesBytes) {
+        refuse_setup(rtde::kSetupOutputs, "RTDE recipe names exceed 2048 bytes");
+        break;
+      }
+      std::string types;
       bool all = true;
+      bool fits = true;
       ur::for_each_csv(req->names, [&](std::string_view name) {
         if (!types.empty()) {
           types += ',';
         }
         const auto ref = ur::rtde_find_field(name);
-        if (!ref || !outputs_.add(name)) {
+        if (!ref) {
           types += "NOT_FOUND";
           all = false;
-        } else {
-          types += ur::rtde_type_name(ref->type);
+          return;
         }
+        fits = outputs_.add(name) && fits;
+        types += ur::rtde_type_name(ref->type);
       });
+      // A recipe whose values would not fit one package could never be sent.
+      fits = fits && outputs_.payload_bytes() + 4 <= rtde::kMaxFrameBytes;
+      const double requested = req->frequency_hz;
+      if (!fits || !std::isfinite(requested)) {
+        // Nothing is set up, so a client never starts a stream that would send nothing.
+        outputs_.clear();
+        refuse_setup(rtde::kSetupOutputs, !fits ? "RTDE output recipe too large"
+                                                : "RTDE output frequency is not a number");
+        break;
+      }
       if (!all) {
         outputs_.clear();
       } else {
         outputs_.id = 1;
       }
-      const double requested = req->frequency_hz;
-      rate_hz_ = (requested <= 0.0 || requested > max_rate_hz_) ? max_rate_hz_ : requested;
-      reply(rtde::write_setup_reply(scratch_, rtde::kSetupOutputs, protocol_ >= 2, all ? 1 : 0,
-                                    types));
+      rate_hz_ = (!(requested > 0.0) || requested > max_rate_hz_) ? max_rate_hz_ : requested;
+      setup_reply(rtde::kSetupOutputs, protocol_ >= 2, all ? 1 : 0, types);
       break;
     }
     case rtde::kSetupInputs: {
+      const std::string_view names(reinterpret_cast<const char*>(f.payload.data()),
+                                   f.payload.size());
+      if (names.size() > ur::RtdeRecipe::kMaxNamesBytes) {
+        refuse_setup(rtde::kSetupInputs, "RTDE recipe names exceed 2048 bytes");
+        break;
+      }
       std::string types;
       ur::RtdeRecipe recipe;
       bool all = true;
-      ur::for_each_csv(
-          std::string_view(reinterpret_cast<const char*>(f.payload.data()), f.payload.size()),
-          [&](std::string_view name) {
-            if (!types.empty()) {
-              types += ',';
-            }
-            const auto ref = ur::rtde_find_field(name);
-            const bool reserved =
-                std::find(reserved_.begin(), reserved_.end(), name) != reserved_.end();
-            if (!ref || !ref->input) {
-              types += "NOT_FOUND";
-              all = false;
-            } else if (reserved) {
-              types += "IN_USE";
-              all = false;
-            } else {
-              recipe.add(name);
-              types += ur::rtde_type_name(ref->type);
-            }
-          });
-      std::uint8_t id = 0;
-      if (all && input_count_ < inputs_.size()) {
-        id = static_cast<std::uint8_t>(input_count_ + 1);
+      bool fits = true;
+      ur::for_each_csv(names, [&](std::string_view name) {
+        if (!types.empty()) {
+          types += ',';
+        }
+        const auto ref = ur::rtde_find_field(name);
+        const bool reserved = owners_.taken_by_other(name, this);
+        if (!ref || !ref->input) {
+          types += "NOT_FOUND";
+          all = false;
+        } else if (reserved) {
+          types += "IN_USE";
+          all = false;
+        } else {
+          fits = recipe.add(name) && fits;
+          types += ur::rtde_type_name(ref->type);
+        }
+      });
+      if (!fits) {
+        refuse_setup(rtde::kSetupInputs, "RTDE input recipe too large");
+        break;
+      }
+      const auto id =
+          static_cast<std::uint8_t>(all && input_count_ < inputs_.size() ? input_count_ + 1 : 0);
+      if (setup_reply(rtde::kSetupInputs, true, id, types) && id != 0) {
         recipe.id = id;
         inputs_[input_count_++] = recipe;
+        for (std::size_t i = 0; i < recipe.size(); ++i) {
+          owners_.claim(recipe.name(i), this);
+        }
       }
-      reply(rtde::write_setup_reply(scratch_, rtde::kSetupInputs, true, id, types));
       break;
     }
     case rtde::kStart: {
       const bool ok = !outputs_.empty();
       streaming_ = ok;
-      send_phase_ = 1.0;  // the first package goes out in this cycle
+      // The first package goes out in this cycle (the phase reaches 1 below), the next one a
+      // whole interval later.
+      send_phase_ = 1.0 - rate_hz_ / max_rate_hz_;
       reply(rtde::write_accepted(scratch_, rtde::kStart, ok));
       break;
     }
@@ -202,6 +269,17 @@ void RtdeServer::apply_inputs(const ur::RtdeRecipe& r, std::span<const std::byte
       io_.input_double[f.index] = rtde::read_double(values, off);
     } else if (base == "input_bit_register_") {
       io_.input_bit[f.index] = rtde::read_uint8(values, off) != 0;
+    } else if (base == "standard_digital_output" || base == "configurable_digital_output" ||
+               base == "tool_digital_output") {
+      // The outputs whose mask bit is set take the value's bit (no mask field: all of them).
+      const int shift = base == "standard_digital_output" ? 0 : base[0] == 'c' ? 8 : 16;
+      const std::uint64_t width = base[0] == 't' ? 0x3U : 0xFFU;
+      const auto mask_at = r.find(std::string(base) + "_mask");
+      const std::uint64_t mask =
+          (mask_at ? rtde::read_uint8(values, r.offset(*mask_at)) : 0xFFU) & width;
+      const std::uint64_t value = rtde::read_uint8(values, off) & width;
+      io_.digital_output_bits =
+          (io_.digital_output_bits & ~(mask << shift)) | ((value & mask) << shift);
     } else if (base == "speed_slider_fraction") {
       const auto mask = r.find("speed_slider_mask");
       if (!mask || (rtde::read_uint32(values, r.offset(*mask)) & 1U) != 0) {
@@ -254,6 +332,8 @@ void RtdeServer::write_value(ur::BeWriter& w, const ur::RtdeFieldRef& f) {
     w.f64(io_.input_double[f.index]);
   } else if (base == "input_bit_register_") {
     w.u8(io_.input_bit[f.index] ? 1 : 0);
+  } else if (base == "actual_digital_output_bits") {
+    w.u64(io_.digital_output_bits);
   } else if (base == "robot_status_bits") {
     // bit 0 power on, bit 1 program running
     w.u32((io_.robot_mode >= 5 ? 1U : 0U) | (io_.program_running ? 2U : 0U));

@@ -1,51 +1,48 @@
 #include "labmm/drivers/sim/ur_emulator/script_sink.hpp"
+#include "labmm/drivers/sim/ur_emulator/urscript_text.hpp"
 
 namespace labmm::drivers::sim {
-namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) {
-    s.remove_prefix(1);
-  }
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
-
-bool starts_with_word(std::string_view s, std::string_view w) {
-  return s.size() > w.size() && s.substr(0, w.size()) == w &&
-         (s[w.size()] == ' ' || s[w.size()] == '\t');
-}
-
-// Strips a trailing '#' comment that is not inside a string literal.
-std::string_view code_part(std::string_view s) {
-  bool in_str = false;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '"') {
-      in_str = !in_str;
-    } else if (s[i] == '#' && !in_str) {
-      return trim(s.substr(0, i));
-    }
-  }
-  return s;
-}
-
-}  // namespace
 
 void ScriptAssembler::feed(std::string_view bytes) {
   for (char c : bytes) {
     if (c == '\n') {
-      on_line(line_);
+      on_physical_line(line_);
       line_.clear();
-    } else if (line_.size() < (1U << 20)) {
+    } else if (line_.size() < kMaxStatementBytes) {
       line_ += c;
     }
   }
 }
 
-void ScriptAssembler::on_line(std::string_view raw) {
-  const std::string_view line = code_part(trim(raw));
+void ScriptAssembler::on_physical_line(std::string_view raw) {
+  const std::string_view code = code_part(trim(raw));
+  if (!statement_.empty() && code == "end") {
+    // `end` never continues an expression: the open statement is broken (the syntax check
+    // reports it) and the block still closes here.
+    on_statement(statement_, raw_);
+    statement_.clear();
+    raw_.clear();
+    parens_ = 0;
+  }
+  if (!statement_.empty()) {
+    statement_ += ' ';
+  }
+  statement_.append(code);
+  raw_.append(raw);
+  raw_ += '\n';
+  parens_ += paren_balance(code);
+  const bool goes_on = (parens_ > 0 || ends_in_operator(code)) &&
+                       statement_.size() < kMaxStatementBytes && raw_.size() < kMaxStatementBytes;
+  if (goes_on) {
+    return;
+  }
+  on_statement(statement_, raw_);
+  statement_.clear();
+  raw_.clear();
+  parens_ = 0;
+}
+
+void ScriptAssembler::on_statement(std::string_view line, std::string_view raw) {
   if (depth_ == 0) {
     if (line.empty()) {
       return;
@@ -55,7 +52,6 @@ void ScriptAssembler::on_line(std::string_view raw) {
       name_ = std::string(
           trim(line.substr(4, open == std::string_view::npos ? std::string_view::npos : open - 4)));
       program_.assign(raw);
-      program_ += '\n';
       depth_ = 1;
       return;
     }
@@ -63,7 +59,6 @@ void ScriptAssembler::on_line(std::string_view raw) {
     return;
   }
   program_.append(raw);
-  program_ += '\n';
   if (program_.size() > (1U << 22)) {
     reset();  // runaway program text: drop it, as the controller would reject it
     return;

@@ -1,6 +1,10 @@
 #include "labmm/drivers/sim/ur_emulator/ur_emulator.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+
+#include "labmm/drivers/sim/ur_emulator/script_check.hpp"
 
 namespace labmm::drivers::sim {
 
@@ -109,12 +113,24 @@ UrEmulator::UrEmulator(UrEmulatorConfig config, UrEmulatorStreams streams, ArmPl
       cycle_ns_(config_.model == ArmModel::kUr5e ? 2'000'000 : 8'000'000),
       model_(config_.model, plant),
       identity_(identity_of(config_.model, nominal_dh(config_.model), limits_of(config_.model))),
-      primary_(streams.primary, *this, identity_),
-      secondary_(streams.secondary, *this, identity_),
-      dashboard_(streams.dashboard, *this),
-      rtde_(streams.rtde, io_, version_of(config_.model),
-            config_.model == ArmModel::kUr5e ? 500.0 : 125.0),
       runner_(streams.pc, model_) {
+  const double idle_s = std::isfinite(config_.idle_timeout_s) ? config_.idle_timeout_s : 0.0;
+  idle_limit_cycles_ =
+      static_cast<std::uint64_t>(std::max(0.0, idle_s) * 1e9 / static_cast<double>(cycle_ns_));
+  for (auto* s : streams.primary) {
+    primary_.push_back(std::make_unique<PrimaryServer>(*s, *this, identity_));
+  }
+  for (auto* s : streams.secondary) {
+    secondary_.push_back(std::make_unique<PrimaryServer>(*s, *this, identity_));
+  }
+  for (auto* s : streams.dashboard) {
+    dashboard_.push_back(std::make_unique<DashboardServer>(*s, *this));
+  }
+  for (auto* s : streams.rtde) {
+    rtde_.push_back(std::make_unique<RtdeServer>(*s, io_, version_of(config_.model),
+                                                 config_.model == ArmModel::kUr5e ? 500.0 : 125.0,
+                                                 rtde_owners_));
+  }
   if (config_.start_running) {
     model_.power_on();
     model_.brake_release();
@@ -185,9 +201,28 @@ void UrEmulator::program_ended(const std::string& why) {
   if (!why.empty()) {
     log_.push_back(why);
   }
+  send_key("PROGRAM_XXX_STOPPED", program_name_);
+}
+
+void UrEmulator::send_key(std::string_view title, std::string_view text) {
   const auto ts = static_cast<std::uint64_t>(io_.timestamp_s * 1e6);
-  primary_.send_key(ts, "PROGRAM_XXX_STOPPED", program_name_);
-  secondary_.send_key(ts, "PROGRAM_XXX_STOPPED", program_name_);
+  for (auto& p : primary_) {
+    p->send_key(ts, title, text);
+  }
+  for (auto& p : secondary_) {
+    p->send_key(ts, title, text);
+  }
+}
+
+void UrEmulator::send_runtime_exception(std::string_view text, std::uint32_t line,
+                                        std::uint32_t column) {
+  const auto ts = static_cast<std::uint64_t>(io_.timestamp_s * 1e6);
+  for (auto& p : primary_) {
+    p->send_runtime_exception(ts, text, line, column);
+  }
+  for (auto& p : secondary_) {
+    p->send_runtime_exception(ts, text, line, column);
+  }
 }
 
 void UrEmulator::cycle(std::int64_t t_ns, bool on_time) {
@@ -197,12 +232,29 @@ void UrEmulator::cycle(std::int64_t t_ns, bool on_time) {
   io_.timestamp_s = config_.boot_uptime_s + static_cast<double>(io_.cycle) * dt;
   const auto mode = mode_data();
   const std::uint64_t state_every = static_cast<std::uint64_t>(100'000'000 / cycle_ns_);  // 10 Hz
-  dashboard_.step();
-  primary_.step(io_.cycle, state_every, mode);
-  secondary_.step(io_.cycle, state_every, mode);
+  const auto safety_before = model_.safety_mode();  // a script line may stop the arm below
+  // Every session of a port runs each cycle; the free ones take new clients in order, and once
+  // one free session found nobody waiting, the others do not ask again this cycle.
+  bool accept = true;
+  for (auto& d : dashboard_) {
+    d->step(accept);
+    accept = accept && d->connected();
+  }
+  close_idle(dashboard_);
+  accept = true;
+  for (auto& p : primary_) {
+    p->step(io_.cycle, state_every, mode, accept);
+    accept = accept && p->connected();
+  }
+  close_idle(primary_);
+  accept = true;
+  for (auto& p : secondary_) {
+    p->step(io_.cycle, state_every, mode, accept);
+    accept = accept && p->connected();
+  }
+  close_idle(secondary_);
   urcap_step();
 
-  const auto safety_before = model_.safety_mode();
   runner_.step(t_ns, dt, on_time);
   model_.step(dt);
   if (model_.safety_mode() != ArmSafetyMode::kNormal && safety_before == ArmSafetyMode::kNormal) {
@@ -214,7 +266,37 @@ void UrEmulator::cycle(std::int64_t t_ns, bool on_time) {
     program_ended(runner_.halt_reason());
   }
   refresh_io();
-  rtde_.step();
+  accept = true;
+  for (auto& r : rtde_) {
+    r->step(accept);
+    accept = accept && r->connected();
+  }
+  close_idle(rtde_);
+}
+
+template <typename Session>
+void UrEmulator::close_idle(std::vector<std::unique_ptr<Session>>& sessions) {
+  // Only a full port needs a slot back: then the session idle longest beyond the limit goes
+  // (one per cycle), so idle clients cannot keep a real one out, and an idle client is never
+  // disturbed while there is room.
+  if (idle_limit_cycles_ == 0 || sessions.empty()) {
+    return;
+  }
+  Session* idlest = nullptr;
+  for (auto& s : sessions) {
+    if (!s->connected()) {
+      return;
+    }
+    if (idlest == nullptr || s->idle_cycles() > idlest->idle_cycles()) {
+      idlest = s.get();
+    }
+  }
+  if (idlest->idle_cycles() > idle_limit_cycles_) {
+    log_.push_back("closed a client idle for " +
+                   std::to_string(static_cast<double>(idlest->idle_cycles() * cycle_ns_) * 1e-9) +
+                   " s on a full port");
+    idlest->close();
+  }
 }
 
 void UrEmulator::on_script_command(std::string_view line) {
@@ -230,6 +312,11 @@ void UrEmulator::on_script_command(std::string_view line) {
   } else if (line == "stop program") {
     runner_.stop("stop program");
     program_ended("");
+  } else if (line == "protective_stop()") {
+    // A one-line script runs as a program of that line: the arm stops as on a safety event.
+    if (model_.can_move()) {
+      model_.protective_stop();
+    }
   } else {
     log_.push_back("ignored script line: " + std::string(line.substr(0, 80)));
   }
@@ -240,18 +327,22 @@ void UrEmulator::on_program(std::string name, std::string text) {
     runner_.stop("replaced by a new program");
     program_ended("");
   }
-  const auto ts = static_cast<std::uint64_t>(io_.timestamp_s * 1e6);
+  if (const auto err = check_urscript(text)) {
+    // As the controller: the program does not start, the error goes out on the primary port.
+    log_.push_back("program " + name + " not started: " + err->text);
+    send_runtime_exception(err->text, err->line, err->column);
+    return;
+  }
   if (!model_.can_move()) {
     const std::string why = "Program " + name + " not started: robot not running";
     log_.push_back(why);
-    primary_.send_runtime_exception(ts, why);
+    send_runtime_exception(why);
     return;
   }
   program_name_ = std::move(name);
   program_running_ = true;
   paused_ = false;
-  primary_.send_key(ts, "PROGRAM_XXX_STARTED", program_name_);
-  secondary_.send_key(ts, "PROGRAM_XXX_STARTED", program_name_);
+  send_key("PROGRAM_XXX_STARTED", program_name_);
   if (const auto p = parse_external_control(text)) {
     runner_.start(*p, now_ns_);
   } else {
@@ -354,9 +445,48 @@ std::string UrEmulator::on_dashboard(std::string_view cmd) {
     model_.unlock_protective_stop();
     return "Restarting safety";
   }
+  if (starts("load installation ")) {
+    installation_ = std::string(cmd.substr(18));
+    return "Loading installation: " + installation_;
+  }
   if (starts("load ")) {
     loaded_program_ = std::string(cmd.substr(5));
     return "Loading program: " + loaded_program_;
+  }
+  if (starts("popup ")) {
+    log_.push_back("popup: " + std::string(cmd.substr(6)));
+    return "showing popup";
+  }
+  if (starts("addToLog ")) {
+    log_.push_back("log: " + std::string(cmd.substr(9)));
+    return "Added log message";
+  }
+  if (cmd == "saveLog") {
+    return "Log saved to disk";
+  }
+  if (cmd == "get operational mode") {
+    return operational_mode_;
+  }
+  if (cmd == "set operational mode manual" || cmd == "set operational mode automatic") {
+    operational_mode_ = cmd.back() == 'l' ? "MANUAL" : "AUTOMATIC";
+    return "Operational mode " + operational_mode_ + " is set";
+  }
+  if (cmd == "clear operational mode") {
+    operational_mode_ = "NONE";
+    return "No longer controlling the operational mode. Current operational mode: NONE.";
+  }
+  if (starts("generate flight report")) {
+    const auto type = cmd.size() > 23 ? std::string(cmd.substr(23)) : std::string("system");
+    return "Generating flight report: " + type;
+  }
+  if (starts("generate support file ")) {
+    return "Generating support file: " + std::string(cmd.substr(22));
+  }
+  if (cmd == "shutdown") {
+    runner_.stop("shutdown");
+    program_ended("");
+    model_.power_off();
+    return "Shutting down";
   }
   if (cmd == "get loaded program") {
     return "Loaded program: " + loaded_program_;
@@ -365,8 +495,10 @@ std::string UrEmulator::on_dashboard(std::string_view cmd) {
     return program_running_ ? "Program running: true" : "Program running: false";
   }
   if (cmd == "programState") {
+    // The controller names the program by its file name, not its path.
     const char* s = program_running_ ? (paused_ ? "PAUSED " : "PLAYING ") : "STOPPED ";
-    return s + (program_running_ ? program_name_ : loaded_program_);
+    const std::string& p = program_running_ ? program_name_ : loaded_program_;
+    return s + p.substr(p.find_last_of('/') == std::string::npos ? 0 : p.find_last_of('/') + 1);
   }
   if (cmd == "robotmode") {
     return std::string("Robotmode: ") + mode_name(model_.robot_mode());

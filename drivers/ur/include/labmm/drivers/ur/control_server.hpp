@@ -13,6 +13,8 @@ namespace labmm::drivers::ur {
 
 class ControlServer {
  public:
+  static constexpr int kReadsPerStep = 16;
+
   explicit ControlServer(core::runtime::ConnectableStream& stream, std::size_t tx_capacity = 4096)
       : stream_(stream), tx_(tx_capacity) {}
   // Accepts, reads results, flushes. Returns true while a client is connected.

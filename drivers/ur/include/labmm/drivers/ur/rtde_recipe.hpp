@@ -15,7 +15,7 @@ namespace labmm::drivers::ur {
 
 class RtdeRecipe {
  public:
-  static constexpr std::size_t kMaxFields = 64;
+  static constexpr std::size_t kMaxFields = 128;
   // UR's documentation caps the list of names at 2048 bytes.
   static constexpr std::size_t kMaxNamesBytes = 2048;
 

@@ -109,6 +109,8 @@ class TxBuffer {
     return core::runtime::IoStatus::kOk;
   }
   std::size_t pending() const { return len_ - start_; }
+  // Bytes a message may have and still be queued (after the compaction append() does).
+  std::size_t room() const { return buf_.size() - pending(); }
   void clear() { start_ = len_ = 0; }
 
  private:

@@ -28,6 +28,8 @@ struct ControllerIo {
   std::array<std::int32_t, 48> output_int{};
   std::array<double, 48> output_double{};
   std::array<bool, 128> output_bit{};
+  // actual_digital_output_bits: 0-7 standard, 8-15 configurable, 16-17 tool outputs.
+  std::uint64_t digital_output_bits = 0;
   std::uint64_t input_packages = 0;
 };
 

@@ -2,8 +2,9 @@
 // The emulator acting as labmm's external-control URScript: connects back to the PC's
 // trajectory, script-command and reverse ports (5 attempts each, 0.2 s apart), then every
 // controller cycle reads 32-byte commands with the per-message timeout, applies SERVOJ / SPEEDJ
-// targets to the joint model, executes forwarded trajectories, and on a read timeout logs
-// "Socket timed out waiting for command on reverse_socket", calls stopj(4.0) and halts.
+// targets to the joint model, executes forwarded trajectories (TrajectoryExecutor), and on a
+// read timeout logs "Socket timed out waiting for command on reverse_socket", calls stopj(4.0)
+// and halts.
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -12,6 +13,7 @@
 #include "labmm/drivers/sim/ur_emulator/external_control_params.hpp"
 #include "labmm/drivers/sim/ur_emulator/joint_model.hpp"
 #include "labmm/drivers/sim/ur_emulator/stream_factory.hpp"
+#include "labmm/drivers/sim/ur_emulator/trajectory_executor.hpp"
 #include "labmm/drivers/ur/control_codec.hpp"
 
 namespace labmm::drivers::sim {
@@ -51,6 +53,7 @@ class ExternalControlRunner {
   void read_trajectory();
   void read_script_commands();
   void run_trajectory(double dt_s);
+  void send_result(ur::control::TrajectoryResult r);
   void apply(const ur::control::ReverseMessage& m);
   void close_all();
   void halt(std::string reason);
@@ -78,11 +81,7 @@ class ExternalControlRunner {
   Joints servo_qd_{};
   bool fresh_ = false;
 
-  std::deque<ur::control::TrajectoryPoint> points_;
-  std::int32_t points_expected_ = 0;
-  bool traj_active_ = false;
-  double traj_t_ = 0.0;
-  Joints traj_from_{};
+  TrajectoryExecutor traj_;
 
   std::uint64_t commands_ = 0;
   std::uint64_t stale_cycles_ = 0;

@@ -78,10 +78,11 @@ class JointModel {
   bool can_move() const { return mode_ == RobotMode::kRunning && safety_ == SafetyMode::kNormal; }
   const ArmLimits& limits() const { return limits_; }
   std::uint64_t protective_stops() const { return protective_stops_; }
+  // Enters PROTECTIVE_STOP (over-speed, or URScript's protective_stop()).
+  void protective_stop();
 
  private:
   enum class Motion : std::uint8_t { kHold, kServo, kSpeed, kStop };
-  void protective_stop();
 
   ArmLimits limits_;
   IdealPlant ideal_;

@@ -30,8 +30,9 @@ class MemoryLink final : public StreamFactory {
   core::runtime::MemoryChannel trajectory{1 << 14};
   core::runtime::MemoryChannel script_command{4096};
 
+  // One client per robot port (the simulation has one driver).
   UrEmulatorStreams emulator_streams() {
-    return {dashboard.server(), primary.server(), secondary.server(), rtde.server(), *this};
+    return {dashboard_slot_, primary_slot_, secondary_slot_, rtde_slot_, *this};
   }
 
   core::runtime::ConnectableStream* client(std::string_view, std::uint16_t port) override {
@@ -59,6 +60,12 @@ class MemoryLink final : public StreamFactory {
     trajectory.client().close();
     script_command.client().close();
   }
+
+ private:
+  std::array<core::runtime::ConnectableStream*, 1> dashboard_slot_{&dashboard.server()};
+  std::array<core::runtime::ConnectableStream*, 1> primary_slot_{&primary.server()};
+  std::array<core::runtime::ConnectableStream*, 1> secondary_slot_{&secondary.server()};
+  std::array<core::runtime::ConnectableStream*, 1> rtde_slot_{&rtde.server()};
 };
 
 }  // namespace labmm::drivers::sim

@@ -2,6 +2,9 @@
 // The controller side of the primary (30001) and secondary (30002) interfaces: the VERSION
 // message on connect, ROBOT_STATE (RobotModeData, KinematicsInfo, ConfigurationData) at 10 Hz,
 // KEY messages for program start / stop, and URScript text in (reassembled across segments).
+// One session per client. Bounded work per controller cycle: at most kReadBytesPerCycle of
+// script text is read (the rest waits in the socket), so a flood cannot hold the cycle.
+// idle_cycles() counts the cycles since the client sent or took a byte.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -21,12 +24,21 @@ struct PrimaryIdentity {
 
 class PrimaryServer {
  public:
+  static constexpr std::size_t kReadBytesPerCycle = 4096;
+
   PrimaryServer(core::runtime::ConnectableStream& stream, ScriptSink& sink,
                 const PrimaryIdentity& id);
-  // One cycle: accept, read script text, send state when due (every `state_every` cycles).
-  void step(std::uint64_t cycle, std::uint64_t state_every, const ur::primary::RobotModeData& mode);
+  // One cycle: accept (a free session only if may_accept), read script text, send state when
+  // due (every `state_every` cycles).
+  void step(std::uint64_t cycle, std::uint64_t state_every, const ur::primary::RobotModeData& mode,
+            bool may_accept = true);
+  // Cycles since the client last sent a byte or took one.
+  std::uint64_t idle_cycles() const { return idle_; }
+  // Ends the session (the slot takes a new client afterwards).
+  void close();
   void send_key(std::uint64_t ts, std::string_view title, std::string_view text);
-  void send_runtime_exception(std::uint64_t ts, std::string_view text);
+  void send_runtime_exception(std::uint64_t ts, std::string_view text, std::uint32_t line = 0,
+                              std::uint32_t column = 0);
   bool connected() const { return connected_; }
 
  private:
@@ -38,6 +50,7 @@ class PrimaryServer {
   std::array<std::byte, 8192> scratch_{};
   std::array<std::byte, 4096> rx_{};
   bool connected_ = false;
+  std::uint64_t idle_ = 0;
 };
 
 }  // namespace labmm::drivers::sim

@@ -5,6 +5,7 @@
 // in lock-step in the simulation (in-memory streams) and in real time standalone (TCP).
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,13 +30,19 @@ struct UrEmulatorConfig {
   // URCap workflow: `play` asks the PC's script sender for the program.
   std::string script_sender_host;
   std::uint16_t script_sender_port = 0;
+  // When every session of a robot port is taken, the client idle longest (neither sending nor
+  // taking a byte) beyond this is closed to free its slot (0: never).
+  double idle_timeout_s = 0.0;
 };
 
+// The streams of one robot port, one per client served at once (each an accepting slot).
+using StreamSlots = std::span<core::runtime::ConnectableStream* const>;
+
 struct UrEmulatorStreams {
-  core::runtime::ConnectableStream& dashboard;
-  core::runtime::ConnectableStream& primary;
-  core::runtime::ConnectableStream& secondary;
-  core::runtime::ConnectableStream& rtde;
+  StreamSlots dashboard;
+  StreamSlots primary;
+  StreamSlots secondary;
+  StreamSlots rtde;
   StreamFactory& pc;  // the sockets the URScript opens to the PC
 };
 
@@ -51,7 +58,8 @@ class UrEmulator final : public ScriptSink, public DashboardHandler {
   JointModel& model() { return model_; }
   const ControllerIo& io() const { return io_; }
   ExternalControlRunner& runner() { return runner_; }
-  RtdeServer& rtde() { return rtde_; }
+  // The first RTDE session (the one a single client gets).
+  RtdeServer& rtde() { return *rtde_.front(); }
   std::uint64_t cycles() const { return io_.cycle; }
   // Popups and log lines the controller would show, oldest first.
   const std::vector<std::string>& log() const { return log_; }
@@ -65,6 +73,11 @@ class UrEmulator final : public ScriptSink, public DashboardHandler {
   void refresh_io();
   void program_ended(const std::string& why);
   void urcap_step();
+  void send_key(std::string_view title, std::string_view text);
+  void send_runtime_exception(std::string_view text, std::uint32_t line = 0,
+                              std::uint32_t column = 0);
+  template <typename Session>
+  void close_idle(std::vector<std::unique_ptr<Session>>& sessions);
   ur::primary::RobotModeData mode_data() const;
 
   UrEmulatorConfig config_;
@@ -73,18 +86,22 @@ class UrEmulator final : public ScriptSink, public DashboardHandler {
   std::int64_t next_ns_ = -1;
   std::int64_t last_cycle_wall_ns_ = -1;
   std::int64_t now_ns_ = 0;
+  std::uint64_t idle_limit_cycles_ = 0;
   JointModel model_;
   ControllerIo io_;
   PrimaryIdentity identity_;
-  PrimaryServer primary_;
-  PrimaryServer secondary_;
-  DashboardServer dashboard_;
-  RtdeServer rtde_;
+  std::vector<std::unique_ptr<PrimaryServer>> primary_;
+  std::vector<std::unique_ptr<PrimaryServer>> secondary_;
+  std::vector<std::unique_ptr<DashboardServer>> dashboard_;
+  RtdeInputOwners rtde_owners_;
+  std::vector<std::unique_ptr<RtdeServer>> rtde_;
   ExternalControlRunner runner_;
   std::string program_name_;
   bool program_running_ = false;
   bool paused_ = false;
   std::string loaded_program_ = "<unnamed>";
+  std::string installation_ = "default.installation";
+  std::string operational_mode_ = "NONE";
   std::vector<std::string> log_;
   // URCap request in flight.
   core::runtime::ConnectableStream* urcap_ = nullptr;
