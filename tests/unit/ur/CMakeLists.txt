@@ -11,3 +11,5 @@ if(TARGET labmm_firmware)
 endif()
 labmm_add_test(NAME ur_emulator_fidelity_test SOURCES emulator_fidelity_test.cpp LABELS unit
   LIBS labmm_ur labmm_sim_ur_emulator SANITIZE)
+labmm_add_test(NAME ur_trajectory_interface_test SOURCES trajectory_interface_test.cpp
+  LABELS unit LIBS labmm_ur labmm_sim_ur_emulator SANITIZE)
