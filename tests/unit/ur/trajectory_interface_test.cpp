@@ -4,6 +4,7 @@
 // ending with its result on the trajectory socket.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -154,34 +155,139 @@ TEST(TrajectoryPoints, AMissingPointFailsAfterHalfASecond) {
   EXPECT_EQ(e.failure(), "Receiving trajectory point failed!");
 }
 
-// The emulated program over the in-memory PC ports: a streamed trajectory ends with SUCCESS.
-TEST(TrajectoryStream, AStreamEndsWithItsResult) {
-  MemoryLink link;
-  UrEmulatorConfig cfg;
-  cfg.start_running = true;
-  UrEmulator emu(cfg, link.emulator_streams());
-  for (auto* s :
-       {&link.reverse.server(), &link.trajectory.server(), &link.script_command.server()}) {
-    s->open_step();
+// A plant that touches something when the test says so.
+class TouchPlant final : public ArmPlant {
+ public:
+  void step(const Joints& qd_cmd, double dt_s, Joints& q, Joints& qd) override {
+    ideal_.step(qd_cmd, dt_s, q, qd);
   }
-  labmm::drivers::ur::ExternalControlScriptParams params;
-  params.reverse_port = MemoryLink::kReversePort;
-  params.trajectory_port = MemoryLink::kTrajectoryPort;
-  params.script_command_port = MemoryLink::kScriptCommandPort;
-  std::int64_t t = 0;
-  emu.step(t);
-  emu.on_program("externalControl", labmm::drivers::ur::external_control_program(params));
-  auto& rev = link.reverse.server();
-  auto& traj = link.trajectory.server();
-  auto cycle = [&] {
+  bool tool_in_contact() const override { return touching; }
+  bool touching = false;
+
+ private:
+  IdealPlant ideal_;
+};
+
+// The emulated external-control program, its PC side played by the test on the in-memory ports.
+struct ProgramRig {
+  ProgramRig() : emu(config(), link.emulator_streams(), &plant) {
+    for (auto* s :
+         {&link.reverse.server(), &link.trajectory.server(), &link.script_command.server()}) {
+      s->open_step();
+    }
+    labmm::drivers::ur::ExternalControlScriptParams params;
+    params.reverse_port = MemoryLink::kReversePort;
+    params.trajectory_port = MemoryLink::kTrajectoryPort;
+    params.script_command_port = MemoryLink::kScriptCommandPort;
+    emu.step(t);
+    emu.on_program("externalControl", labmm::drivers::ur::external_control_program(params));
+    for (int i = 0; i < 50 && emu.runner().state() != ExternalControlRunner::State::kRunning; ++i) {
+      cycle();
+    }
+  }
+  static UrEmulatorConfig config() {
+    UrEmulatorConfig cfg;
+    cfg.start_running = true;
+    return cfg;
+  }
+  void cycle() {
     t += 2'000'000;
     emu.step(t);
-  };
-  for (int i = 0; i < 50 && emu.runner().state() != ExternalControlRunner::State::kRunning; ++i) {
-    cycle();
   }
+  void keepalive(control::ControlMode mode = control::ControlMode::kIdle) {
+    control::ReverseMessage m;
+    m.read_timeout_ms = 200;
+    m.mode = mode;
+    std::array<std::byte, control::kReverseBytes> out{};
+    link.reverse.server().write_some(
+        std::span<const std::byte>(out).first(control::write_reverse(out, m)));
+  }
+  void command(std::int32_t id, std::array<double, 27> args = {}) {
+    control::ScriptCommand c;
+    c.command = id;
+    c.args = args;
+    std::array<std::byte, control::kScriptCommandBytes> out{};
+    link.script_command.server().write_some(
+        std::span<const std::byte>(out).first(control::write_script_command(out, c)));
+  }
+  std::optional<std::int32_t> command_result() {
+    std::array<std::byte, 4> in{};
+    if (link.script_command.server().read_some(in).status != IoStatus::kOk) {
+      return std::nullopt;
+    }
+    return control::parse_result(in);
+  }
+  MemoryLink link;
+  TouchPlant plant;
+  UrEmulator emu;
+  std::int64_t t = 0;
+};
+
+TEST(ScriptCommands, PayloadAndTcpOffsetTakeEffect) {
+  ProgramRig rig;
+  ASSERT_EQ(rig.emu.runner().state(), ExternalControlRunner::State::kRunning);
+  const Joints flange = rig.emu.io().tcp_pose;
+  rig.command(1, {1.5, 0.0, 0.0, 0.05});            // set_payload(1.5 kg, cog 5 cm along z)
+  rig.command(10, {0.0, 0.0, 0.1, 0.0, 0.0, 0.0});  // set_tcp(p[0, 0, 0.1, 0, 0, 0])
+  for (int i = 0; i < 3; ++i) {
+    rig.keepalive();
+    rig.cycle();
+  }
+  EXPECT_DOUBLE_EQ(rig.emu.io().payload_kg, 1.5);
+  EXPECT_DOUBLE_EQ(rig.emu.io().payload_cog_m[2], 0.05);
+  const Joints tcp = rig.emu.io().tcp_pose;
+  const double moved = std::hypot(tcp[0] - flange[0], tcp[1] - flange[1], tcp[2] - flange[2]);
+  EXPECT_NEAR(moved, 0.1, 1e-9) << "actual_TCP_pose ignores the TCP offset";
+}
+
+TEST(ScriptCommands, ToolContactIsReportedFromTheSimulatedContact) {
+  ProgramRig rig;
+  ASSERT_EQ(rig.emu.runner().state(), ExternalControlRunner::State::kRunning);
+  rig.command(5);  // start tool contact
+  for (int i = 0; i < 5; ++i) {
+    rig.keepalive(control::ControlMode::kSpeedj);
+    rig.cycle();
+  }
+  EXPECT_FALSE(rig.command_result().has_value());
+  rig.plant.touching = true;
+  std::optional<std::int32_t> r;
+  for (int i = 0; i < 5 && !r; ++i) {
+    rig.keepalive(control::ControlMode::kSpeedj);
+    rig.cycle();
+    r = rig.command_result();
+  }
+  ASSERT_TRUE(r.has_value()) << "no tool contact result";
+  EXPECT_EQ(*r, 0);  // UNTIL_TOOL_CONTACT_RESULT_SUCCESS
+  EXPECT_EQ(rig.emu.runner().mode(), control::ControlMode::kToolInContact);
+  rig.command(6);  // end tool contact: no CANCELED after a contact
+  rig.cycle();
+  EXPECT_FALSE(rig.command_result().has_value());
+}
+
+TEST(ScriptCommands, EndingToolContactWithoutContactIsCanceled) {
+  ProgramRig rig;
+  ASSERT_EQ(rig.emu.runner().state(), ExternalControlRunner::State::kRunning);
+  rig.command(5);
+  rig.keepalive();
+  rig.cycle();
+  rig.command(6);
+  rig.keepalive();
+  rig.cycle();
+  const auto r = rig.command_result();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(*r, 1);  // UNTIL_TOOL_CONTACT_RESULT_CANCELED
+}
+
+// The emulated program over the in-memory PC ports: a streamed trajectory ends with SUCCESS.
+TEST(TrajectoryStream, AStreamEndsWithItsResult) {
+  ProgramRig r;
+  auto& emu = r.emu;
+  auto& link = r.link;
+  auto cycle = [&] { r.cycle(); };
   ASSERT_EQ(emu.runner().state(), ExternalControlRunner::State::kRunning)
       << (emu.log().empty() ? std::string("(empty log)") : emu.log().back());
+  auto& rev = link.reverse.server();
+  auto& traj = link.trajectory.server();
   auto forward = [&](control::TrajectoryAction action, int count) {
     control::ReverseMessage m;
     m.read_timeout_ms = 200;

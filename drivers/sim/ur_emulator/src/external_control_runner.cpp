@@ -49,6 +49,7 @@ void ExternalControlRunner::start(const ExternalControlParams& p, std::int64_t n
   rlen_ = tlen_ = clen_ = 0;
   mode_ = ControlMode::kIdle;
   traj_ = {};
+  script_ = {};
   halt_reason_.clear();
   servo_q_ = model_.q();
   servo_qd_ = {};
@@ -108,6 +109,9 @@ void ExternalControlRunner::connect_step(std::int64_t now_ns) {
 }
 
 void ExternalControlRunner::apply(const control::ReverseMessage& m) {
+  if (mode_ == ControlMode::kToolInContact && m.mode != ControlMode::kStopped) {
+    return;  // in contact the arm holds until tool-contact detection is ended
+  }
   const ControlMode prev = mode_;
   mode_ = m.mode;
   switch (m.mode) {
@@ -228,10 +232,69 @@ void ExternalControlRunner::read_script_commands() {
       return;
     }
     clen_ = 0;
-    if (control::parse_script_command(cbuf_)) {
+    if (const auto c = control::parse_script_command(cbuf_)) {
       ++script_commands_;
+      apply(*c);
     }
   }
+}
+
+void ExternalControlRunner::apply(const control::ScriptCommand& c) {
+  // Command numbers and arguments as the external-control program reads them.
+  const auto& a = c.args;
+  std::array<std::byte, 4> out{};
+  switch (c.command) {
+    case 1:   // set_payload(mass, cog)
+    case 12:  // set_target_payload(mass, cog, inertia, transition time)
+      script_.payload_kg = a[0];
+      script_.payload_cog_m = {a[1], a[2], a[3]};
+      break;
+    case 10:  // set_tcp(p[...])
+      script_.tcp_offset = {a[0], a[1], a[2], a[3], a[4], a[5]};
+      break;
+    case 5:  // start tool contact detection
+      script_.tool_contact_armed = true;
+      break;
+    case 6:  // end tool contact detection: CANCELED unless contact was found
+      if (script_.tool_contact_armed && mode_ != ControlMode::kToolInContact) {
+        control::write_result(out, 1);
+        socks_[1]->write_some(out);
+      }
+      script_.tool_contact_armed = false;
+      if (mode_ == ControlMode::kToolInContact) {
+        mode_ = ControlMode::kIdle;
+      }
+      break;
+    case 0:  // zero_ftsensor: the emulated sensor reads 0 anyway
+      break;
+    case 3:
+      script_.force_mode = true;
+      notes_.emplace_back("force_mode accepted without effect (no contact forces emulated)");
+      break;
+    case 4:
+      script_.force_mode = false;
+      break;
+    default:
+      notes_.emplace_back("script command " + std::to_string(c.command) +
+                          " accepted without effect");
+      break;
+  }
+}
+
+void ExternalControlRunner::tool_contact_step() {
+  if (!script_.tool_contact_armed || mode_ == ControlMode::kToolInContact ||
+      !model_.tool_in_contact()) {
+    return;
+  }
+  // As the program: stop, leave the current motion, report SUCCESS on the script-command socket.
+  if (mode_ == ControlMode::kForward) {
+    (void)traj_.cancel();
+  }
+  mode_ = ControlMode::kToolInContact;
+  model_.stopj(4.0);
+  std::array<std::byte, 4> out{};
+  control::write_result(out, 0);
+  socks_[1]->write_some(out);
 }
 
 void ExternalControlRunner::send_result(control::TrajectoryResult r) {
@@ -269,6 +332,7 @@ void ExternalControlRunner::step(std::int64_t now_ns, double dt, bool on_time) {
   }
   read_trajectory();
   read_script_commands();
+  tool_contact_step();
   const bool fresh_msg = read_reverse(now_ns);
   if (state_ != State::kRunning) {
     return;

@@ -39,4 +39,23 @@ Joints flange_pose(ArmModel model, const Joints& q) {
   return {t.translation().x(), t.translation().y(), t.translation().z(), r.x(), r.y(), r.z()};
 }
 
+namespace {
+Eigen::Isometry3d to_isometry(const Joints& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d r(p[3], p[4], p[5]);
+  if (r.norm() > 0.0) {
+    t.linear() = Eigen::AngleAxisd(r.norm(), r / r.norm()).toRotationMatrix();
+  }
+  t.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return t;
+}
+}  // namespace
+
+Joints compose_pose(const Joints& a, const Joints& b) {
+  const Eigen::Isometry3d t = to_isometry(a) * to_isometry(b);
+  const Eigen::AngleAxisd aa(t.linear());
+  const Eigen::Vector3d r = aa.axis() * aa.angle();
+  return {t.translation().x(), t.translation().y(), t.translation().z(), r.x(), r.y(), r.z()};
+}
+
 }  // namespace labmm::drivers::sim

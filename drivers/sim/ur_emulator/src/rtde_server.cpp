@@ -332,6 +332,14 @@ void RtdeServer::write_value(ur::BeWriter& w, const ur::RtdeFieldRef& f) {
     w.f64(io_.input_double[f.index]);
   } else if (base == "input_bit_register_") {
     w.u8(io_.input_bit[f.index] ? 1 : 0);
+  } else if (base == "tcp_offset") {
+    vec6(io_.tcp_offset);
+  } else if (base == "payload") {
+    w.f64(io_.payload_kg);
+  } else if (base == "payload_cog") {
+    for (double x : io_.payload_cog_m) {
+      w.f64(x);
+    }
   } else if (base == "actual_digital_output_bits") {
     w.u64(io_.digital_output_bits);
   } else if (base == "robot_status_bits") {

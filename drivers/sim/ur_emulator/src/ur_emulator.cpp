@@ -167,8 +167,17 @@ void UrEmulator::refresh_io() {
   io_.qd_rad_s = model_.qd();
   io_.target_q_rad = model_.target_q();
   io_.target_qd_rad_s = model_.target_qd();
-  io_.tcp_pose =
+  const auto& sc = runner_.script_state();
+  io_.tcp_offset = sc.tcp_offset;
+  io_.payload_kg = sc.payload_kg;
+  io_.payload_cog_m = sc.payload_cog_m;
+  const Joints flange =
       config_.tcp_pose ? config_.tcp_pose(io_.q_rad) : flange_pose(config_.model, io_.q_rad);
+  io_.tcp_pose = sc.tcp_offset == Joints{} ? flange : compose_pose(flange, sc.tcp_offset);
+  for (auto& note : runner_.notes()) {
+    log_.push_back(std::move(note));
+  }
+  runner_.notes().clear();
   io_.robot_mode = static_cast<std::int32_t>(model_.robot_mode());
   io_.safety_mode = static_cast<std::int32_t>(model_.safety_mode());
   io_.program_running = program_running_;

@@ -15,7 +15,10 @@ struct ControllerIo {
   Joints qd_rad_s{};
   Joints target_q_rad{};
   Joints target_qd_rad_s{};
-  Joints tcp_pose{};  // actual_TCP_pose
+  Joints tcp_pose{};  // actual_TCP_pose (the flange composed with tcp_offset)
+  Joints tcp_offset{};
+  double payload_kg = 0.0;
+  std::array<double, 3> payload_cog_m{};
   std::int32_t robot_mode = 3;
   std::int32_t safety_mode = 1;
   std::int32_t runtime_state = 1;  // 1 STOPPED, 2 PLAYING, 3 PAUSING... (UR runtime_state)

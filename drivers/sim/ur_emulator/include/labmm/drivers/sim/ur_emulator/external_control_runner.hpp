@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <vector>
 
 #include "labmm/drivers/sim/ur_emulator/external_control_params.hpp"
 #include "labmm/drivers/sim/ur_emulator/joint_model.hpp"
@@ -17,6 +18,15 @@
 #include "labmm/drivers/ur/control_codec.hpp"
 
 namespace labmm::drivers::sim {
+
+// What the script-command interface (50004) has set in the controller.
+struct ScriptCommandState {
+  double payload_kg = 0.0;
+  std::array<double, 3> payload_cog_m{};
+  Joints tcp_offset{};  // x, y, z [m], rotation vector [rad]
+  bool tool_contact_armed = false;
+  bool force_mode = false;
+};
 
 class ExternalControlRunner {
  public:
@@ -46,12 +56,18 @@ class ExternalControlRunner {
   // Why the program ended ("Socket timed out waiting for command on reverse_socket", ...).
   const std::string& halt_reason() const { return halt_reason_; }
   ur::control::ControlMode mode() const { return mode_; }
+  const ScriptCommandState& script_state() const { return script_; }
+  // Script commands the emulator takes without their effect (force mode, friction, gravity,
+  // F/T input, tool voltage), for the log; drained by the caller.
+  std::vector<std::string>& notes() { return notes_; }
 
  private:
   void connect_step(std::int64_t now_ns);
   bool read_reverse(std::int64_t now_ns);
   void read_trajectory();
   void read_script_commands();
+  void apply(const ur::control::ScriptCommand& c);
+  void tool_contact_step();
   void run_trajectory(double dt_s);
   void send_result(ur::control::TrajectoryResult r);
   void apply(const ur::control::ReverseMessage& m);
@@ -92,6 +108,8 @@ class ExternalControlRunner {
   std::uint64_t script_commands_ = 0;
   std::uint64_t trajectories_done_ = 0;
   std::string halt_reason_;
+  ScriptCommandState script_;
+  std::vector<std::string> notes_;
 };
 
 }  // namespace labmm::drivers::sim

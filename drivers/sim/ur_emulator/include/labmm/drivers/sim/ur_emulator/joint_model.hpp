@@ -19,6 +19,9 @@ class ArmPlant {
  public:
   virtual ~ArmPlant() = default;
   virtual void step(const Joints& qd_cmd_rad_s, double dt_s, Joints& q_rad, Joints& qd_rad_s) = 0;
+  // True while the tool touches something (the simulated world's contacts); the ideal plant
+  // touches nothing. The program's tool-contact detection reads it.
+  virtual bool tool_in_contact() const { return false; }
 };
 
 class IdealPlant final : public ArmPlant {
@@ -78,6 +81,7 @@ class JointModel {
   bool can_move() const { return mode_ == RobotMode::kRunning && safety_ == SafetyMode::kNormal; }
   const ArmLimits& limits() const { return limits_; }
   std::uint64_t protective_stops() const { return protective_stops_; }
+  bool tool_in_contact() const { return plant_->tool_in_contact(); }
   // Enters PROTECTIVE_STOP (over-speed, or URScript's protective_stop()).
   void protective_stop();
 

@@ -20,6 +20,8 @@ DhParameters nominal_dh(ArmModel model);
 // Flange pose in the base frame as UR reports it: x, y, z [m], rotation vector [rad]
 // (core/robot's fk_flange of the model's nominal table).
 Joints flange_pose(ArmModel model, const Joints& q_rad);
+// a ∘ b of two poses in that form (the TCP pose: the flange pose composed with the TCP offset).
+Joints compose_pose(const Joints& a, const Joints& b);
 
 using TcpPoseFunction = std::function<Joints(const Joints& q_rad)>;
 
