@@ -14,12 +14,12 @@ if(TARGET ur_tcp_rearm_test)
   target_include_directories(ur_tcp_rearm_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/timing/ur)
 endif()
 # The emulator's robot ports on loopback TCP against several, idle, reconnecting and flooding
-# clients (offsets 3100-3199).
+# clients (offsets 1900-1950: every port below the ephemeral range).
 labmm_add_test(NAME ur_emulator_clients_test SOURCES emulator_clients_test.cpp LABELS integration
   LIBS labmm_ur labmm_sim_ur_emulator labmm_linux Threads::Threads TIMEOUT 120)
 labmm_add_test(NAME ur_pc_server_test SOURCES pc_server_test.cpp LABELS integration
   LIBS labmm_ur labmm_linux TIMEOUT 60)
-# `labmm ur-emulator`'s --host and --port-offset (offsets 3190-3192 and the top of the range).
+# `labmm ur-emulator`'s --host and --port-offset (offsets 1960-1962 and the top of the range).
 if(TARGET labmm AND NOT LABMM_SANITIZE)
   labmm_add_test(NAME ur_emulator_cli_test SOURCES ur_emulator_cli_test.cpp LABELS integration
     TIMEOUT 60 LIBS labmm_test_process)

@@ -35,11 +35,11 @@ bool got_version(RawTcpClient& c) {
 }
 
 TEST(UrEmulatorClients, SeveralClientsPerPortAtOnce) {
-  EmulatorTcpRig rig(3100, 0.0);
+  EmulatorTcpRig rig(1900, 0.0);
   ASSERT_TRUE(rig.listening);
   std::vector<RawTcpClient> primary(3);
   for (auto& c : primary) {
-    ASSERT_TRUE(c.connect(rig.port(30001, 3100)));
+    ASSERT_TRUE(c.connect(rig.port(30001, 1900)));
   }
   for (auto& c : primary) {
     EXPECT_TRUE(got_version(c)) << "a primary client was not served";
@@ -51,7 +51,7 @@ TEST(UrEmulatorClients, SeveralClientsPerPortAtOnce) {
   }
   std::vector<RawTcpClient> dash(3);
   for (auto& c : dash) {
-    ASSERT_TRUE(c.connect(rig.port(29999, 3100)));
+    ASSERT_TRUE(c.connect(rig.port(29999, 1900)));
     EXPECT_EQ(c.recv_line(1000), kGreeting);
   }
   for (auto& c : dash) {
@@ -60,7 +60,7 @@ TEST(UrEmulatorClients, SeveralClientsPerPortAtOnce) {
   }
   std::vector<RtdeTestClient> clients(2);
   for (auto& c : clients) {
-    ASSERT_TRUE(c.connect(rig.port(30004, 3100)));
+    ASSERT_TRUE(c.connect(rig.port(30004, 1900)));
     EXPECT_TRUE(c.handshake("timestamp,actual_q", 125.0));
   }
   for (auto& c : clients) {
@@ -69,12 +69,12 @@ TEST(UrEmulatorClients, SeveralClientsPerPortAtOnce) {
 }
 
 TEST(UrEmulatorClients, TwoRtdeClientsCannotShareAnInput) {
-  EmulatorTcpRig rig(3110, 0.0);
+  EmulatorTcpRig rig(1910, 0.0);
   ASSERT_TRUE(rig.listening);
   RtdeTestClient a;
   RtdeTestClient b;
-  ASSERT_TRUE(a.connect(rig.port(30004, 3110)));
-  ASSERT_TRUE(b.connect(rig.port(30004, 3110)));
+  ASSERT_TRUE(a.connect(rig.port(30004, 1910)));
+  ASSERT_TRUE(b.connect(rig.port(30004, 1910)));
   for (auto* c : {&a, &b}) {
     ASSERT_TRUE(c->send(rtde::write_request_protocol_version(c->out(), 2)));
     ASSERT_TRUE(c->expect(rtde::kRequestProtocolVersion, 1000));
@@ -96,12 +96,12 @@ TEST(UrEmulatorClients, TwoRtdeClientsCannotShareAnInput) {
 }
 
 TEST(UrEmulatorClients, AClientThatReconnectsAtOnceGetsIn) {
-  EmulatorTcpRig rig(3120, 0.0);
+  EmulatorTcpRig rig(1920, 0.0);
   ASSERT_TRUE(rig.listening);
   int served = 0;
   RawTcpClient c;
   for (int i = 0; i < 20; ++i) {
-    ASSERT_TRUE(c.connect(rig.port(29999, 3120)));
+    ASSERT_TRUE(c.connect(rig.port(29999, 1920)));
     served += c.recv_line(1000) == kGreeting ? 1 : 0;
     c.close();  // and at once again
   }
@@ -109,7 +109,7 @@ TEST(UrEmulatorClients, AClientThatReconnectsAtOnceGetsIn) {
   RawTcpClient p;
   int versions = 0;
   for (int i = 0; i < 20; ++i) {
-    ASSERT_TRUE(p.connect(rig.port(30001, 3120)));
+    ASSERT_TRUE(p.connect(rig.port(30001, 1920)));
     versions += got_version(p) ? 1 : 0;
     p.close();
   }
@@ -117,16 +117,16 @@ TEST(UrEmulatorClients, AClientThatReconnectsAtOnceGetsIn) {
 }
 
 TEST(UrEmulatorClients, IdleClientsOfAFullPortMakeRoom) {
-  EmulatorTcpRig rig(3130, 0.3);
+  EmulatorTcpRig rig(1930, 0.3);
   ASSERT_TRUE(rig.listening);
   std::vector<RawTcpClient> idle(EmulatorTcpRig::kSlots);
   for (auto& c : idle) {
-    ASSERT_TRUE(c.connect(rig.port(29999, 3130)));
+    ASSERT_TRUE(c.connect(rig.port(29999, 1930)));
     ASSERT_EQ(c.recv_line(1000), kGreeting);  // then it says nothing
   }
   RawTcpClient real;
   const auto t0 = Clock::now();
-  ASSERT_TRUE(real.connect(rig.port(29999, 3130)));
+  ASSERT_TRUE(real.connect(rig.port(29999, 1930)));
   EXPECT_EQ(real.recv_line(3000), kGreeting) << "idle clients kept a real one out";
   const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_LT(waited, 2.0);
@@ -136,10 +136,10 @@ TEST(UrEmulatorClients, IdleClientsOfAFullPortMakeRoom) {
 }
 
 TEST(UrEmulatorClients, ADashboardPipelineGetsEveryReply) {
-  EmulatorTcpRig rig(3140, 0.0);
+  EmulatorTcpRig rig(1940, 0.0);
   ASSERT_TRUE(rig.listening);
   RawTcpClient c;
-  ASSERT_TRUE(c.connect(rig.port(29999, 3140)));
+  ASSERT_TRUE(c.connect(rig.port(29999, 1940)));
   ASSERT_EQ(c.recv_line(1000), kGreeting);
   std::string batch;
   constexpr int kCommands = 1000;
@@ -165,7 +165,7 @@ TEST(UrEmulatorClients, ADashboardPipelineGetsEveryReply) {
 // reconnecting in a loop, while a well-formed RTDE client streams at 250 Hz (4 ms): the stream
 // keeps its rate.
 TEST(UrEmulatorClients, FloodsIdleClientsAndReconnectsDoNotStarveTheRtdeStream) {
-  constexpr int kOffset = 3150;
+  constexpr int kOffset = 1950;
   EmulatorTcpRig rig(kOffset, 0.0);
   ASSERT_TRUE(rig.listening);
   std::vector<RawTcpClient> idle;

@@ -20,7 +20,8 @@ using labmm::core::runtime::OpenStatus;
 using labmm::drivers::linux::TcpServerStream;
 using labmm::test::RawTcpClient;
 
-constexpr std::uint16_t kPort = 53200;
+// Below the ephemeral range (32768-60999), so no outgoing connection holds it.
+constexpr std::uint16_t kPort = 31000;
 
 // What the server read from its client (step_until collects it).
 std::string g_received;

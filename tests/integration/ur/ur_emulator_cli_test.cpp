@@ -25,21 +25,21 @@ labmm::test::ProcessResult run(const std::vector<std::string>& args) {
 }
 
 TEST(UrEmulatorCli, AHostNameResolves) {
-  const auto r = run({"--host", "localhost", "--port-offset", "3190", "--duration", "0.2"});
+  const auto r = run({"--host", "localhost", "--port-offset", "1960", "--duration", "0.2"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"listening\":true"), std::string::npos) << r.out;
 }
 
 TEST(UrEmulatorCli, AHostThatDoesNotResolveIsBadInputNamingTheOption) {
   const auto r =
-      run({"--host", "no-such-host.invalid", "--port-offset", "3191", "--duration", "0.2"});
+      run({"--host", "no-such-host.invalid", "--port-offset", "1961", "--duration", "0.2"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--host"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("errno 0"), std::string::npos) << r.err;
 }
 
 TEST(UrEmulatorCli, AnAddressNotOfThisMachineIsBadInput) {
-  const auto r = run({"--host", "192.0.2.1", "--port-offset", "3192", "--duration", "0.2"});
+  const auto r = run({"--host", "192.0.2.1", "--port-offset", "1962", "--duration", "0.2"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("192.0.2.1"), std::string::npos) << r.err;
 }
