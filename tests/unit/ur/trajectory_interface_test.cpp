@@ -328,4 +328,49 @@ TEST(TrajectoryStream, AStreamEndsWithItsResult) {
   EXPECT_NEAR(emu.model().q()[0], q_start + 0.10, 0.01);
 }
 
+// Over the emulated program: a point given by velocity and acceleration moves the arm along its
+// profile (no instant step, no protective stop) and ends with SUCCESS.
+TEST(TrajectoryStream, AVelocityPointOverTheProgramFollowsItsProfile) {
+  ProgramRig r;
+  ASSERT_EQ(r.emu.runner().state(), ExternalControlRunner::State::kRunning);
+  auto& rev = r.link.reverse.server();
+  auto& traj = r.link.trajectory.server();
+  auto forward = [&](control::TrajectoryAction action, int count) {
+    control::ReverseMessage m;
+    m.read_timeout_ms = 200;
+    m.mode = control::ControlMode::kForward;
+    m.values[0] = static_cast<double>(action);
+    m.values[1] = count;
+    std::array<std::byte, control::kReverseBytes> out{};
+    rev.write_some(std::span<const std::byte>(out).first(control::write_reverse(out, m)));
+  };
+  Joints target = r.emu.model().q();
+  const double start = target[0];
+  target[0] += 0.5;  // 0.5 rad at 0.5 rad/s, 1 rad/s²: 1.5 s
+  std::array<std::byte, control::kTrajectoryPointBytes> out{};
+  traj.write_some(std::span<const std::byte>(out).first(
+      control::write_trajectory_point(out, movej(target, 0.0, 0.5, 1.0))));
+  forward(control::TrajectoryAction::kStart, 1);
+  std::optional<std::int32_t> result;
+  int cycles = 0;
+  double halfway_q = 0.0;
+  for (; cycles < 2000 && !result; ++cycles) {
+    forward(control::TrajectoryAction::kNoop, 0);
+    r.cycle();
+    if (cycles == 375) {
+      halfway_q = r.emu.model().q()[0] - start;  // 0.75 s: mid-profile
+    }
+    std::array<std::byte, 4> in{};
+    if (traj.read_some(in).status == IoStatus::kOk) {
+      result = control::parse_result(in);
+    }
+  }
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(*result, static_cast<std::int32_t>(TrajectoryResult::kSuccess));
+  EXPECT_EQ(r.emu.model().protective_stops(), 0U);
+  EXPECT_NEAR(cycles * 0.002, 1.5, 0.05);
+  EXPECT_NEAR(halfway_q, 0.25, 0.02);
+  EXPECT_NEAR(r.emu.model().q()[0] - start, 0.5, 0.01);
+}
+
 }  // namespace
