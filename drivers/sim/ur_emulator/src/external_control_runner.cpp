@@ -48,8 +48,8 @@ void ExternalControlRunner::start(const ExternalControlParams& p, std::int64_t n
   deadline_ns_ = 0;
   rlen_ = tlen_ = clen_ = 0;
   mode_ = ControlMode::kIdle;
-  points_.clear();
-  traj_active_ = false;
+  traj_ = {};
+  script_ = {};
   halt_reason_.clear();
   servo_q_ = model_.q();
   servo_qd_ = {};
@@ -109,6 +109,9 @@ void ExternalControlRunner::connect_step(std::int64_t now_ns) {
 }
 
 void ExternalControlRunner::apply(const control::ReverseMessage& m) {
+  if (mode_ == ControlMode::kToolInContact && m.mode != ControlMode::kStopped) {
+    return;  // in contact the arm holds until tool-contact detection is ended
+  }
   const ControlMode prev = mode_;
   mode_ = m.mode;
   switch (m.mode) {
@@ -134,25 +137,27 @@ void ExternalControlRunner::apply(const control::ReverseMessage& m) {
     case ControlMode::kSpeedj:
       model_.speedj(m.values, 40.0);
       break;
-    case ControlMode::kForward:
-      if (static_cast<int>(m.values[0]) == static_cast<int>(control::TrajectoryAction::kStart)) {
-        points_expected_ = static_cast<std::int32_t>(m.values[1]);
-        if (!traj_active_) {
-          traj_active_ = true;
-          traj_t_ = 0.0;
-          traj_from_ = model_.q();
+    case ControlMode::kForward: {
+      const auto action = static_cast<int>(m.values[0]);
+      const auto count = static_cast<std::int32_t>(m.values[1]);
+      if (action == static_cast<int>(control::TrajectoryAction::kStart)) {
+        if (!traj_.active()) {
+          traj_.start(count, model_.q());
         }
-      } else if (static_cast<int>(m.values[0]) ==
-                     static_cast<int>(control::TrajectoryAction::kCancel) &&
-                 traj_active_) {
-        traj_active_ = false;
-        points_.clear();
-        model_.stopj(4.0);
-        std::array<std::byte, 4> out{};
-        control::write_result(out, static_cast<std::int32_t>(control::TrajectoryResult::kCanceled));
-        socks_[0]->write_some(out);
+      } else if (action == static_cast<int>(control::TrajectoryAction::kStreamStart)) {
+        if (!traj_.active()) {
+          traj_.stream_start(model_.q());
+        }
+      } else if (action == static_cast<int>(control::TrajectoryAction::kStreamEnd)) {
+        traj_.stream_end(count);
+      } else if (action == static_cast<int>(control::TrajectoryAction::kCancel)) {
+        if (const auto r = traj_.cancel()) {
+          model_.stopj(4.0);
+          send_result(*r);
+        }
       }
       break;
+    }
     case ControlMode::kIdle:
     case ControlMode::kUninitialized:
       if (prev != ControlMode::kIdle) {
@@ -212,7 +217,7 @@ void ExternalControlRunner::read_trajectory() {
     }
     tlen_ = 0;
     if (auto p = control::parse_trajectory_point(tbuf_)) {
-      points_.push_back(*p);
+      traj_.push(*p);
     }
   }
 }
@@ -227,39 +232,93 @@ void ExternalControlRunner::read_script_commands() {
       return;
     }
     clen_ = 0;
-    if (control::parse_script_command(cbuf_)) {
+    if (const auto c = control::parse_script_command(cbuf_)) {
       ++script_commands_;
+      apply(*c);
     }
   }
 }
 
-void ExternalControlRunner::run_trajectory(double dt) {
-  if (!traj_active_) {
+void ExternalControlRunner::apply(const control::ScriptCommand& c) {
+  // Command numbers and arguments as the external-control program reads them.
+  const auto& a = c.args;
+  std::array<std::byte, 4> out{};
+  switch (c.command) {
+    case 1:   // set_payload(mass, cog)
+    case 12:  // set_target_payload(mass, cog, inertia, transition time)
+      script_.payload_kg = a[0];
+      script_.payload_cog_m = {a[1], a[2], a[3]};
+      break;
+    case 10:  // set_tcp(p[...])
+      script_.tcp_offset = {a[0], a[1], a[2], a[3], a[4], a[5]};
+      break;
+    case 5:  // start tool contact detection
+      script_.tool_contact_armed = true;
+      break;
+    case 6:  // end tool contact detection: CANCELED unless contact was found
+      if (script_.tool_contact_armed && mode_ != ControlMode::kToolInContact) {
+        control::write_result(out, 1);
+        socks_[1]->write_some(out);
+      }
+      script_.tool_contact_armed = false;
+      if (mode_ == ControlMode::kToolInContact) {
+        mode_ = ControlMode::kIdle;
+      }
+      break;
+    case 0:  // zero_ftsensor: the emulated sensor reads 0 anyway
+      break;
+    case 3:
+      script_.force_mode = true;
+      notes_.emplace_back("force_mode accepted without effect (no contact forces emulated)");
+      break;
+    case 4:
+      script_.force_mode = false;
+      break;
+    default:
+      notes_.emplace_back("script command " + std::to_string(c.command) +
+                          " accepted without effect");
+      break;
+  }
+}
+
+void ExternalControlRunner::tool_contact_step() {
+  if (!script_.tool_contact_armed || mode_ == ControlMode::kToolInContact ||
+      !model_.tool_in_contact()) {
     return;
   }
-  if (points_.empty()) {
-    if (points_expected_ <= 0) {
-      traj_active_ = false;
-      ++trajectories_done_;
-      std::array<std::byte, 4> out{};
-      control::write_result(out, static_cast<std::int32_t>(control::TrajectoryResult::kSuccess));
-      socks_[0]->write_some(out);
-    }
-    return;  // waiting for points
+  // As the program: stop, leave the current motion, report SUCCESS on the script-command socket.
+  if (mode_ == ControlMode::kForward) {
+    (void)traj_.cancel();
   }
-  const auto& p = points_.front();
-  traj_t_ += dt;
-  const double u = p.duration_s > 0.0 ? std::min(1.0, traj_t_ / p.duration_s) : 1.0;
+  mode_ = ControlMode::kToolInContact;
+  model_.stopj(4.0);
+  std::array<std::byte, 4> out{};
+  control::write_result(out, 0);
+  socks_[1]->write_some(out);
+}
+
+void ExternalControlRunner::send_result(control::TrajectoryResult r) {
+  std::array<std::byte, 4> out{};
+  control::write_result(out, static_cast<std::int32_t>(r));
+  socks_[0]->write_some(out);
+  if (r == control::TrajectoryResult::kSuccess) {
+    ++trajectories_done_;
+  }
+}
+
+void ExternalControlRunner::run_trajectory(double dt) {
+  if (!traj_.active()) {
+    return;
+  }
   Joints q{};
-  for (std::size_t i = 0; i < 6; ++i) {
-    q[i] = traj_from_[i] + (p.target[i] - traj_from_[i]) * u;
+  const auto result = traj_.step(dt, q);
+  if (result == control::TrajectoryResult::kFailure) {
+    model_.stopj(4.0);  // as the program does before it reports the failure
+  } else {
+    model_.servoj(q, params_.lookahead_s, params_.gain);
   }
-  model_.servoj(q, params_.lookahead_s, params_.gain);
-  if (u >= 1.0) {
-    traj_from_ = p.target;
-    traj_t_ = 0.0;
-    points_.pop_front();
-    --points_expected_;
+  if (result) {
+    send_result(*result);
   }
 }
 
@@ -273,6 +332,7 @@ void ExternalControlRunner::step(std::int64_t now_ns, double dt, bool on_time) {
   }
   read_trajectory();
   read_script_commands();
+  tool_contact_step();
   const bool fresh_msg = read_reverse(now_ns);
   if (state_ != State::kRunning) {
     return;
