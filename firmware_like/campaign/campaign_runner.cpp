@@ -134,6 +134,15 @@ void add_unique(std::map<std::uint64_t, TrialRecord>& by_index, TrialRecord r,
   }
 }
 
+// A child ended by SIGTERM, SIGINT or SIGHUP that the campaign did not send (its own kills are
+// the timeout's SIGKILL and terminate_all's, whose results are dropped): a batch scheduler ending
+// the whole job (scancel, a time limit, pre-emption signal every process of it) or a terminal's
+// Ctrl-C on the group. That interrupts the campaign; it says nothing about the trial.
+bool ended_from_outside(const ChildResult& c) {
+  return c.spawned && !c.exited && !c.timed_out &&
+         (c.signal == SIGTERM || c.signal == SIGINT || c.signal == SIGHUP);
+}
+
 // What child_argv() asks `labmm sim` to run, for the fork server's in-process trial.
 mission::SimTrialOptions trial_options(const CampaignOptions& o, std::uint64_t seed) {
   mission::SimTrialOptions t;
@@ -261,6 +270,7 @@ int run_campaign(const CampaignOptions& o) {
       r.trial_seed = trial_seed(o.seed, c.tag);
       r.scenario = scenario_name;
       r.wall_time_s = c.wall_time_s;
+      if (c.peak_rss_mb > 0.0) r.peak_rss_mb = c.peak_rss_mb;
       if (c.success()) {
         std::string why;
         if (auto doc = parse_sim_result(c.out, r.trial_seed, why)) {
@@ -272,6 +282,9 @@ int run_campaign(const CampaignOptions& o) {
       } else if (c.exited && c.exit_code == 2 && !c.timed_out) {
         refused = one_line(c.err_tail);
         break;
+      } else if (ended_from_outside(c)) {
+        g_interrupted = 1;  // not the trial's outcome: it runs again on resume
+        continue;
       } else {
         r.reason = c.describe();
         const std::string tail = one_line(c.err_tail);
@@ -284,9 +297,11 @@ int run_campaign(const CampaignOptions& o) {
       done.emplace(r.trial, std::move(r));
     }
   }
-  // A signal after the last trial ended interrupts nothing.
-  const bool interrupted =
-      g_interrupted != 0 && !refused && (next < todo.size() || pool.running() > 0);
+  // A signal after the last trial was recorded interrupts nothing; a trial still running, not
+  // started, or ended from outside (not recorded) makes the run an interrupted one.
+  const bool all_recorded = std::all_of(wanted.begin(), wanted.end(),
+                                        [&done](std::uint64_t i) { return done.count(i) > 0; });
+  const bool interrupted = g_interrupted != 0 && !refused && !all_recorded;
   if (interrupted || refused) {
     pool.terminate_all(2.0);
     progress.finish(monotonic_s());
@@ -345,6 +360,7 @@ int run_campaign(const CampaignOptions& o) {
                      {"wall_time_s", wall_s},
                      {"jobs", o.jobs},
                      {"children", forked ? "fork" : "exec"},
+                     {"campaign_peak_rss_mb", self_peak_rss_mb()},
                      {"trials_per_min",
                       ran > 0 ? 60.0 * static_cast<double>(ran) / std::max(wall_s, 1e-9) : 0.0}}},
                    {"interrupted", interrupted},

@@ -10,6 +10,7 @@ json TrialRecord::to_json() const {
   json j = {
       {"trial", trial},       {"trial_seed", trial_seed},       {"campaign_seed", campaign_seed},
       {"scenario", scenario}, {"status", ok ? "ok" : "failed"}, {"wall_time_s", wall_time_s}};
+  if (peak_rss_mb) j["peak_rss_mb"] = *peak_rss_mb;
   if (ok) {
     j["result"] = result;
   } else {
@@ -48,6 +49,10 @@ std::optional<TrialRecord> TrialRecord::from_json(const json& j, std::string& er
             std::to_string(r.campaign_seed) + " has trial_seed " + std::to_string(r.trial_seed) +
             ", not " + std::to_string(campaign::trial_seed(r.campaign_seed, r.trial));
     return std::nullopt;
+  }
+  if (j.contains("peak_rss_mb")) {  // absent in logs written before it was measured
+    if (!need("peak_rss_mb", &json::is_number)) return std::nullopt;
+    r.peak_rss_mb = j["peak_rss_mb"].get<double>();
   }
   const std::string status = j["status"].get<std::string>();
   if (status == "ok") {
