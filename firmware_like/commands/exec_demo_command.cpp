@@ -4,7 +4,8 @@
 // step hook stands for the simulation's physics (1 ms steps). While it runs, the cores' stats
 // topics are printed to stderr; at the end, the per-task table (or, with --json, one document).
 // SIGINT/SIGTERM end the run early: the table of the frames run so far, "interrupted": true,
-// exit 1. Until the simulated mission exists, `./toolchain/dev demo` runs this.
+// then the process ends by that signal. Until the simulated mission exists, `./toolchain/dev demo`
+// runs this.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -169,6 +170,7 @@ int run_demo(const DemoOptions& o) {
   if (interrupted) {
     std::fprintf(stderr, "labmm exec-demo: interrupted (signal %d) after %.3f s simulated\n",
                  InterruptScope::signal_number(), sim_s);
+    InterruptScope::end_by_signal();
     return 1;
   }
   return 0;

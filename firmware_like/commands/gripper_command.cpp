@@ -10,7 +10,7 @@
 // gripper does not answer, reports a fault, is not activated, or an activation / motion timed
 // out: "error.kind" says which); 2 bad input or configuration (an argument out of range, a
 // device that cannot be opened). SIGINT/SIGTERM stop waiting: the status as it is then, with
-// "error.kind": "interrupted", exit 1.
+// "error.kind": "interrupted", then the process ends by that signal.
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -189,6 +189,7 @@ int run(const GripperCli& o, const std::string& action) {
     }
   }
   if (!ok) std::fprintf(stderr, "labmm gripper: %s\n", error_message.c_str());
+  if (interrupted) InterruptScope::end_by_signal();
   return ok ? 0 : 1;
 }
 

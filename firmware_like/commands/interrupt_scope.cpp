@@ -2,6 +2,8 @@
 
 #include <signal.h>
 
+#include <cstdio>
+
 namespace labmm::firmware {
 
 namespace {
@@ -39,6 +41,21 @@ int InterruptScope::signal_number() {
 
 const volatile std::sig_atomic_t* InterruptScope::flag() {
   return &g_interrupt_signal;
+}
+
+void InterruptScope::end_by_signal() {
+  const int signo = static_cast<int>(g_interrupt_signal);
+  if (signo == 0) return;
+  std::fflush(nullptr);
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  ::sigaction(signo, &dfl, nullptr);
+  sigset_t unblock;
+  sigemptyset(&unblock);
+  sigaddset(&unblock, signo);
+  ::sigprocmask(SIG_UNBLOCK, &unblock, nullptr);
+  ::raise(signo);
 }
 
 }  // namespace labmm::firmware

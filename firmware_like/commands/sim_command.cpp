@@ -4,9 +4,9 @@
 // the noise); with it, sample_trial(scenario, seed) draws the trial first (campaigns do).
 // Progress (the mission's events) goes to stderr; stdout holds the result: a readable summary,
 // or with --json exactly one JSON document. Exit 0 when the run completed (whatever the
-// outcome), 1 on an internal error or when SIGINT/SIGTERM stopped the run (the result of the
-// frames run so far is still printed, outcome "interrupted"), 2 on bad input (a bad scenario
-// file names the key).
+// outcome), 1 on an internal error, 2 on bad input (a bad scenario file names the key).
+// SIGINT/SIGTERM stop the run: the result of the frames run so far is printed (outcome
+// "interrupted"), then the process ends by that signal (interrupt_scope.hpp).
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -74,13 +74,15 @@ void add_sim_command(CLI::App& app, int& exit_code) {
     if (opt->json) {
       // The campaign's fork server runs this same function in its children.
       exit_code = mission::run_sim_trial_json(*opt, stdout, stderr);
+      if (exit_code == 1) InterruptScope::end_by_signal();  // the partial document is out
       return;
     }
     bool bad_input = false;
     try {
       const nlohmann::json j = mission::run_sim_trial(*opt, bad_input, stderr);
       print_summary(j);
-      exit_code = j.contains("interrupted") ? 1 : 0;
+      if (j.contains("interrupted")) InterruptScope::end_by_signal();
+      exit_code = 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "labmm sim: %s\n", e.what());
       exit_code = bad_input ? 2 : 1;

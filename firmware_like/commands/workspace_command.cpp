@@ -3,7 +3,7 @@
 // orientations the flange reaches per voxel), plotted as two sections: the vertical plane
 // through joint 1 (x–z at y = 0) and the horizontal plane at shoulder height (x–y at z = d1).
 // SIGINT/SIGTERM stop the sampling: the figures of what was sampled are printed with
-// "interrupted": true (and no --png), exit 1.
+// "interrupted": true (and no --png), then the process ends by that signal.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -175,6 +175,7 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
       if (interrupted) {
         std::fprintf(stderr, "labmm workspace: interrupted (signal %d); the figures are partial\n",
                      InterruptScope::signal_number());
+        InterruptScope::end_by_signal();
         exit_code = 1;
         return;
       }

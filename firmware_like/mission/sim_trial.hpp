@@ -29,7 +29,8 @@ nlohmann::json run_sim_trial(const SimTrialOptions& options, bool& bad_input, st
 
 // `labmm sim --json` for one trial, callable in-process (the campaign's fork server runs it in a
 // forked child): the §3 document as one line on `out`, the progress and any error on `err`.
-// Returns the command's exit code: 0 done, 1 internal error or interrupted, 2 bad input (a bad
+// Returns the command's exit code: 0 done, 1 internal error or interrupted (the
+// command then ends by the signal), 2 bad input (a bad
 // scenario). On an error `out` holds {"ok": false, "error": {"kind", "message"}} instead.
 int run_sim_trial_json(const SimTrialOptions& options, std::FILE* out, std::FILE* err);
 

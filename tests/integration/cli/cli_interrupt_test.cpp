@@ -1,7 +1,8 @@
-// SIGINT and SIGTERM against the long-running commands: each stops within a few seconds, exits 1
-// and writes its partial result ("interrupted": true; sim's outcome "interrupted"), with --json
-// as exactly one JSON document. Before, sim, exec-demo, workspace and gripper died of the
-// signal with nothing written.
+// SIGINT and SIGTERM against the long-running commands: each stops within a few seconds, writes
+// its partial result ("interrupted": true; sim's outcome "interrupted"), with --json as exactly one
+// JSON document, and then ends by the signal it got (so a campaign or a scheduler sees an
+// interrupted process). Before, sim, exec-demo, workspace and gripper died of the signal with
+// nothing written.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -36,7 +37,7 @@ Interrupted interrupt(Labmm& labmm, const std::vector<std::string>& args, const 
   r.run = labmm.finish(pid, 20s);
   r.stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(r.run.timed_out) << show(args) << " did not stop";
-  EXPECT_EQ(r.run.exit_code, 1) << show(args) << "\n" << r.run.err;
+  EXPECT_EQ(r.run.signal, signo) << show(args) << " exit " << r.run.exit_code << "\n" << r.run.err;
   EXPECT_LT(r.stop_s, 10.0) << show(args);
   return r;
 }

@@ -23,6 +23,7 @@ namespace labmm::test::cli {
 struct Run {
   int exit_code = -1;  // -1: killed (by the test's limit or a signal)
   bool timed_out = false;
+  int signal = 0;  // the signal that ended it (not the test's SIGKILL)
   std::string out;
   std::string err;
 };
@@ -72,6 +73,7 @@ class Labmm {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     if (!r.timed_out && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    if (!r.timed_out && WIFSIGNALED(status)) r.signal = WTERMSIG(status);
     r.out = read_text_file(out_path());
     r.err = read_text_file(err_path());
     return r;
