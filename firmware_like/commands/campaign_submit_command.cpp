@@ -14,6 +14,7 @@
 #include "campaign/campaign_runner.hpp"
 #include "campaign/slurm_submitter.hpp"
 #include "commands/commands.hpp"
+#include "commands/option_checks.hpp"
 #include "labmm/drivers/linux/process_runner.hpp"
 
 namespace labmm::firmware {
@@ -86,9 +87,13 @@ void add_campaign_submit_command(CLI::App& campaign, int& exit_code) {
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
-  auto* trials = cmd->add_option("--trials", opt->trials, "Number of trials in the campaign");
-  auto* seed = cmd->add_option("--seed", opt->seed, "Campaign seed S (trial i: see docs)");
-  auto* shards = cmd->add_option("--shards", opt->shards, "Number of shards (array tasks) K");
+  // The numbers as `labmm campaign` checks them (-1 refused, not wrapped; NaN refused).
+  auto* trials = cmd->add_option("--trials", opt->trials, "Number of trials in the campaign")
+                     ->check(option_checks::whole_in(1, 1'000'000));
+  auto* seed = cmd->add_option("--seed", opt->seed, "Campaign seed S (trial i: see docs)")
+                   ->check(option_checks::whole_in(0, UINT64_MAX));
+  auto* shards = cmd->add_option("--shards", opt->shards, "Number of shards (array tasks) K")
+                     ->check(option_checks::whole_in(1, 1'000'000));
   cmd->add_option("--out", opt->out,
                   "Campaign directory: shards/<I>/ per task, slurm/ scripts and logs, the merged "
                   "summary (default campaign-<seed>)");
@@ -97,7 +102,7 @@ void add_campaign_submit_command(CLI::App& campaign, int& exit_code) {
       ->check(at_least(1));
   cmd->add_option("--trial-timeout", opt->trial_timeout_s,
                   "Wall seconds before a trial's child is killed (recorded as failed)")
-      ->check(CLI::PositiveNumber)
+      ->check(option_checks::finite_above(0.0, 604800.0))
       ->capture_default_str();
   cmd->add_option("--cpus-per-task", opt->cpus_per_task,
                   "CPUs of each task (sbatch --cpus-per-task), also its --jobs")

@@ -98,7 +98,7 @@ void add_ur_emulator_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0, 65535));
   cmd->add_option("--idle-timeout", opt->idle_timeout_s,
                   "Seconds after which an idle client of a full port is closed (0: never)")
-      ->check(CLI::Range(0.0, 86400.0))
+      ->check(option_checks::finite_in(0.0, 86400.0))
       ->capture_default_str();
   cmd->callback([opt, &exit_code] {
     const auto port = [&](int base) { return static_cast<std::uint16_t>(base + opt->port_offset); };

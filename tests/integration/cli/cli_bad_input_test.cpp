@@ -69,7 +69,7 @@ TEST(CliBadInput, NumbersThatWrappedOrPassedAsNanExitTwoNamingTheOption) {
   const std::string out = (labmm.dir() / "c").string();
   const std::vector<Case> cases = {
       {{"campaign", "--trials", "-1", "--seed", "1", "--out", out}, 2, "--trials"},
-      {{"campaign", "--merge", out, "--trials", "-1"}, 2, "--trials"},
+      {{"campaign", "--merge", out, "--trials", "-1", "--out", out + "-m"}, 2, "--trials"},
       {{"campaign", "--trials", "3", "--seed", "1", "--jobs", "-1", "--out", out}, 2, "--jobs"},
       {{"campaign", "--trials", "3", "--seed", "-1", "--out", out}, 2, "--seed"},
       {{"campaign", "--trials", "3", "--seed", "18446744073709551616", "--out", out}, 2, "--seed"},

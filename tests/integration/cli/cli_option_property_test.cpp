@@ -59,6 +59,15 @@ std::vector<OptionSpec> options() {
   campaign_seed.insert(campaign_seed.end(), {"--trials", "1"});
   std::vector<std::string> campaign_both = campaign_trials;
   campaign_both.insert(campaign_both.end(), {"--trials", "1"});
+  // `campaign submit`: everything else valid, so a value let through reaches sbatch's absence
+  // (exit 1) or another message, and the case fails.
+  const std::vector<std::string> submit = {"campaign",     "submit", "--child-command",
+                                           "/nonexistent", "--out",  "/nonexistent/submit"};
+  const auto submit_with = [&submit](std::vector<std::string> more) {
+    std::vector<std::string> a = submit;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
   return {
       {{"exec-demo", "--speed", "0"}, "--duration", Kind::kReal, 0.002, 86400.0},
       {{"exec-demo", "--duration", "0.01"}, "--speed", Kind::kReal, 0.0, 1e6},
@@ -70,6 +79,11 @@ std::vector<OptionSpec> options() {
       {campaign_both, "--jobs", Kind::kWhole, 1.0, 1024.0},
       {campaign_both, "--duration", Kind::kReal, 0.0, 86400.0},
       {campaign_both, "--trial-timeout", Kind::kReal, 0.0, 604800.0},
+      {submit_with({"--seed", "1", "--shards", "1"}), "--trials", Kind::kWhole, 1.0, 1e6},
+      {submit_with({"--trials", "1", "--shards", "1"}), "--seed", Kind::kWhole, 0.0, kU64},
+      {submit_with({"--trials", "1", "--seed", "1"}), "--shards", Kind::kWhole, 1.0, 1e6},
+      {submit_with({"--trials", "1", "--seed", "1", "--shards", "1"}), "--trial-timeout",
+       Kind::kReal, 0.0, 604800.0},
       {{"run", "--config", "/nonexistent/robot.yaml"}, "--duration", Kind::kReal, 0.0, 86400.0},
       {{"ur-emulator", "--port-offset", "20000"}, "--duration", Kind::kReal, 0.0, 1e7, {}, false},
       {{"ur-emulator", "--duration", "0.01"},
@@ -77,6 +91,13 @@ std::vector<OptionSpec> options() {
        Kind::kWhole,
        0.0,
        65535.0,
+       {},
+       false},
+      {{"ur-emulator", "--duration", "0.01", "--port-offset", "20000"},
+       "--idle-timeout",
+       Kind::kReal,
+       0.0,
+       86400.0,
        {},
        false},
       {{"ur-emulator", "--duration", "0.01", "--port-offset", "20000"},
