@@ -23,6 +23,7 @@
 #include "labmm/drivers/linux/socketcan_port.hpp"
 #include "labmm/drivers/linux/socketpair_can_port.hpp"
 #include "labmm/drivers/linux/tcp_client_stream.hpp"
+#include "labmm/drivers/linux/tcp_listener.hpp"
 #include "labmm/drivers/linux/tcp_server_stream.hpp"
 #include "labmm/drivers/linux/v4l2_depth_capture.hpp"
 #include "labmm/drivers/sim/hande/hande_server_thread.hpp"
@@ -179,6 +180,11 @@ void RunBackends::open_arm(const config::RobotArmConfig& arm) {
     if (s == nullptr) continue;
     const rt::OpenStatus st = s->open_step();  // binds and listens now, so a taken port fails here
     if (st == rt::OpenStatus::kUnreachable) {
+      // accept_from defaults to the arm's host: a host that does not resolve is the arm's fault.
+      std::uint32_t addr_be = 0;
+      if (arm.accept_from == arm.host && !lx::resolve_ipv4(arm.host, addr_be)) {
+        throw DeviceError("robot.arm.host: '" + arm.host + "' cannot be resolved (no such host)");
+      }
       throw DeviceError("robot.arm.listen_host / accept_from: '" + arm.listen_host + "' / '" +
                         arm.accept_from + "' do not resolve to IPv4 addresses");
     }
