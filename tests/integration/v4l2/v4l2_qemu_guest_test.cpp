@@ -87,7 +87,9 @@ TEST(V4l2OnVivid, CapturesTheTestPatternInSequenceWithMonotonicStamps) {
   ASSERT_TRUE(cap.open()) << cap.error();
   const int frames = static_cast<int>(labmm::test::case_count(60));
   std::vector<std::int64_t> stamps;
-  std::uint32_t first_sequence = 0;
+  std::vector<std::uint32_t> sequences;
+  std::uint32_t last_sequence = 0;
+  std::uint64_t gaps_seen = 0;
   std::vector<std::uint16_t> first_bars;
   for (int i = 0; i < frames; ++i) {
     lx::V4l2DepthFrame f;
@@ -104,12 +106,16 @@ TEST(V4l2OnVivid, CapturesTheTestPatternInSequenceWithMonotonicStamps) {
     EXPECT_FALSE(f.start_of_exposure);
     EXPECT_LE(f.stamp_ns, now + static_cast<std::int64_t>(1e9 / kFps)) << "frame " << i;
     EXPECT_GT(f.stamp_ns, now - 1'000'000'000) << "frame " << i;
-    if (i == 0) {
-      first_sequence = f.sequence;
-    } else {
-      EXPECT_EQ(f.sequence, first_sequence + static_cast<std::uint32_t>(i)) << "frame " << i;
+    // vivid skips sequence numbers when the guest is too slow to queue a buffer in time (its
+    // timing, which a loaded host sets); the code's part is to keep the driver's numbers, never
+    // repeat or reorder a frame, and count every gap, which the capture's stats must match.
+    if (i > 0) {
+      ASSERT_GT(f.sequence, last_sequence) << "frame " << i;
+      gaps_seen += f.sequence - last_sequence - 1;
       EXPECT_GT(f.stamp_ns, stamps.back()) << "frame " << i;
     }
+    last_sequence = f.sequence;
+    sequences.push_back(f.sequence);
     stamps.push_back(f.stamp_ns);
 
     // vivid's pattern, not an empty buffer: 75 % colour bars, luma falling from white to
@@ -130,10 +136,14 @@ TEST(V4l2OnVivid, CapturesTheTestPatternInSequenceWithMonotonicStamps) {
     EXPECT_EQ(bars, first_bars) << "frame " << i;
   }
   EXPECT_EQ(cap.stats().frames, static_cast<std::uint64_t>(frames));
-  EXPECT_EQ(cap.stats().sequence_gaps, 0u);
-  // The driver's frame interval: the median of the stamp differences is 1/25 s.
+  EXPECT_EQ(cap.stats().sequence_gaps, gaps_seen);
+  std::printf("vivid: %llu frames skipped by the driver in %d\n",
+              static_cast<unsigned long long>(gaps_seen), frames);
+  // The driver's frame interval: the median of the stamp differences per sequence step is 1/25 s.
   std::vector<std::int64_t> dt;
-  for (std::size_t i = 1; i < stamps.size(); ++i) dt.push_back(stamps[i] - stamps[i - 1]);
+  for (std::size_t i = 1; i < stamps.size(); ++i) {
+    dt.push_back((stamps[i] - stamps[i - 1]) / (sequences[i] - sequences[i - 1]));
+  }
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
   const double median_ms = static_cast<double>(dt[dt.size() / 2]) / 1e6;
   std::printf("vivid: %d frames, median interval %.3f ms\n", frames, median_ms);
@@ -145,12 +155,17 @@ TEST(V4l2OnVivid, TheFrameRateAskedForIsTheOneDelivered) {
   ASSERT_TRUE(cap.open()) << cap.error();
   EXPECT_NEAR(cap.fps(), 15.0, 1e-6);
   std::vector<std::int64_t> stamps;
+  std::vector<std::uint32_t> sequences;
   for (int i = 0; i < 6; ++i) {
     lx::V4l2DepthFrame f;
     ASSERT_EQ(cap.next(f, 2000), lx::V4l2Status::kOk) << cap.error();
     stamps.push_back(f.stamp_ns);
+    sequences.push_back(f.sequence);
   }
-  const double mean_ms = static_cast<double>(stamps.back() - stamps.front()) / 5.0 / 1e6;
+  // Per sequence step: frames vivid skipped while the guest was slow are not intervals.
+  ASSERT_GT(sequences.back(), sequences.front());
+  const double mean_ms = static_cast<double>(stamps.back() - stamps.front()) /
+                         (sequences.back() - sequences.front()) / 1e6;
   EXPECT_NEAR(mean_ms, 1000.0 / 15.0, 1000.0 / 15.0 * 0.1);
 }
 
