@@ -111,7 +111,7 @@ int run_demo(const DemoOptions& o) {
     done += n;
     for (auto& r : stats) {
       rt::ExecStatsMsg m;
-      if (r.updated() && r.read(m)) print_live(table, m);
+      if (r.update(m)) print_live(table, m);
     }
     if (o.speed > 0) {
       const auto sim = std::chrono::nanoseconds(static_cast<std::int64_t>(

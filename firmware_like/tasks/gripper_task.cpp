@@ -5,7 +5,7 @@ namespace labmm::firmware {
 namespace rt = core::runtime;
 
 GripperTask::GripperTask(drivers::gripper::HandeDriver& driver,
-                         rt::Latest<rt::GripperCommandMsg>& gripper_command,
+                         const rt::Latest<rt::GripperCommandMsg>& gripper_command,
                          rt::Latest<rt::GripperStatusMsg>& gripper_status)
     : driver_(driver),
       gripper_command_(gripper_command),
@@ -13,11 +13,8 @@ GripperTask::GripperTask(drivers::gripper::HandeDriver& driver,
 
 void GripperTask::step(const rt::Tick& tick) {
   rt::GripperCommandMsg command;
-  // A command is applied once: the topic holds the latest value, re-read every release.
-  if (gripper_command_.read(tick, command) && gripper_command_.generation() > applied_generation_) {
-    applied_generation_ = gripper_command_.generation();
-    if (!driver_.apply(command)) ++refused_;
-  }
+  // A command is applied once: the topic holds the latest value; update() gives it only once.
+  if (gripper_command_.update(tick, command) && !driver_.apply(command)) ++refused_;
   driver_.step(tick.release_ns);
   gripper_status_.publish(tick, driver_.status());
 }

@@ -18,7 +18,7 @@ namespace labmm::firmware {
 class GripperTask final : public core::runtime::CyclicTask {
  public:
   GripperTask(drivers::gripper::HandeDriver& driver,
-              core::runtime::Latest<core::runtime::GripperCommandMsg>& gripper_command,
+              const core::runtime::Latest<core::runtime::GripperCommandMsg>& gripper_command,
               core::runtime::Latest<core::runtime::GripperStatusMsg>& gripper_status);
 
   void step(const core::runtime::Tick& tick) override;
@@ -30,7 +30,6 @@ class GripperTask final : public core::runtime::CyclicTask {
   drivers::gripper::HandeDriver& driver_;
   core::runtime::LatestReader<core::runtime::GripperCommandMsg> gripper_command_;
   core::runtime::LatestWriter<core::runtime::GripperStatusMsg> gripper_status_;
-  std::uint64_t applied_generation_ = 0;
   std::uint64_t refused_ = 0;
 };
 

@@ -38,6 +38,53 @@ rt::Tick tick_at(std::uint64_t frame) {
 }
 }  // namespace
 
+TEST(Latest, UpdateCopiesOnlyAValueNotSeenBefore) {
+  rt::Latest<Sample> topic("gripper_command");
+  rt::LatestWriter<Sample> writer(topic, "mission");
+  rt::LatestReader<Sample> reader(topic);
+  Sample s = make(99);
+  EXPECT_FALSE(reader.update(s));  // nothing published
+  EXPECT_EQ(s.seq, 99U);           // and out untouched
+
+  writer.publish_now(make(1));
+  ASSERT_TRUE(reader.update(s));
+  EXPECT_EQ(s.seq, 1U);
+  s = make(99);
+  EXPECT_FALSE(reader.update(s));  // the same value again is not new
+  EXPECT_EQ(s.seq, 99U);
+  Sample again;
+  EXPECT_TRUE(reader.read(again));  // read() still copies it
+  EXPECT_FALSE(reader.update(s));   // and a read value counts as seen
+
+  for (std::uint64_t i = 2; i <= 3; ++i) writer.publish_now(make(i));
+  ASSERT_TRUE(reader.update(s));
+  EXPECT_EQ(s.seq, 3U);
+  EXPECT_EQ(reader.lost(), 1U);  // value 2 was never copied
+  EXPECT_FALSE(reader.update(s));
+}
+
+TEST(Latest, UpdateAtATickWaitsUntilTheValueIsVisible) {
+  rt::Latest<Sample> topic("object_in_base");
+  rt::LatestWriter<Sample> writer(topic, "perception");
+  rt::LatestReader<Sample> reader(topic);
+  rt::Tick producer = tick_at(10);
+  producer.period_frames = 5;  // visible from frame 15
+  writer.publish(producer, make(1));
+  Sample s = make(99);
+  EXPECT_FALSE(reader.update(tick_at(12), s));  // published, not visible yet: not new
+  EXPECT_EQ(s.seq, 99U);
+  ASSERT_TRUE(reader.update(tick_at(15), s));
+  EXPECT_EQ(s.seq, 1U);
+  EXPECT_FALSE(reader.update(tick_at(16), s));  // seen
+  producer = tick_at(15);
+  producer.period_frames = 5;
+  writer.publish(producer, make(2));            // visible from 20
+  EXPECT_FALSE(reader.update(tick_at(19), s));  // only the old value is visible, and seen
+  EXPECT_EQ(s.seq, 1U);
+  ASSERT_TRUE(reader.update(tick_at(20), s));
+  EXPECT_EQ(s.seq, 2U);
+}
+
 TEST(Latest, GenerationsUpdatedAndLost) {
   rt::Latest<Sample> topic("arm_state");
   rt::LatestWriter<Sample> writer(topic, "arm");

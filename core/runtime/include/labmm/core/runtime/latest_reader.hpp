@@ -2,6 +2,8 @@
 // LatestReader<T, H>: one reader's view of a Latest topic. It remembers the generation it last
 // copied, so it can say whether the topic has news (updated()) and how many values it never saw
 // (lost() for the last read, total_lost() since wiring) — PX4's uORB generation check.
+// update() is PX4's Subscription::update: it copies only a value not seen before, so a caller
+// never keeps its own "last generation" to tell a new value from the one it already has.
 // A task keeps one as a member named after the topic; reading never blocks or allocates.
 #include <cstdint>
 
@@ -25,6 +27,28 @@ class LatestReader {
   // result is the same whichever core ran first. Returns true if a value was copied.
   bool read(const Tick& tick, T& out) noexcept {
     return account(topic_->read_as_of(tick.frame, out));
+  }
+
+  // Copies the newest value only if it is one this reader has not copied before; true then.
+  // `out` is left untouched when false (nothing published, or nothing new).
+  bool update(T& out) noexcept {
+    if (!updated()) return false;
+    T value;
+    const std::uint64_t before = seen_;
+    if (!read(value) || seen_ == before) return false;
+    out = value;
+    return true;
+  }
+
+  // The same at this release's frame (LET): true only for a value visible at tick.frame that this
+  // reader has not copied before. A value published but not yet visible is not new yet.
+  bool update(const Tick& tick, T& out) noexcept {
+    if (!updated()) return false;
+    T value;
+    const std::uint64_t before = seen_;
+    if (!read(tick, value) || seen_ == before) return false;
+    out = value;
+    return true;
   }
 
   std::uint64_t generation() const noexcept { return seen_; }  // of the value last copied
