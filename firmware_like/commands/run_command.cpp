@@ -25,6 +25,7 @@
 #include "labmm/drivers/linux/wall_clock_executive.hpp"
 #include "mission/mission_logic.hpp"
 #include "wiring/mission_system.hpp"
+#include "wiring/task_stats_report.hpp"
 
 namespace labmm::firmware {
 
@@ -230,6 +231,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
                                 {"position", gripper_view->position},
                                 {"opening_m", gripper_view->opening_m}};
     }
+    j["tasks"] = task_stats_json(system.table(), exec);
+    print_task_stats(stderr, "labmm run", j["tasks"]);
     if (opt->json) std::printf("%s\n", j.dump().c_str());
     std::fprintf(stderr, "labmm run: outcome %s, hash %s\n",
                  j["outcome"].get<std::string>().c_str(), system.hash_hex().c_str());

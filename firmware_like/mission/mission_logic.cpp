@@ -54,6 +54,10 @@ const char* to_string(MissionState s) {
       return "aborted";
     case MissionState::kTimeout:
       return "timeout";
+    case MissionState::kArmFault:
+      return "arm_fault";
+    case MissionState::kBaseFault:
+      return "base_fault";
   }
   return "?";
 }
@@ -114,6 +118,20 @@ const char* to_string(MissionReason r) {
       return "retreated";
     case MissionReason::kArmFault:
       return "arm_fault";
+    case MissionReason::kArmDisconnected:
+      return "arm_disconnected";
+    case MissionReason::kArmProgramStopped:
+      return "arm_program_stopped";
+    case MissionReason::kBaseEstop:
+      return "base_estop";
+    case MissionReason::kBaseBusOff:
+      return "base_bus_off";
+    case MissionReason::kBaseStaleFeedback:
+      return "base_stale_feedback";
+    case MissionReason::kBaseLinkDown:
+      return "base_link_down";
+    case MissionReason::kBaseDriveFault:
+      return "base_drive_fault";
   }
   return "?";
 }
@@ -234,6 +252,45 @@ void MissionLogic::gripper(rt::GripperCommandKind kind, double opening_m, std::i
   gripper_new_ = true;
 }
 
+rt::MissionReason MissionLogic::arm_fault(const MissionInputs& in) const {
+  const rt::ArmEventsMsg& e = in.arm_events;
+  const rt::ArmEventsMsg& e0 = arm_events_at_start_;
+  if (e.protective_stops > e0.protective_stops || e.emergency_stops > e0.emergency_stops) {
+    return MissionReason::kProtectiveStop;  // even one too short for the 10 Hz state to show
+  }
+  if (e.program_stops > e0.program_stops) return MissionReason::kArmProgramStopped;
+  if (e.disconnects > e0.disconnects) return MissionReason::kArmDisconnected;
+  return MissionReason::kStart;
+}
+
+rt::MissionReason MissionLogic::base_fault(const MissionInputs& in) {
+  if (!in.have_base) return MissionReason::kStart;
+  const rt::BaseStateMsg& b = in.base;
+  if (!base_running_seen_) {
+    // Start-up (configuring the drives) is not a fault; from the first running state on, a
+    // stop is, and so is any fault counted since (a bus-off shorter than a mission release).
+    if (b.mode != rt::BaseMode::kRunning) return MissionReason::kStart;
+    base_running_seen_ = true;
+    base_when_running_ = b;
+  }
+  const rt::BaseStateMsg& b0 = base_when_running_;
+  if (b.mode == rt::BaseMode::kEstop || (b.faults & rt::kBaseFaultEstop) != 0) {
+    return MissionReason::kBaseEstop;
+  }
+  if (b.mode == rt::BaseMode::kBusOff || b.bus_offs > b0.bus_offs)
+    return MissionReason::kBaseBusOff;
+  if (b.mode == rt::BaseMode::kLinkDown || b.link_downs > b0.link_downs) {
+    return MissionReason::kBaseLinkDown;
+  }
+  if (b.mode == rt::BaseMode::kStaleFeedback || b.stale_faults > b0.stale_faults) {
+    return MissionReason::kBaseStaleFeedback;
+  }
+  if (b.mode == rt::BaseMode::kFault || (b.faults & rt::kBaseFaultDrive) != 0) {
+    return MissionReason::kBaseDriveFault;
+  }
+  return MissionReason::kStart;
+}
+
 void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
   const std::int64_t now = in.now_ns;
   const double dt_s = started_ ? static_cast<double>(now - last_ns_) * 1e-9 : 0.0;
@@ -242,6 +299,7 @@ void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
   if (!started_) {
     started_ = true;
     start_ns_ = now;
+    arm_events_at_start_ = in.arm_events;
     state_since_ns_ = now;
     last_seen_ns_ = now;
     enter(options_.drive_base ? MissionState::kNavigate : MissionState::kSearch,
@@ -257,13 +315,20 @@ void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
   }
 
   // Conditions that end the mission from any running state, most severe first.
+  const MissionReason arm_reason = arm_fault(in);
+  const MissionReason base_reason = base_fault(in);
   if (!finished()) {
     if (in.op.abort) {
       enter(MissionState::kAborted, MissionReason::kOperatorAbort, now);
-    } else if (in.have_arm && (in.arm.safety_mode == rt::ArmSafetyMode::kProtectiveStop ||
-                               in.arm.safety_mode == rt::ArmSafetyMode::kSystemEmergencyStop ||
-                               in.arm.safety_mode == rt::ArmSafetyMode::kRobotEmergencyStop)) {
+    } else if ((in.have_arm && (in.arm.safety_mode == rt::ArmSafetyMode::kProtectiveStop ||
+                                in.arm.safety_mode == rt::ArmSafetyMode::kSystemEmergencyStop ||
+                                in.arm.safety_mode == rt::ArmSafetyMode::kRobotEmergencyStop)) ||
+               arm_reason == MissionReason::kProtectiveStop) {
       enter(MissionState::kProtectiveStop, MissionReason::kProtectiveStop, now);
+    } else if (arm_reason != MissionReason::kStart) {
+      enter(MissionState::kArmFault, arm_reason, now);
+    } else if (base_reason != MissionReason::kStart) {
+      enter(MissionState::kBaseFault, base_reason, now);
     } else if (static_cast<double>(now - start_ns_) * 1e-9 > options_.timeout_s) {
       enter(MissionState::kTimeout, MissionReason::kTimeout, now);
     }
@@ -440,6 +505,9 @@ void MissionLogic::step(const MissionInputs& in, MissionOutputs& out) {
   out.gripper_new = gripper_new_;
   out.base = base_;
   out.base.stamp_ns = now;
+  out.base_safety.stamp_ns = now;
+  out.base_safety.estop_pressed = in.op.estop_pressed;
+  out.base_safety.enable_requests = in.op.enable_requests;
   out.status.stamp_ns = now;
   out.status.state = state_;
   out.status.reason = reason_;

@@ -2,7 +2,7 @@
 // The mission's state machine, as a pure function of its inputs (the mission task reads them
 // from the topics at each 10 Hz release and publishes the outputs): no I/O, no clock, so the
 // unit tests drive it with fake inputs through every path (lost object, unreachable grasp,
-// planning failure, protective stop, operator abort, timeout).
+// planning failure, protective stop, operator abort, timeout, arm and base faults).
 //
 //   navigate → search → detect → track (follow at a stand-off) → choose grasp (once still)
 //   → plan (to the pre-grasp joints) → approach (plan, then straight in) → close → lift
@@ -16,6 +16,7 @@
 #include "labmm/core/robot/dh_model.hpp"
 #include "labmm/core/robot/frames.hpp"
 #include "labmm/core/runtime/messages/arm_msgs.hpp"
+#include "labmm/core/runtime/messages/base_msgs.hpp"
 #include "labmm/core/runtime/messages/grasp_msgs.hpp"
 #include "labmm/core/runtime/messages/gripper_msgs.hpp"
 #include "labmm/core/runtime/messages/mission_msgs.hpp"
@@ -36,6 +37,9 @@ struct MissionInputs {
   core::runtime::GripperStatusMsg gripper{};
   core::runtime::BaseNavStatusMsg nav{};
   core::runtime::OperatorMsg op{};
+  bool have_base = false;
+  core::runtime::BaseStateMsg base{};
+  core::runtime::ArmEventsMsg arm_events{};
 };
 
 struct MissionOutputs {
@@ -44,6 +48,7 @@ struct MissionOutputs {
   core::runtime::GripperCommandMsg gripper{};
   bool gripper_new = false;  // publish the gripper command only then: each one is applied once
   core::runtime::BaseGoalMsg base{};
+  core::runtime::BaseSafetyMsg base_safety{};  // the operator's e-stop and re-enable, forwarded
   core::runtime::MissionStatusMsg status{};
 };
 
@@ -82,6 +87,10 @@ class MissionLogic {
   void request(core::runtime::PlanningKind kind, const MissionInputs& in);
   void gripper(core::runtime::GripperCommandKind kind, double opening_m, std::int64_t now_ns);
   bool settled_over_object(const MissionInputs& in) const;
+  // A fault of the arm's driver or of the base since the mission started: the reason, or kStart
+  // for none. Faults hold the mission (a terminal state) rather than drive on through them.
+  core::runtime::MissionReason arm_fault(const MissionInputs& in) const;
+  core::runtime::MissionReason base_fault(const MissionInputs& in);
   bool arm_done(const MissionInputs& in) const {
     return in.progress.seq == arm_.seq && in.progress.reached;
   }
@@ -117,6 +126,9 @@ class MissionLogic {
   core::runtime::GripperCommandMsg gripper_{};
   bool gripper_new_ = false;
   core::runtime::BaseGoalMsg base_{};
+  core::runtime::ArmEventsMsg arm_events_at_start_{};
+  bool base_running_seen_ = false;
+  core::runtime::BaseStateMsg base_when_running_{};  // its fault counters when first running
 
   std::array<core::runtime::MissionEventMsg, kMaxEvents> events_{};
   std::size_t event_count_ = 0;

@@ -5,6 +5,7 @@
 
 #include "config/config_error.hpp"
 #include "config/scenario_file.hpp"
+#include "labmm/core/runtime/latest_reader.hpp"
 #include "labmm/core/runtime/virtual_executive.hpp"
 #include "labmm/drivers/linux/monotonic_clock.hpp"
 #include "labmm/drivers/sim/world/sim_cell.hpp"
@@ -12,6 +13,7 @@
 #include "mission/trial_scorer.hpp"
 #include "tasks/template_feature_cache.hpp"
 #include "wiring/mission_system.hpp"
+#include "wiring/task_stats_report.hpp"
 
 namespace labmm::firmware::mission {
 
@@ -129,7 +131,7 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
   rt::MissionStatusMsg status;
   rt::GripperStatusMsg gripper;
   rt::ObjectPoseMsg pose;
-  std::uint64_t pose_generation = 0;
+  rt::LatestReader<rt::ObjectPoseMsg> pose_reader(system.object_pose_topic());
   std::uint64_t rendered = cell.frames_rendered();
   std::size_t printed_events = 0;
   const auto frames = static_cast<std::uint64_t>(std::llround(duration_s / kFrameS));
@@ -139,16 +141,13 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
   std::uint64_t tail = 0;
   for (; f < frames && tail < 25; ++f) {
     exec.run_frames(1);
+    if (opt.each_frame) opt.each_frame(static_cast<double>(f + 1) * kFrameS, cell, system);
     if (cell.frames_rendered() != rendered) {
       rendered = cell.frames_rendered();
       scorer.on_frame_rendered(rendered, cell.truth());
     }
     system.mission_status_topic().read(status);
-    const rt::LatestRead r = system.object_pose_topic().read(pose);
-    if (r.generation != pose_generation) {
-      pose_generation = r.generation;
-      scorer.on_pose(pose, status.state);
-    }
+    if (pose_reader.update(pose)) scorer.on_pose(pose, status.state);
     system.gripper_status_topic().read(gripper);
     scorer.on_tick(cell.truth(), gripper.holding, kFrameS);
     if (system.event_count() != printed_events) {
@@ -195,7 +194,8 @@ nlohmann::json run_sim_trial(const SimTrialOptions& opt, bool& bad_input, std::F
             {"tracking_ok_frames", s.tracking_ok_frames},
             {"pose_error_mm", s.pose_error_mm},
             {"latency_ms", system.perception_latencies_ms()}}},
-          {"events", events}};
+          {"events", events},
+          {"tasks", task_stats_json(system.table(), exec)}};
 }
 
 }  // namespace labmm::firmware::mission

@@ -5,10 +5,23 @@
 // (trial_scorer.hpp). Returns the §3 JSON document. In-process, so tests call it directly.
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+namespace labmm::drivers::sim::world {
+class SimCell;
+}
+namespace labmm::firmware {
+class MissionSystem;
+}
+
 namespace labmm::firmware::mission {
+
+// Called after every executive frame with the simulated time: a test injects faults here (the
+// simulated drives', the emulator's, the operator's).
+using SimTrialHook =
+    std::function<void(double t_s, drivers::sim::world::SimCell& cell, MissionSystem& system)>;
 
 struct SimTrialOptions {
   std::string scenario;  // YAML file; empty: the embedded default scene
@@ -17,6 +30,7 @@ struct SimTrialOptions {
   double duration_s = 0.0;  // 0: the scenario's
   bool randomize = false;   // sample_trial(scenario, seed) first
   bool json = false;        // (the command's output format; unused by the trial itself)
+  SimTrialHook each_frame;  // empty: none
 };
 
 // Throws config::ConfigError for a bad scenario (bad_input set) and std::exception otherwise.

@@ -18,12 +18,13 @@ using mission::to_row_major;
 
 ArmTask::ArmTask(drivers::ur::UrDriver& driver, const robot::ArmModel& model,
                  const ArmCommandTopic& arm_command, ArmStateTopic& arm_state,
-                 ArmProgressTopic& arm_progress, ArmTaskLimits limits)
+                 ArmProgressTopic& arm_progress, ArmEventsTopic& arm_events, ArmTaskLimits limits)
     : driver_(driver),
       model_(model),
       arm_command_(arm_command),
       arm_state_(arm_state, "arm"),
       arm_progress_(arm_progress, "arm"),
+      arm_events_(arm_events, "arm"),
       limits_(limits),
       tracker_(model, robot::Joints::Zero(), limits.ik_max_step_rad) {}
 
@@ -158,7 +159,31 @@ void ArmTask::step(const rt::Tick& tick) {
   const rt::ArmStateMsg& st = driver_.state();
   arm_state_.publish(tick, st);
   rt::ArmEventMsg ev;
+  bool new_events = false;
   while (driver_.pop_event(ev)) {
+    new_events = true;
+    ++events_.events;
+    switch (ev.kind) {
+      case rt::ArmEventKind::kDisconnected:
+        ++events_.disconnects;
+        break;
+      case rt::ArmEventKind::kProgramStopped:
+        ++events_.program_stops;
+        break;
+      case rt::ArmEventKind::kProtectiveStop:
+        ++events_.protective_stops;
+        break;
+      case rt::ArmEventKind::kEmergencyStop:
+        ++events_.emergency_stops;
+        break;
+      default:
+        break;
+    }
+    events_.last = ev;
+  }
+  if (new_events) {
+    events_.stamp_ns = tick.release_ns;
+    arm_events_.publish(tick, events_);
   }
 
   rt::ArmCommandMsg cmd;

@@ -1,6 +1,7 @@
 #pragma once
 // The arm task (500 Hz, core 0): steps the UR driver with the release time, publishes the arm
-// state, and turns the mission's arm command into a servoj setpoint every cycle:
+// state and the driver's events (counted on arm_events, for the mission), and turns the mission's
+// arm command into a servoj setpoint every cycle:
 //   kHold       keep the commanded joints;
 //   kCartesian  move the flange toward a target pose, its velocity and angular velocity ramped
 //               as vectors (speed and acceleration limited: a straight line to a fixed goal, a
@@ -33,6 +34,7 @@ namespace labmm::firmware {
 using ArmStateTopic = core::runtime::Latest<core::runtime::ArmStateMsg>;
 using ArmCommandTopic = core::runtime::Latest<core::runtime::ArmCommandMsg>;
 using ArmProgressTopic = core::runtime::Latest<core::runtime::ArmProgressMsg>;
+using ArmEventsTopic = core::runtime::Latest<core::runtime::ArmEventsMsg>;
 
 struct ArmTaskLimits {
   double accel_mps2 = 0.5;          // Cartesian ramp
@@ -48,7 +50,7 @@ class ArmTask final : public core::runtime::CyclicTask {
  public:
   ArmTask(drivers::ur::UrDriver& driver, const core::robot::ArmModel& model,
           const ArmCommandTopic& arm_command, ArmStateTopic& arm_state,
-          ArmProgressTopic& arm_progress, ArmTaskLimits limits = {});
+          ArmProgressTopic& arm_progress, ArmEventsTopic& arm_events, ArmTaskLimits limits = {});
 
   void step(const core::runtime::Tick& tick) override;
 
@@ -62,6 +64,8 @@ class ArmTask final : public core::runtime::CyclicTask {
   core::runtime::LatestReader<core::runtime::ArmCommandMsg> arm_command_;
   core::runtime::LatestWriter<core::runtime::ArmStateMsg> arm_state_;
   core::runtime::LatestWriter<core::runtime::ArmProgressMsg> arm_progress_;
+  core::runtime::LatestWriter<core::runtime::ArmEventsMsg> arm_events_;
+  core::runtime::ArmEventsMsg events_{};  // counted since start, published on a new event
   ArmTaskLimits limits_;
   core::robot::IkTracker tracker_;
 

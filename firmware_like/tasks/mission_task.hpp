@@ -1,13 +1,15 @@
 #pragma once
 // The mission task (10 Hz, core 1): reads every input topic at its release (LET), steps the
 // mission state machine (mission/mission_logic.hpp), and publishes its commands (arm, planning,
-// gripper, base goal) and its status. Allocation-free; events are kept in the logic's fixed
-// array.
+// gripper, base goal, base safety: the operator's e-stop and re-enable) and its status. The
+// base's state and the arm driver's events are inputs, so a base or arm fault holds the mission.
+// Allocation-free; events are kept in the logic's fixed array.
 #include "labmm/core/runtime/cyclic_task.hpp"
 #include "labmm/core/runtime/latest.hpp"
 #include "labmm/core/runtime/latest_reader.hpp"
 #include "labmm/core/runtime/latest_writer.hpp"
 #include "labmm/core/runtime/messages/arm_msgs.hpp"
+#include "labmm/core/runtime/messages/base_msgs.hpp"
 #include "labmm/core/runtime/messages/grasp_msgs.hpp"
 #include "labmm/core/runtime/messages/gripper_msgs.hpp"
 #include "labmm/core/runtime/messages/mission_msgs.hpp"
@@ -26,10 +28,13 @@ struct MissionTaskTopics {
   const core::runtime::Latest<core::runtime::GripperStatusMsg>& gripper_status;
   const core::runtime::Latest<core::runtime::BaseNavStatusMsg>& base_nav;
   const core::runtime::Latest<core::runtime::OperatorMsg>& operator_input;
+  const core::runtime::Latest<core::runtime::BaseStateMsg>& base_state;
+  const core::runtime::Latest<core::runtime::ArmEventsMsg>& arm_events;
   core::runtime::Latest<core::runtime::ArmCommandMsg>& arm_command;
   core::runtime::Latest<core::runtime::PlanningRequestMsg>& planning_request;
   core::runtime::Latest<core::runtime::GripperCommandMsg>& gripper_command;
   core::runtime::Latest<core::runtime::BaseGoalMsg>& base_goal;
+  core::runtime::Latest<core::runtime::BaseSafetyMsg>& base_safety;
   core::runtime::Latest<core::runtime::MissionStatusMsg>& mission_status;
 };
 
@@ -50,14 +55,16 @@ class MissionTask final : public core::runtime::CyclicTask {
   core::runtime::LatestReader<core::runtime::GripperStatusMsg> gripper_status_;
   core::runtime::LatestReader<core::runtime::BaseNavStatusMsg> base_nav_;
   core::runtime::LatestReader<core::runtime::OperatorMsg> operator_;
+  core::runtime::LatestReader<core::runtime::BaseStateMsg> base_state_;
+  core::runtime::LatestReader<core::runtime::ArmEventsMsg> arm_events_;
   core::runtime::LatestWriter<core::runtime::ArmCommandMsg> arm_command_;
   core::runtime::LatestWriter<core::runtime::PlanningRequestMsg> planning_request_;
   core::runtime::LatestWriter<core::runtime::GripperCommandMsg> gripper_command_;
   core::runtime::LatestWriter<core::runtime::BaseGoalMsg> base_goal_;
+  core::runtime::LatestWriter<core::runtime::BaseSafetyMsg> base_safety_;
   core::runtime::LatestWriter<core::runtime::MissionStatusMsg> mission_status_;
   mission::MissionInputs in_{};
   mission::MissionOutputs out_{};
-  std::uint64_t object_generation_ = 0;
 };
 
 }  // namespace labmm::firmware

@@ -15,7 +15,7 @@ namespace robot = core::robot;
 namespace vision = core::vision;
 
 PerceptionTask::PerceptionTask(rt::RgbdSource& camera, const robot::ArmModel& model,
-                               PerceptionSetup setup, rt::Latest<rt::ArmStateMsg>& arm_state,
+                               PerceptionSetup setup, const rt::Latest<rt::ArmStateMsg>& arm_state,
                                const rt::Latest<rt::MissionStatusMsg>& mission_status,
                                ObjectPoseTopic& object_pose, ObjectInBaseTopic& object_in_base)
     : camera_(camera),

@@ -51,7 +51,7 @@ class PerceptionTask final : public core::runtime::CyclicTask {
  public:
   PerceptionTask(core::runtime::RgbdSource& camera, const core::robot::ArmModel& model,
                  PerceptionSetup setup,
-                 core::runtime::Latest<core::runtime::ArmStateMsg>& arm_state,
+                 const core::runtime::Latest<core::runtime::ArmStateMsg>& arm_state,
                  const core::runtime::Latest<core::runtime::MissionStatusMsg>& mission_status,
                  ObjectPoseTopic& object_pose, ObjectInBaseTopic& object_in_base);
 

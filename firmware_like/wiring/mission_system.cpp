@@ -76,14 +76,20 @@ MissionSystem::MissionSystem(MissionBackends b, MissionOptions options, rt::Topi
   frames_.T_base_mount = b.base_T_arm;
   observe_q_ = solve_observe(model_, frames_, options_);
 
-  // The run hash covers every topic, attached in declaration order.
-  for (rt::Topic* t : std::initializer_list<rt::Topic*>{
-           &arm_state_, &arm_command_, &arm_progress_, &base_command_, &base_safety_, &base_state_,
-           &base_odometry_, &base_goal_, &base_nav_, &gripper_command_, &gripper_status_,
-           &object_pose_, &object_in_base_, &planning_request_, &grasp_choice_, &grasp_result_,
-           &plan_result_, &operator_, &mission_status_}) {
-    log_.attach(*t);
-  }
+  table_ =
+      std::make_unique<rt::TaskTable>(mission_task_table(), kMissionBaseFrameUs, kMissionCores);
+  // The topics, from the topic table; every side below is checked against it.
+  topics_ = std::make_unique<MissionTopics>(mission_topics::kRows, *table_);
+  MissionTopics& t = *topics_;
+  t.attach_hashed(log_);  // the run hash: the hashed rows, in id order
+  constexpr std::uint16_t kOutside = rt::kOutsideExecutive;
+  operator_writer_ = std::make_unique<rt::LatestWriter<rt::OperatorMsg>>(
+      t.out<kOperatorTopic>(kOutside), "operator");
+  object_pose_ = &t.in<kObjectPoseTopic>(kOutside);
+  mission_status_ = &t.in<kMissionStatusTopic>(kOutside);
+  arm_state_ = &t.in<kArmStateTopic>(kOutside);
+  gripper_status_ = &t.in<kGripperStatusTopic>(kOutside);
+  arm_progress_ = &t.in<kArmProgressTopic>(kOutside);
 
   ur_ = std::make_unique<drivers::ur::UrDriver>(b.ur_config, b.ur_streams);
   base_ = std::make_unique<drivers::can_wheels::BaseController>(b.base_can, b.base_config);
@@ -91,13 +97,22 @@ MissionSystem::MissionSystem(MissionBackends b, MissionOptions options, rt::Topi
                                                            drivers::gripper::HandeConfig{});
   logic_ = std::make_unique<mission::MissionLogic>(model_, frames_, options_, observe_q_);
 
-  arm_task_ = std::make_unique<ArmTask>(*ur_, model_, arm_command_, arm_state_, arm_progress_);
+  constexpr std::uint16_t kArm = kMissionArmTask;
+  arm_task_ = std::make_unique<ArmTask>(*ur_, model_, t.in<kArmCommandTopic>(kArm),
+                                        t.out<kArmStateTopic>(kArm), t.out<kArmProgressTopic>(kArm),
+                                        t.out<kArmEventsTopic>(kArm));
   can_rx_task_ = std::make_unique<CanReceiveTask>(*base_);
+  constexpr std::uint16_t kNav = kMissionNavigatorTask;
   navigator_task_ =
-      std::make_unique<NavigatorTask>(base_goal_, base_odometry_, base_command_, base_nav_);
-  wheels_task_ =
-      std::make_unique<BaseTask>(*base_, base_command_, base_safety_, base_state_, base_odometry_);
-  gripper_task_ = std::make_unique<GripperTask>(*hande_, gripper_command_, gripper_status_);
+      std::make_unique<NavigatorTask>(t.in<kBaseGoalTopic>(kNav), t.in<kBaseOdometryTopic>(kNav),
+                                      t.out<kBaseCommandTopic>(kNav), t.out<kBaseNavTopic>(kNav));
+  constexpr std::uint16_t kWheels = kMissionWheelsTask;
+  wheels_task_ = std::make_unique<BaseTask>(
+      *base_, t.in<kBaseCommandTopic>(kWheels), t.in<kBaseSafetyTopic>(kWheels),
+      t.out<kBaseStateTopic>(kWheels), t.out<kBaseOdometryTopic>(kWheels));
+  constexpr std::uint16_t kGripper = kMissionGripperTask;
+  gripper_task_ = std::make_unique<GripperTask>(*hande_, t.in<kGripperCommandTopic>(kGripper),
+                                                t.out<kGripperStatusTopic>(kGripper));
 
   PerceptionSetup ps;
   ps.intrinsics = b.intrinsics;
@@ -107,8 +122,11 @@ MissionSystem::MissionSystem(MissionBackends b, MissionOptions options, rt::Topi
   ps.flange_T_camera = b.flange_T_camera;
   ps.seed = options_.seed;
   ps.stopwatch = b.latency_clock;
+  constexpr std::uint16_t kPerception = kMissionPerceptionTask;
   perception_task_ = std::make_unique<PerceptionTask>(
-      b.camera, model_, ps, arm_state_, mission_status_, object_pose_, object_in_base_);
+      b.camera, model_, ps, t.in<kArmStateTopic>(kPerception),
+      t.in<kMissionStatusTopic>(kPerception), t.out<kObjectPoseTopic>(kPerception),
+      t.out<kObjectInBaseTopic>(kPerception));
 
   PlanningSetup pl;
   pl.frames = frames_;
@@ -125,25 +143,31 @@ MissionSystem::MissionSystem(MissionBackends b, MissionOptions options, rt::Topi
   pl.hand_yaw_rad = std::atan2(cam.y(), cam.x()) - 0.5 * 3.14159265358979323846;
   pl.family = edge_grasp(options_, b.object_height_m);
   pl.seed = options_.seed;
-  planning_task_ = std::make_unique<PlanningTask>(model_, pl, planning_request_, grasp_choice_,
-                                                  grasp_result_, plan_result_);
+  constexpr std::uint16_t kPlanning = kMissionPlanningTask;
+  planning_task_ = std::make_unique<PlanningTask>(
+      model_, pl, t.in<kPlanningRequestTopic>(kPlanning), t.out<kGraspChoiceTopic>(kPlanning),
+      t.out<kGraspResultTopic>(kPlanning), t.out<kPlanResultTopic>(kPlanning));
 
+  constexpr std::uint16_t kMission = kMissionMissionTask;
   mission_task_ = std::make_unique<MissionTask>(
       *logic_,
-      MissionTaskTopics{arm_state_, arm_progress_, object_in_base_, grasp_result_, grasp_choice_,
-                        plan_result_, gripper_status_, base_nav_, operator_, arm_command_,
-                        planning_request_, gripper_command_, base_goal_, mission_status_});
+      MissionTaskTopics{t.in<kArmStateTopic>(kMission), t.in<kArmProgressTopic>(kMission),
+                        t.in<kObjectInBaseTopic>(kMission), t.in<kGraspResultTopic>(kMission),
+                        t.in<kGraspChoiceTopic>(kMission), t.in<kPlanResultTopic>(kMission),
+                        t.in<kGripperStatusTopic>(kMission), t.in<kBaseNavTopic>(kMission),
+                        t.in<kOperatorTopic>(kMission), t.in<kBaseStateTopic>(kMission),
+                        t.in<kArmEventsTopic>(kMission), t.out<kArmCommandTopic>(kMission),
+                        t.out<kPlanningRequestTopic>(kMission),
+                        t.out<kGripperCommandTopic>(kMission), t.out<kBaseGoalTopic>(kMission),
+                        t.out<kBaseSafetyTopic>(kMission), t.out<kMissionStatusTopic>(kMission)});
+  // Every row of the topic table taken, by the writer it names.
+  t.check_complete();
 
-  table_ =
-      std::make_unique<rt::TaskTable>(mission_task_table(), kMissionBaseFrameUs, kMissionCores);
-  tasks_by_id_[kMissionArmTask] = arm_task_.get();
-  tasks_by_id_[kMissionCanRxTask] = can_rx_task_.get();
-  tasks_by_id_[kMissionNavigatorTask] = navigator_task_.get();
-  tasks_by_id_[kMissionWheelsTask] = wheels_task_.get();
-  tasks_by_id_[kMissionGripperTask] = gripper_task_.get();
-  tasks_by_id_[kMissionPerceptionTask] = perception_task_.get();
-  tasks_by_id_[kMissionPlanningTask] = planning_task_.get();
-  tasks_by_id_[kMissionMissionTask] = mission_task_.get();
+  // The task rows bind the objects; the executive's binding is read off them.
+  const MissionTaskRows rows = mission_task_rows(
+      {arm_task_.get(), can_rx_task_.get(), navigator_task_.get(), wheels_task_.get(),
+       gripper_task_.get(), perception_task_.get(), planning_task_.get(), mission_task_.get()});
+  for (const MissionTaskRow& row : rows) tasks_by_id_.at(row.spec.id) = row.task;
 }
 
 MissionSystem::~MissionSystem() = default;
@@ -174,9 +198,18 @@ std::vector<MissionEvent> MissionSystem::events(std::int64_t origin_ns) const {
 }
 
 void MissionSystem::request_abort() {
-  rt::OperatorMsg m;
-  m.abort = true;
-  operator_writer_.publish_now(m);
+  operator_input_.abort = true;
+  operator_writer_->publish_now(operator_input_);
+}
+
+void MissionSystem::set_base_estop(bool pressed) {
+  operator_input_.estop_pressed = pressed;
+  operator_writer_->publish_now(operator_input_);
+}
+
+void MissionSystem::request_base_enable() {
+  ++operator_input_.enable_requests;
+  operator_writer_->publish_now(operator_input_);
 }
 
 std::uint64_t MissionSystem::perception_frames() const {

@@ -4,10 +4,12 @@
 // VirtualExecutive on SimCell's clock) and on the robot (`labmm run`: WallClockExecutive).
 // Nothing here names a simulated type.
 //
-// Every topic is attached to one TopicLog in a fixed order: its hash is the run hash (ordered
-// publication chain under the single-threaded virtual executive; per-topic lanes under the
-// wall-clock executive, where two cores publish at once — MissionOptions-independent, chosen by
-// `log_mode`).
+// The dataflow is two tables: the task table (mission_task_table.hpp, each row bound to its task
+// object) and the topic table (mission_topic_table.hpp), from which the topics are created, each
+// task is handed only the sides its rows list, and the hashed topics are attached to one
+// TopicLog in id order: its hash is the run hash (ordered publication chain under the
+// single-threaded virtual executive; per-topic lanes under the wall-clock executive, where two
+// cores publish at once — MissionOptions-independent, chosen by `log_mode`).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -35,6 +37,8 @@
 #include "labmm/drivers/can_wheels/base_config.hpp"
 #include "labmm/drivers/ur/ur_driver.hpp"
 #include "mission/mission_options.hpp"
+#include "wiring/mission_task_table.hpp"
+#include "wiring/mission_topic_table.hpp"
 
 namespace labmm::drivers::can_wheels {
 class BaseController;
@@ -104,24 +108,33 @@ class MissionSystem {
   std::uint64_t hash() const { return log_.hash(); }
   const core::runtime::TopicLog& topic_log() const { return log_; }
 
-  // Operator abort (from outside the executive: a button, a signal handler's flag, a test).
+  // Operator input (from outside the executive: a button, a signal handler's flag, a test),
+  // from one thread: abort the mission; press or release the base's e-stop (it latches in the
+  // base controller, and the mission ends with outcome base_fault, reason base_estop); ask the
+  // base to re-enable after an e-stop or a fault.
   void request_abort();
+  void set_base_estop(bool pressed);
+  void request_base_enable();
+
+  // The topic table as wired (names, writers, readers), and the task rows' names by id.
+  const core::runtime::TopicTable& topic_table() const { return topics_->table(); }
 
   // For scoring and reports (read between executive steps, never by the controller).
+  // (The topic table lists "outside" among these topics' readers.)
   const core::runtime::Latest<core::runtime::ObjectPoseMsg>& object_pose_topic() const {
-    return object_pose_;
+    return *object_pose_;
   }
   const core::runtime::Latest<core::runtime::MissionStatusMsg>& mission_status_topic() const {
-    return mission_status_;
+    return *mission_status_;
   }
   const core::runtime::Latest<core::runtime::ArmStateMsg>& arm_state_topic() const {
-    return arm_state_;
+    return *arm_state_;
   }
   const core::runtime::Latest<core::runtime::GripperStatusMsg>& gripper_status_topic() const {
-    return gripper_status_;
+    return *gripper_status_;
   }
   const core::runtime::Latest<core::runtime::ArmProgressMsg>& arm_progress_topic() const {
-    return arm_progress_;
+    return *arm_progress_;
   }
   std::uint64_t perception_frames() const;
   const std::vector<double>& perception_latencies_ms() const;
@@ -137,27 +150,16 @@ class MissionSystem {
   core::robot::Joints observe_q_;
   core::runtime::TopicLog log_;
 
-  // Topics (one writer each; wired in this order into the log).
-  core::runtime::Latest<core::runtime::ArmStateMsg> arm_state_{"arm_state"};
-  core::runtime::Latest<core::runtime::ArmCommandMsg> arm_command_{"arm_command"};
-  core::runtime::Latest<core::runtime::ArmProgressMsg> arm_progress_{"arm_progress"};
-  core::runtime::Latest<core::runtime::BaseCommandMsg> base_command_{"base_command"};
-  core::runtime::Latest<core::runtime::BaseSafetyMsg> base_safety_{"base_safety"};
-  core::runtime::Latest<core::runtime::BaseStateMsg> base_state_{"base_state"};
-  core::runtime::Latest<core::runtime::BaseOdometryMsg> base_odometry_{"base_odometry"};
-  core::runtime::Latest<core::runtime::BaseGoalMsg> base_goal_{"base_goal"};
-  core::runtime::Latest<core::runtime::BaseNavStatusMsg> base_nav_{"base_nav"};
-  core::runtime::Latest<core::runtime::GripperCommandMsg> gripper_command_{"gripper_command"};
-  core::runtime::Latest<core::runtime::GripperStatusMsg> gripper_status_{"gripper_status"};
-  core::runtime::Latest<core::runtime::ObjectPoseMsg> object_pose_{"object_pose"};
-  core::runtime::Latest<core::runtime::ObjectInBaseMsg> object_in_base_{"object_in_base"};
-  core::runtime::Latest<core::runtime::PlanningRequestMsg> planning_request_{"planning_request"};
-  core::runtime::Latest<core::runtime::GraspChoiceMsg> grasp_choice_{"grasp_choice"};
-  core::runtime::Latest<core::runtime::GraspResultMsg> grasp_result_{"grasp_result"};
-  core::runtime::Latest<core::runtime::PlanResultMsg> plan_result_{"plan_result"};
-  core::runtime::Latest<core::runtime::OperatorMsg> operator_{"operator"};
-  core::runtime::Latest<core::runtime::MissionStatusMsg> mission_status_{"mission_status"};
-  core::runtime::LatestWriter<core::runtime::OperatorMsg> operator_writer_{operator_, "operator"};
+  // The task table's schedule, then the topics made from the topic table.
+  std::unique_ptr<core::runtime::TaskTable> table_;
+  std::unique_ptr<MissionTopics> topics_;
+  std::unique_ptr<core::runtime::LatestWriter<core::runtime::OperatorMsg>> operator_writer_;
+  core::runtime::OperatorMsg operator_input_{};
+  const core::runtime::Latest<core::runtime::ObjectPoseMsg>* object_pose_ = nullptr;
+  const core::runtime::Latest<core::runtime::MissionStatusMsg>* mission_status_ = nullptr;
+  const core::runtime::Latest<core::runtime::ArmStateMsg>* arm_state_ = nullptr;
+  const core::runtime::Latest<core::runtime::GripperStatusMsg>* gripper_status_ = nullptr;
+  const core::runtime::Latest<core::runtime::ArmProgressMsg>* arm_progress_ = nullptr;
 
   std::unique_ptr<drivers::ur::UrDriver> ur_;
   std::unique_ptr<drivers::can_wheels::BaseController> base_;
@@ -171,8 +173,7 @@ class MissionSystem {
   std::unique_ptr<PerceptionTask> perception_task_;
   std::unique_ptr<PlanningTask> planning_task_;
   std::unique_ptr<MissionTask> mission_task_;
-  std::unique_ptr<core::runtime::TaskTable> table_;
-  std::array<core::runtime::CyclicTask*, 8> tasks_by_id_{};
+  std::array<core::runtime::CyclicTask*, kMissionTaskCount> tasks_by_id_{};
 };
 
 }  // namespace labmm::firmware

@@ -19,3 +19,9 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
   set_tests_properties(mission_sim_cli_json PROPERTIES LABELS integration TIMEOUT 120
     PASS_REGULAR_EXPRESSION "\"hash\":\"[0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f]\",\"held_s\"")
 endif()
+# Base and arm faults reach the mission: bus-off, a silent drive, the e-stop, a program stop
+# (about 2 s simulated each), and the per-task statistics in the trial's JSON.
+if(TARGET labmm_firmware AND TARGET labmm_sim)
+  labmm_add_test(NAME mission_fault_test SOURCES mission_fault_test.cpp LABELS integration
+                 LIBS labmm_firmware TIMEOUT 300)
+endif()

@@ -323,3 +323,71 @@ TEST(MissionLogic, SettledOverTheObjectIsTheFlangeNearItsFollowGoal) {
         << off_m;
   }
 }
+
+TEST(MissionLogic, ABaseFaultAfterTheBaseRanHoldsTheMissionWithItsReason) {
+  struct Case {
+    rt::BaseMode mode;
+    std::uint32_t bus_offs;  // counted by the controller, maybe already over
+    const char* reason;
+  };
+  for (const Case& c :
+       {Case{rt::BaseMode::kEstop, 0, "base_estop"}, Case{rt::BaseMode::kBusOff, 1, "base_bus_off"},
+        Case{rt::BaseMode::kRunning, 1, "base_bus_off"},  // over between releases
+        Case{rt::BaseMode::kStaleFeedback, 0, "base_stale_feedback"},
+        Case{rt::BaseMode::kLinkDown, 0, "base_link_down"},
+        Case{rt::BaseMode::kFault, 0, "base_drive_fault"}}) {
+    Harness h;
+    h.in.have_base = true;
+    h.in.base.mode = rt::BaseMode::kConfiguring;  // start-up is no fault
+    h.run(3);
+    h.in.base.mode = rt::BaseMode::kRunning;
+    h.run(3);
+    ASSERT_EQ(h.logic.state(), MissionState::kNavigate);
+    ASSERT_TRUE(h.out.base.active);
+    h.in.base.mode = c.mode;
+    h.in.base.bus_offs = c.bus_offs;
+    h.step();
+    EXPECT_EQ(h.logic.state(), MissionState::kBaseFault) << c.reason;
+    EXPECT_STREQ(ms::outcome_of(h.logic.state()), "base_fault");
+    EXPECT_EQ(h.reasons().back(), c.reason);
+    EXPECT_FALSE(h.out.base.active);  // stops moving
+    EXPECT_EQ(h.out.arm.mode, rt::ArmCommandMode::kHold);
+  }
+}
+
+TEST(MissionLogic, ArmDriverEventsAfterTheStartHoldTheMission) {
+  struct Case {
+    std::uint32_t rt::ArmEventsMsg::*counter;
+    MissionState state;
+    const char* reason;
+  };
+  for (const Case& c :
+       {Case{&rt::ArmEventsMsg::disconnects, MissionState::kArmFault, "arm_disconnected"},
+        Case{&rt::ArmEventsMsg::program_stops, MissionState::kArmFault, "arm_program_stopped"},
+        Case{&rt::ArmEventsMsg::protective_stops, MissionState::kProtectiveStop,
+             "protective_stop"}}) {
+    Harness h;
+    h.in.arm_events.disconnects = 2;  // before the mission started: not the mission's fault
+    h.in.arm_events.program_stops = 1;
+    h.run(3);
+    ASSERT_EQ(h.logic.state(), MissionState::kNavigate);
+    h.in.arm_events.*c.counter += 1;
+    h.step();
+    EXPECT_EQ(h.logic.state(), c.state) << c.reason;
+    EXPECT_EQ(h.reasons().back(), c.reason);
+    EXPECT_EQ(h.out.arm.mode, rt::ArmCommandMode::kHold);
+    EXPECT_FALSE(h.out.base.active);
+  }
+}
+
+TEST(MissionLogic, TheOperatorsEstopAndReEnableReachTheBase) {
+  Harness h;
+  h.step();
+  EXPECT_FALSE(h.out.base_safety.estop_pressed);
+  h.in.op.estop_pressed = true;
+  h.in.op.enable_requests = 3;
+  h.step();
+  EXPECT_TRUE(h.out.base_safety.estop_pressed);
+  EXPECT_EQ(h.out.base_safety.enable_requests, 3U);
+  EXPECT_EQ(h.out.base_safety.stamp_ns, h.in.now_ns);
+}

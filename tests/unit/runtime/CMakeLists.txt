@@ -23,3 +23,7 @@ endif()
 # The run hash: order, frames, values, padding, per-topic lanes, complete field lists.
 labmm_add_test(NAME runtime_topic_log_test SOURCES topic_log_test.cpp LABELS unit
                LIBS labmm_runtime ARGS --cases 300 SANITIZE)
+# The topic table: each broken rule is refused naming the topic; the topic set hashes only the
+# hashed rows.
+labmm_add_test(NAME runtime_topic_table_test SOURCES topic_table_test.cpp LABELS unit
+               LIBS labmm_runtime SANITIZE)

@@ -196,6 +196,7 @@ TEST(TopicLog, FieldListsCoverEveryMessage) {
   expect_complete<rt::ArmStateMsg>("ArmStateMsg");
   expect_complete<rt::ArmSetpointMsg>("ArmSetpointMsg");
   expect_complete<rt::ArmEventMsg>("ArmEventMsg");
+  expect_complete<rt::ArmEventsMsg>("ArmEventsMsg");
   expect_complete<rt::BaseCommandMsg>("BaseCommandMsg");
   expect_complete<rt::BaseSafetyMsg>("BaseSafetyMsg");
   expect_complete<rt::BaseStateMsg>("BaseStateMsg");

@@ -90,7 +90,21 @@ struct ArmEventMsg {
   std::int32_t value = 0;
 };
 
+// The driver's events as its readers see them on a latest-value topic (arm task -> mission):
+// counters since start, so a reader that wakes up less often than events come loses none, and
+// the newest event itself. Published when an event arrives.
+struct ArmEventsMsg {
+  std::int64_t stamp_ns = 0;
+  std::uint32_t events = 0;            // every event since start
+  std::uint32_t disconnects = 0;       // kDisconnected
+  std::uint32_t program_stops = 0;     // kProgramStopped
+  std::uint32_t protective_stops = 0;  // kProtectiveStop
+  std::uint32_t emergency_stops = 0;   // kEmergencyStop
+  ArmEventMsg last{};
+};
+
 static_assert(std::is_trivially_copyable_v<ArmStateMsg>);
+static_assert(std::is_trivially_copyable_v<ArmEventsMsg>);
 static_assert(std::is_trivially_copyable_v<ArmSetpointMsg>);
 static_assert(std::is_trivially_copyable_v<ArmEventMsg>);
 

@@ -58,6 +58,17 @@ void visit_fields(const BaseCommandMsg& m, F& f) {
 }
 
 template <typename F>
+void visit_fields(const ArmEventsMsg& m, F& f) {
+  f(m.stamp_ns);
+  f(m.events);
+  f(m.disconnects);
+  f(m.program_stops);
+  f(m.protective_stops);
+  f(m.emergency_stops);
+  visit_fields(m.last, f);
+}
+
+template <typename F>
 void visit_fields(const BaseSafetyMsg& m, F& f) {
   f(m.stamp_ns);
   f(m.estop_pressed);
@@ -264,6 +275,8 @@ template <typename F>
 void visit_fields(const OperatorMsg& m, F& f) {
   f(m.stamp_ns);
   f(m.abort);
+  f(m.estop_pressed);
+  f(m.enable_requests);
 }
 
 template <typename F>

@@ -8,7 +8,7 @@
 
 namespace labmm::core::runtime {
 
-// The mission's states. The first group is the nominal sequence; the last seven are terminal and
+// The mission's states. The first group is the nominal sequence; the last nine are terminal and
 // map one-to-one onto the outcomes of `labmm sim` (INTERFACES.md §3).
 enum class MissionState : std::uint8_t {
   kNavigate,     // base drives to the workstation pose
@@ -30,6 +30,8 @@ enum class MissionState : std::uint8_t {
   kProtectiveStop,
   kAborted,
   kTimeout,
+  kArmFault,   // the arm's driver lost the controller or its program: held, reason says which
+  kBaseFault,  // the base stopped (e-stop, bus-off, stale feedback, link down, drive fault)
 };
 inline constexpr bool is_terminal(MissionState s) {
   return static_cast<std::uint8_t>(s) >= static_cast<std::uint8_t>(MissionState::kSucceeded);
@@ -63,7 +65,14 @@ enum class MissionReason : std::uint8_t {
   kOperatorAbort,
   kTimeout,
   kRetreated,
-  kArmFault,  // the arm task could not follow (IK unreachable on the way)
+  kArmFault,           // the arm task could not follow (IK unreachable on the way)
+  kArmDisconnected,    // the arm driver lost a channel to the controller
+  kArmProgramStopped,  // the controller's external-control program ended
+  kBaseEstop,          // the base's e-stop latched
+  kBaseBusOff,         // the CAN controller went bus-off
+  kBaseStaleFeedback,  // a drive stopped answering
+  kBaseLinkDown,       // the CAN interface went down
+  kBaseDriveFault,     // a drive reported fault flags, or its configuration failed
 };
 
 struct MissionEventMsg {
@@ -183,10 +192,13 @@ struct BaseNavStatusMsg {
   double yaw_error_rad = 0.0;
 };
 
-// Operator input (abort) and fault injection hooks the wiring exposes.
+// Operator input: abort the mission, and the base's e-stop button and re-enable (the mission
+// forwards both on base_safety, the base controller latches the e-stop until a re-enable).
 struct OperatorMsg {
   std::int64_t stamp_ns = 0;
   bool abort = false;
+  bool estop_pressed = false;
+  std::uint32_t enable_requests = 0;  // +1 per re-enable request
 };
 
 static_assert(std::is_trivially_copyable_v<MissionEventMsg>);
