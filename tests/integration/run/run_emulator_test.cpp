@@ -204,6 +204,13 @@ TEST(RunCommand, GraspsOnTheStandaloneEmulatorOverLoopback) {
   ASSERT_TRUE(j.contains("simulated_gripper"));
   EXPECT_TRUE(j["simulated_gripper"]["go_to"].get<bool>());
   EXPECT_GE(j["simulated_gripper"]["position"].get<int>(), 250);
+  // The executive's statistics by task name, in the JSON and on stderr.
+  ASSERT_EQ(j["tasks"].size(), 8U);
+  EXPECT_EQ(j["tasks"][0]["name"], "arm");
+  EXPECT_GT(j["tasks"][0]["runs"].get<std::uint64_t>(), 1000U);
+  EXPECT_GE(j["tasks"][0]["worst_response_ms"].get<double>(),
+            j["tasks"][0]["p99_response_ms"].get<double>());
+  EXPECT_NE(err.find("labmm run: task arm "), std::string::npos);
   std::fprintf(stderr, "outcome %s, hash %s, wall %.1f s\n",
                j["outcome"].get<std::string>().c_str(), j["hash"].get<std::string>().c_str(),
                j["wall_time_s"].get<double>());

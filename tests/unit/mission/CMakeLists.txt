@@ -8,3 +8,8 @@ if(TARGET labmm_firmware)
   labmm_add_test(NAME mission_trial_draw_test SOURCES trial_draw_test.cpp LABELS unit
                  LIBS labmm_firmware)
 endif()
+# The topic table: the whole dataflow passes its checks; a broken row is refused naming it.
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME mission_topic_table_test SOURCES mission_topic_table_test.cpp LABELS unit
+                 LIBS labmm_firmware)
+endif()
