@@ -15,7 +15,8 @@ TopicTable::TopicTable(std::span<const TopicSpec> topics, const TaskTable& tasks
       readers_claimed_(topics.size(), 0) {
   for (std::size_t t = 0; t < tasks.size(); ++t) task_names_.emplace_back(tasks.spec(t).name);
   if (tasks.size() > static_cast<std::size_t>(kMaxTopicTableTasks)) {
-    throw WiringError("topic table: more than 31 tasks do not fit the readers column");
+    throw WiringError("topic table: more than " + std::to_string(kMaxTopicTableTasks) +
+                      " tasks do not fit the readers column");
   }
   const std::uint32_t task_bits =
       tasks.size() == 0 ? 0u : static_cast<std::uint32_t>((1ull << tasks.size()) - 1);

@@ -85,7 +85,9 @@ TEST(TopicTable, EachBrokenRuleIsRefusedNamingTheTopic) {
   expect_contains(error_of(t), "topic 'debug' names writer task id 7");
 
   t = good_table();
-  t[0].readers = rt::readers(kConsumer, std::uint16_t{5});
+  t[0].readers = rt::readers(kConsumer, std::uint16_t{5});  // no task 5
+  expect_contains(error_of(t), "topic 'samples' names a reader that is not a task");
+  t[0].readers = rt::readers(kConsumer, std::uint16_t{200});  // no id that large
   expect_contains(error_of(t), "topic 'samples' names a reader that is not a task");
 
   t = good_table();

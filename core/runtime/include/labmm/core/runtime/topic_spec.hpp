@@ -17,7 +17,8 @@ namespace labmm::core::runtime {
 inline constexpr std::uint16_t kOutsideExecutive = 0xFFFF;
 inline constexpr std::uint16_t kNoWriter = 0xFFFE;
 inline constexpr std::uint32_t kOutsideReader = 1u << 31;
-inline constexpr int kMaxTopicTableTasks = 31;  // task ids that fit the readers mask
+// Task ids that fit the readers mask; bit 30 marks an id out of range, bit 31 the outside.
+inline constexpr int kMaxTopicTableTasks = 30;
 inline constexpr bool kHashed = true;
 inline constexpr bool kNotHashed = false;
 
