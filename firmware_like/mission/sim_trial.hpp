@@ -6,10 +6,23 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+namespace labmm::drivers::sim::world {
+class SimCell;
+}
+namespace labmm::firmware {
+class MissionSystem;
+}
+
 namespace labmm::firmware::mission {
+
+// Called after every executive frame with the simulated time: a test injects faults here (the
+// simulated drives', the emulator's, the operator's).
+using SimTrialHook =
+    std::function<void(double t_s, drivers::sim::world::SimCell& cell, MissionSystem& system)>;
 
 struct SimTrialOptions {
   std::string scenario;  // YAML file; empty: the embedded default scene
@@ -18,6 +31,7 @@ struct SimTrialOptions {
   double duration_s = 0.0;  // 0: the scenario's
   bool randomize = false;   // sample_trial(scenario, seed) first
   bool json = false;        // (the command's output format; unused by the trial itself)
+  SimTrialHook each_frame;  // empty: none
   // A signal handler's flag: once non-zero the trial stops at the next frame and the document
   // says "outcome": "interrupted", "interrupted": true (the figures of the frames run so far).
   const volatile std::sig_atomic_t* stop = nullptr;
