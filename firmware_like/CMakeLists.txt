@@ -20,7 +20,7 @@ foreach(_src ${_firmware_sources})
 endforeach()
 target_include_directories(labmm_firmware PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 # zlib: detect reads gzip-compressed images as labmm_vision does (commands/image_input.cpp).
-target_link_libraries(labmm_firmware PRIVATE z)
+target_link_libraries(labmm_firmware PRIVATE ZLIB::ZLIB)
 target_link_libraries(labmm_firmware PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
   PRIVATE labmm_build)
 # Every module library that exists is linked; modules appear as their issues land.

@@ -17,6 +17,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+# gzip-compressed images (opencv-doc ships some example photos as *.gz).
+find_package(ZLIB REQUIRED)
 
 # Tests.
 find_package(GTest REQUIRED)
