@@ -52,7 +52,9 @@ void TrialScorer::on_tick(const drivers::sim::world::GroundTruth& truth, bool gr
   if (gripper_holding && truth.object_between_fingers) {
     score_.lift_m = std::max(score_.lift_m, truth.object_lift_m);
   }
-  if (gripper_holding && truth.object_lift_m >= kLiftM) {
+  // Held means in the fingers: an object lifted by something else (caught on the gripper's
+  // body, knocked onto the arm) while the gripper reports a closed grip is not a grasp.
+  if (gripper_holding && truth.object_between_fingers && truth.object_lift_m >= kLiftM) {
     stretch_s_ += dt_s;
   } else {
     stretch_s_ = 0.0;

@@ -12,8 +12,9 @@
 //              before the gripper occludes the object (and with the object positive: one that
 //              left the view is not a tracking frame); ok = pose error ≤ 6 mm;
 //   pose error translation error of the object frame in the camera frame, per true positive;
-//   grasp      success = the object lifted ≥ 5 cm and held so for ≥ 2 s with the gripper
-//              reporting an object (held_s is the longest such stretch).
+//   grasp      success = the object lifted ≥ 5 cm and held so for ≥ 2 s between both fingers
+//              (truth) with the gripper reporting an object (held_s is the longest such
+//              stretch).
 #include <cstdint>
 #include <vector>
 
@@ -34,7 +35,7 @@ struct TrialScore {
   std::uint64_t tracking_ok_frames = 0;
   std::vector<double> pose_error_mm;
   double lift_m = 0.0;  // the highest lift while held
-  double held_s = 0.0;  // the longest stretch lifted ≥ 5 cm with the gripper reporting it
+  double held_s = 0.0;  // the longest stretch lifted ≥ 5 cm between the fingers, reported held
   bool grasp_success = false;
 };
 

@@ -8,3 +8,8 @@ if(TARGET labmm_firmware)
   labmm_add_test(NAME mission_trial_draw_test SOURCES trial_draw_test.cpp LABELS unit
                  LIBS labmm_firmware)
 endif()
+# The trial scorer's grasp figures (held_s needs the object between the fingers).
+if(TARGET labmm_firmware)
+  labmm_add_test(NAME mission_trial_scorer_test SOURCES trial_scorer_test.cpp LABELS unit
+                 LIBS labmm_firmware)
+endif()
