@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "labmm/core/robot/branch_selection.hpp"
 #include "labmm/core/robot/dh_model.hpp"
@@ -37,15 +38,23 @@ TEST(BranchSelection, AliasesStayWithinLimitsAndAreDistinct) {
 TEST(BranchSelection, NearestBranchIsTheCurrentConfiguration) {
   const auto m = robot::ur5e_model();
   robot::SplitMixRng rng(labmm::test::seed());
-  for (std::uint64_t n = 0; n < labmm::test::case_count(2000); ++n) {
+  const std::uint64_t cases = labmm::test::case_count(2000);
+  std::uint64_t checked = 0;
+  for (std::uint64_t n = 0; n < cases; ++n) {
     robot::Joints q;
     for (int i = 0; i < robot::kDof; ++i) q[i] = rng.uniform(-2.0 * M_PI, 2.0 * M_PI);
     const auto s = robot::solve_ik(m, robot::fk_flange(m, q), q[5]);
-    if (s.status != robot::IkStatus::kOk) continue;
+    if (s.status != robot::IkStatus::kOk) continue;  // a singular pose: no branch to choose
+    ++checked;
     const auto nb = robot::nearest_branch(m, s, q, robot::default_branch_weights());
     ASSERT_GE(nb.index, 0);
     EXPECT_LT((nb.q - q).cwiseAbs().maxCoeff(), 1e-7) << "case " << n;
   }
+  // Every pose here is reachable (it is the FK of a configuration), so IK fails only near a
+  // singularity, a set of measure zero: nearly every case is checked, or IK itself regressed.
+  std::printf("nearest branch checked on %llu of %llu random configurations\n",
+              static_cast<unsigned long long>(checked), static_cast<unsigned long long>(cases));
+  EXPECT_GE(checked, cases * 99 / 100);
 }
 
 TEST(BranchSelection, TrackerIsContinuousAcrossTheAngleWrap) {

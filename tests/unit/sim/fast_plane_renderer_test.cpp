@@ -137,6 +137,9 @@ TEST(FastPlaneRenderer, MatchesTheReferenceRendererFromRandomViews) {
     p.finger_opening_m = 0.02 + 0.03 * (u(rng) + 1.0);
     p.t_s = 0.0;
     cam.capture(p, static_cast<std::int64_t>(i));
+    // Each view sees the book (a view of only the table would compare the easy part).
+    EXPECT_GT(cv::countNonZero(cam.source().render_latest().id == sw::WristCamera::kObjectId), 1000)
+        << "case " << i;
     expect_close(cam, ("case " + std::to_string(i)).c_str());
   }
 }

@@ -63,11 +63,17 @@ TEST(RecordedSequenceSource, ReplaysFramesWithStampsThenEnds) {
 TEST(CaptureSource, ReadsAVideoFileThroughTheHal) {
   cam::CaptureConfig cfg;
   cfg.path = std::string(labmm::core::vision::kOpenCvDocData) + "/vtest.avi";
+  // The clip comes with opencv-doc (toolchain/packages/test.txt): its absence is a broken set-up,
+  // not a skip. Whether this OpenCV build can decode it at all is asked of OpenCV directly; only
+  // a build without any video backend for it skips (visibly). If OpenCV itself opens the file,
+  // the capture source must too: its open() failing then is a failure of the code under test.
+  ASSERT_TRUE(std::filesystem::exists(cfg.path)) << cfg.path << " (package opencv-doc)";
+  if (!cv::VideoCapture(cfg.path, cv::CAP_ANY).isOpened()) {
+    GTEST_SKIP() << "this OpenCV build has no video backend that reads " << cfg.path;
+  }
   cam::CaptureSource src(cfg);
   rt::RgbdFrame f;
-  if (!src.open()) {
-    GTEST_SKIP() << "no video backend for " << cfg.path;
-  }
+  ASSERT_TRUE(src.open()) << "OpenCV reads " << cfg.path << " but the capture source did not";
   EXPECT_EQ(src.try_next(f), rt::FrameStatus::kNoFrame);
   ASSERT_TRUE(src.grab(42));
   ASSERT_EQ(src.try_next(f), rt::FrameStatus::kOk);
@@ -75,4 +81,15 @@ TEST(CaptureSource, ReadsAVideoFileThroughTheHal) {
   EXPECT_GT(f.colour.width, 0);
   EXPECT_EQ(f.depth.data, nullptr);
   EXPECT_EQ(src.try_next(f), rt::FrameStatus::kNoFrame);
+}
+
+TEST(CaptureSource, AMissingFileFailsToOpenAndReportsAnError) {
+  cam::CaptureConfig cfg;
+  cfg.path = ::testing::TempDir() + "/labmm_no_such_clip.avi";
+  std::filesystem::remove(cfg.path);
+  cam::CaptureSource src(cfg);
+  EXPECT_FALSE(src.open());
+  rt::RgbdFrame f;
+  EXPECT_EQ(src.try_next(f), rt::FrameStatus::kError);
+  EXPECT_FALSE(src.grab(1));
 }
