@@ -23,3 +23,15 @@ if(TARGET labmm_linux)
   target_link_libraries(labmm_test_platform_probe PUBLIC labmm_linux PRIVATE labmm_build
                         Threads::Threads)
 endif()
+
+# The wrapper for command-line tests that check what a command printed: it checks the exit code
+# too (LABMM_EXPECT_OUTPUT <code> <regex> <command...>). Its own tests: a right text with a wrong
+# exit code fails, a wrong text with the right code fails.
+set(LABMM_EXPECT_OUTPUT sh ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.sh CACHE INTERNAL "")
+add_test(NAME expect_output_passes COMMAND ${LABMM_EXPECT_OUTPUT} 2 "a.*b" sh -c "echo a; echo b; exit 2")
+add_test(NAME expect_output_checks_the_exit_code COMMAND ${LABMM_EXPECT_OUTPUT} 0 "ok" sh -c "echo ok; exit 1")
+add_test(NAME expect_output_checks_the_text COMMAND ${LABMM_EXPECT_OUTPUT} 0 "ok" sh -c "echo no")
+set_tests_properties(expect_output_passes expect_output_checks_the_exit_code
+  expect_output_checks_the_text PROPERTIES LABELS unit TIMEOUT 10)
+set_tests_properties(expect_output_checks_the_exit_code expect_output_checks_the_text PROPERTIES
+  WILL_FAIL TRUE)

@@ -15,7 +15,7 @@ if(TARGET labmm AND NOT LABMM_SANITIZE)
   add_test(NAME mission_sim_cli_bad_scenario COMMAND sh -c
     "out=$($<TARGET_FILE:labmm> sim --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_scenario.yaml 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'scenario.objekt: unknown key'")
   set_tests_properties(mission_sim_cli_bad_scenario PROPERTIES LABELS integration TIMEOUT 60)
-  add_test(NAME mission_sim_cli_json COMMAND labmm sim --duration 1 --json)
-  set_tests_properties(mission_sim_cli_json PROPERTIES LABELS integration TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "\"hash\":\"[0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f]\",\"held_s\"")
+  add_test(NAME mission_sim_cli_json COMMAND ${LABMM_EXPECT_OUTPUT} 0
+    "\"hash\":\"[0-9a-f]{16}\",\"held_s\"" $<TARGET_FILE:labmm> sim --duration 1 --json)
+  set_tests_properties(mission_sim_cli_json PROPERTIES LABELS integration TIMEOUT 120)
 endif()

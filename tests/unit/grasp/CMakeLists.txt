@@ -13,12 +13,13 @@ labmm_add_test(NAME grasp_no_allocation_test SOURCES grasp_no_allocation_test.cp
 # `labmm grasp` in the built-in lab scene: a grasp on the table (the fingers may touch the table
 # top, its support) and one sunk into the table (refused: the gripper body would be in it).
 if(NOT LABMM_SANITIZE AND TARGET labmm)
+  # Exit codes too (expect_output.sh): 0 for a grasp, 1 for an infeasible one.
   add_test(NAME grasp_command_smoke
-    COMMAND labmm grasp --object-pose "1 0 0 0.65  0 1 0 0.0  0 0 1 0.33  0 0 0 1" --json)
-  set_tests_properties(grasp_command_smoke PROPERTIES LABELS unit TIMEOUT 30
-    PASS_REGULAR_EXPRESSION "\"status\":\"ok\".*\"support\":\"table_top\"")
+    COMMAND ${LABMM_EXPECT_OUTPUT} 0 "\"status\":\"ok\".*\"support\":\"table_top\""
+      $<TARGET_FILE:labmm> grasp --object-pose "1 0 0 0.65  0 1 0 0.0  0 0 1 0.33  0 0 0 1" --json)
+  set_tests_properties(grasp_command_smoke PROPERTIES LABELS unit TIMEOUT 30)
   add_test(NAME grasp_command_collision
-    COMMAND labmm grasp --object-pose "1 0 0 0.6  0 1 0 0.0  0 0 1 0.22  0 0 0 1" --json)
-  set_tests_properties(grasp_command_collision PROPERTIES LABELS unit TIMEOUT 30
-    PASS_REGULAR_EXPRESSION "\"reason\":\"collision\".*\"status\":\"infeasible\"")
+    COMMAND ${LABMM_EXPECT_OUTPUT} 1 "\"reason\":\"collision\".*\"status\":\"infeasible\""
+      $<TARGET_FILE:labmm> grasp --object-pose "1 0 0 0.6  0 1 0 0.0  0 0 1 0.22  0 0 0 1" --json)
+  set_tests_properties(grasp_command_collision PROPERTIES LABELS unit TIMEOUT 30)
 endif()

@@ -15,9 +15,9 @@ labmm_add_test(NAME runtime_alloc_test SOURCES no_allocation_test.cpp LABELS uni
 # The reference task table is feasible and `labmm exec-demo` runs it (2 s simulated, unpaced)
 # without a deadline miss. The product binary is not built in the sanitizer trees.
 if(NOT LABMM_SANITIZE AND TARGET labmm)
-  add_test(NAME runtime_exec_demo_smoke COMMAND labmm exec-demo --duration 2 --speed 0 --json)
+  add_test(NAME runtime_exec_demo_smoke COMMAND ${LABMM_EXPECT_OUTPUT} 0 "\"frames\": 1000"
+    $<TARGET_FILE:labmm> exec-demo --duration 2 --speed 0 --json)
   set_tests_properties(runtime_exec_demo_smoke PROPERTIES LABELS unit TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "\"frames\": 1000"
     FAIL_REGULAR_EXPRESSION "\"deadline_misses\": [1-9]")
 endif()
 # The run hash: order, frames, values, padding, per-topic lanes, complete field lists.
