@@ -12,5 +12,6 @@ int main(int argc, char** argv) {
   const auto& o = labmm::test::options();
   std::printf("labmm test options: --cases %llu --seed %llu\n",
               static_cast<unsigned long long>(o.cases), static_cast<unsigned long long>(o.seed));
+  std::fflush(stdout);  // before any test can crash: the seed replays the failure
   return RUN_ALL_TESTS();
 }

@@ -1,13 +1,27 @@
 #include "labmm/test/test_options.hpp"
 
 #include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string_view>
 
 namespace labmm::test {
 namespace {
 TestOptions g_options;
+
+// A seed for `--seed random`: the clock and the OS's entropy, mixed, so two runs started in the
+// same nanosecond still differ. The test main prints it, so a failure can be replayed.
+std::uint64_t random_seed() {
+  std::random_device rd;
+  const auto now = static_cast<std::uint64_t>(
+      std::chrono::high_resolution_clock::now().time_since_epoch().count());
+  std::uint64_t z = now ^ (static_cast<std::uint64_t>(rd()) << 32U) ^ rd();
+  z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31U);
+}
 
 bool parse_u64(const char* text, std::uint64_t& out) {
   const std::string_view s(text);
@@ -39,8 +53,14 @@ bool parse_options(int& argc, char** argv) {
       argv[out++] = argv[i];
       continue;
     }
+    if (target == &g_options.seed && i + 1 < argc && std::string_view(argv[i + 1]) == "random") {
+      g_options.seed = random_seed();
+      ++i;
+      continue;
+    }
     if (i + 1 >= argc || !parse_u64(argv[i + 1], *target)) {
-      std::fprintf(stderr, "%s needs a whole number\n", argv[i]);
+      std::fprintf(stderr, "%s needs a whole number%s\n", argv[i],
+                   target == &g_options.seed ? " or `random`" : "");
       return false;
     }
     ++i;

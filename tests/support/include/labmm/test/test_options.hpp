@@ -1,6 +1,8 @@
 #pragma once
 // Options every test binary takes after GoogleTest's own: `--cases N` scales the randomised
-// tests (CI runs fewer cases than a soak) and `--seed N` picks their generator seed.
+// tests (CI runs fewer cases than a soak) and `--seed N` picks their generator seed;
+// `--seed random` draws one (CI's fuzz tests explore a new corpus each run) and the test main
+// prints it, so any failure is replayed with `--seed <printed value>`.
 #include <cstdint>
 
 namespace labmm::test {
