@@ -1,10 +1,14 @@
 // Seeded mutation fuzzing: valid messages of every interface are mutated (bit flips, byte
 // overwrites with boundary values, insertions, deletions, truncation, splices) and fed to each
-// parser, stateless and stateful. Pass = no crash, no sanitizer report, invariants hold.
+// parser, stateless and stateful. Pass = no crash, no sanitizer report, invariants hold: views
+// inside their input, values within their types' ranges, writers and parsers agreeing, peers'
+// output well formed, counters consistent (each test says which). CI draws the seed per run.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -89,6 +93,63 @@ Bytes mutate(const std::vector<Bytes>& seeds, Rng& rng) {
 Bytes of(std::span<const std::byte> s) {
   return Bytes(s.begin(), s.end());
 }
+
+// A view a parser returns lies inside the buffer it parsed (no pointer past the input).
+bool inside(std::span<const std::byte> outer, const void* data, std::size_t size) {
+  const auto* b = reinterpret_cast<const std::byte*>(data);
+  return size == 0 || (b >= outer.data() && b + size <= outer.data() + outer.size());
+}
+bool inside(std::span<const std::byte> outer, std::string_view v) {
+  return inside(outer, v.data(), v.size());
+}
+bool inside(std::span<const std::byte> outer, std::span<const std::byte> v) {
+  return inside(outer, v.data(), v.size());
+}
+
+// What a peer wrote, in the pieces it came in, as frames of one interface: every complete frame
+// must be well formed (`next` returns kFrame or kNeedMore, never kInvalid) and of a type the
+// writer may send. reset() at a reconnection.
+template <typename FrameView, typename Result>
+struct FrameStream {
+  Result (*next)(std::span<const std::byte>, FrameView&, std::size_t&);
+  Bytes pending;
+  std::uint64_t frames = 0;
+  std::uint64_t invalid = 0;
+  std::uint64_t bytes = 0;
+  template <typename TypeOk>
+  void feed(std::span<const std::byte> in, TypeOk type_ok) {
+    bytes += in.size();
+    pending.insert(pending.end(), in.begin(), in.end());
+    std::span<const std::byte> rest(pending);
+    for (;;) {
+      FrameView f;
+      std::size_t used = 0;
+      const Result r = next(rest, f, used);
+      if (r == Result::kNeedMore) break;
+      if (r != Result::kFrame || !type_ok(f.type)) {
+        ++invalid;
+        rest = {};
+        break;
+      }
+      ++frames;
+      rest = rest.subspan(used);
+    }
+    pending.erase(pending.begin(), pending.end() - static_cast<std::ptrdiff_t>(rest.size()));
+  }
+  void reset() { pending.clear(); }
+};
+using RtdeStream = FrameStream<rtde::FrameView, rtde::FrameResult>;
+using PrimaryStream = FrameStream<primary::FrameView, primary::FrameResult>;
+
+// The RTDE types a client sends, and those a controller sends.
+bool client_rtde_type(std::uint8_t t) {
+  return t == rtde::kRequestProtocolVersion || t == rtde::kGetUrcontrolVersion ||
+         t == rtde::kSetupOutputs || t == rtde::kSetupInputs || t == rtde::kStart ||
+         t == rtde::kPause || t == rtde::kDataPackage;
+}
+bool controller_rtde_type(std::uint8_t t) {
+  return client_rtde_type(t) || t == rtde::kTextMessage;
+}
 template <typename Fn>
 Bytes make(Fn&& fn) {
   std::array<std::byte, 8192> buf{};
@@ -144,15 +205,32 @@ TEST(UrFuzz, RtdeFramesAndPayloads) {
       }
       ASSERT_GE(used, rtde::kHeaderBytes);
       ASSERT_LE(used, rest.size());
+      ASSERT_LE(used, rtde::kMaxFrameBytes);
+      ASSERT_EQ(f.payload.size(), used - rtde::kHeaderBytes);
+      ASSERT_TRUE(inside(rest.first(used), f.payload));
       ++frames;
       for (std::uint16_t p : {1, 2}) {
         (void)rtde::parse_protocol_version_request(f.payload);
         (void)rtde::parse_accepted(f.payload);
         (void)rtde::parse_urcontrol_version(f.payload);
-        (void)rtde::parse_setup_outputs_request(f.payload, p);
-        (void)rtde::parse_setup_reply(f.payload, p == 2);
-        (void)rtde::parse_text_message(f.payload, p);
+        if (auto o = rtde::parse_setup_outputs_request(f.payload, p)) {
+          ASSERT_TRUE(inside(f.payload, o->names));
+          if (p == 1) {
+            ASSERT_EQ(o->frequency_hz, 0.0);
+          }
+        }
+        if (auto r = rtde::parse_setup_reply(f.payload, p == 2)) {
+          ASSERT_TRUE(inside(f.payload, r->types));
+          if (p == 1) {
+            ASSERT_EQ(r->recipe_id, 0);
+          }
+        }
+        if (auto m = rtde::parse_text_message(f.payload, p)) {
+          ASSERT_TRUE(inside(f.payload, m->message));
+          ASSERT_TRUE(inside(f.payload, m->source));
+        }
         if (auto d = rtde::parse_data_package(f.payload, p == 2)) {
+          ASSERT_TRUE(inside(f.payload, d->values));
           for (std::size_t off = 0; off < 70; off += 7) {
             (void)rtde::read_vector6d(d->values, off);
             (void)rtde::read_uint64(d->values, off);
@@ -187,6 +265,16 @@ TEST(UrFuzz, PrimaryPackages) {
       }),
   };
   std::uint64_t states = 0;
+  std::uint64_t round_trips = 0;
+  std::uint64_t messages = 0;
+  // A robot state re-written from what was parsed parses to the same values: written again, it
+  // gives the same bytes (compared as bytes, so a NaN field compares too).
+  const auto rewrite = [](const primary::RobotState& s) {
+    return make([&](auto b) {
+      return primary::write_robot_state(b, s.mode, s.has_config ? &s.config : nullptr,
+                                        s.has_kinematics ? &s.kinematics : nullptr);
+    });
+  };
   for (std::size_t c = 0; c < cases(); ++c) {
     const Bytes in = mutate(seeds, rng);
     std::span<const std::byte> rest(in);
@@ -197,18 +285,50 @@ TEST(UrFuzz, PrimaryPackages) {
         break;
       }
       ASSERT_LE(used, rest.size());
+      ASSERT_LE(used, primary::kMaxFrameBytes);
+      ASSERT_TRUE(inside(rest.first(used), f.payload));
       primary::RobotState s;
-      states += primary::parse_robot_state(f.payload, s) ? 1 : 0;
+      if (primary::parse_robot_state(f.payload, s)) {
+        ++states;
+        if (s.has_mode) {
+          const Bytes once = rewrite(s);
+          primary::FrameView g;
+          std::size_t g_used = 0;
+          ASSERT_EQ(primary::next_frame(once, g, g_used), primary::FrameResult::kFrame);
+          primary::RobotState again;
+          ASSERT_TRUE(primary::parse_robot_state(g.payload, again));
+          ASSERT_EQ(again.has_config, s.has_config);
+          ASSERT_EQ(again.has_kinematics, s.has_kinematics);
+          ASSERT_EQ(rewrite(again), once) << "case " << c;
+          ++round_trips;
+        }
+      }
       if (auto m = primary::parse_robot_message(f.payload)) {
-        (void)primary::parse_version(m->body);
-        (void)primary::parse_key(m->body);
-        (void)primary::parse_error_code(m->body);
-        (void)primary::parse_runtime_exception(m->body);
+        ASSERT_TRUE(inside(f.payload, m->body));
+        ++messages;
+        if (auto v = primary::parse_version(m->body)) {
+          ASSERT_TRUE(inside(m->body, v->project_name));
+          ASSERT_TRUE(inside(m->body, v->build_date));
+        }
+        if (auto k = primary::parse_key(m->body)) {
+          ASSERT_TRUE(inside(m->body, k->title));
+          ASSERT_TRUE(inside(m->body, k->text));
+        }
+        if (auto e = primary::parse_error_code(m->body)) {
+          ASSERT_TRUE(inside(m->body, e->text));
+        }
+        if (auto x = primary::parse_runtime_exception(m->body)) {
+          ASSERT_TRUE(inside(m->body, x->text));
+        }
       }
       rest = rest.subspan(used);
     }
   }
-  EXPECT_GT(states, 0U);
+  std::printf("primary: %llu robot states (%llu re-written and re-parsed), %llu messages\n",
+              static_cast<unsigned long long>(states), static_cast<unsigned long long>(round_trips),
+              static_cast<unsigned long long>(messages));
+  EXPECT_GT(round_trips, cases() / 100);
+  EXPECT_GT(messages, cases() / 100);
 }
 
 TEST(UrFuzz, ControlMessages) {
@@ -221,15 +341,40 @@ TEST(UrFuzz, ControlMessages) {
       make([](auto b) { return control::write_script_command(b, {}); }),
       make([](auto b) { return control::write_result(b, 0); }),
   };
+  // Every message is fixed-size int32s: a parsed one is in range (the mode and command the
+  // enums know, values within int32 / 1e6) and writes back to exactly the bytes it came from.
+  constexpr double kMaxScaled = 2147483648.0 / control::kMultJointState;
   std::uint64_t ok = 0;
   for (std::size_t c = 0; c < cases(); ++c) {
     const Bytes in = mutate(seeds, rng);
-    ok += control::parse_reverse(in) ? 1 : 0;
-    ok += control::parse_trajectory_point(in) ? 1 : 0;
-    ok += control::parse_script_command(in) ? 1 : 0;
-    ok += control::parse_result(in) ? 1 : 0;
+    if (auto m = control::parse_reverse(in)) {
+      ++ok;
+      const auto mode = static_cast<std::int32_t>(m->mode);
+      ASSERT_TRUE(mode >= -2 && mode <= 8) << mode;
+      const bool plain =
+          m->mode == control::ControlMode::kForward || m->mode == control::ControlMode::kFreedrive;
+      for (double v : m->values) ASSERT_LE(std::abs(v), plain ? 2147483648.0 : kMaxScaled);
+      ASSERT_EQ(make([&](auto b) { return control::write_reverse(b, *m); }), in);
+    }
+    if (auto p = control::parse_trajectory_point(in)) {
+      ++ok;
+      ASSERT_LE(std::abs(p->duration_s), 2147483648.0 / control::kMultTime);
+      ASSERT_EQ(make([&](auto b) { return control::write_trajectory_point(b, *p); }), in);
+    }
+    if (auto k = control::parse_script_command(in)) {
+      ++ok;
+      ASSERT_TRUE(k->command >= 0 && k->command <= 12) << k->command;
+      for (double v : k->args) ASSERT_LE(std::abs(v), kMaxScaled);
+      ASSERT_EQ(make([&](auto b) { return control::write_script_command(b, *k); }), in);
+    }
+    if (auto r = control::parse_result(in)) {
+      ++ok;
+      ASSERT_EQ(make([&](auto b) { return control::write_result(b, *r); }), in);
+    }
   }
-  EXPECT_GT(ok, 0U);
+  std::printf("control: %llu messages parsed, each in range and written back to its bytes\n",
+              static_cast<unsigned long long>(ok));
+  EXPECT_GT(ok, cases() / 20);
 }
 
 TEST(UrFuzz, ScriptTextAndExternalControlRecognition) {
@@ -239,25 +384,52 @@ TEST(UrFuzz, ScriptTextAndExternalControlRecognition) {
       of(labmm::drivers::ur::as_bytes(prog)),
       of(labmm::drivers::ur::as_bytes("power on\nset robotmode run\n")),
       of(labmm::drivers::ur::as_bytes("def p():\n  if x:\n  end\nend\n"))};
+  // A recognised external-control program names three ports in 1..65535, a host and a step time
+  // that occur in its text (within (0, 1) s); a command or program the assembler hands on is no
+  // longer than what was fed since its last reset, and a command is one line.
   struct Sink : labmm::drivers::sim::ScriptSink {
-    std::size_t n = 0;
-    void on_script_command(std::string_view) override { ++n; }
+    std::size_t commands = 0;
+    std::size_t programs = 0;
+    std::size_t recognised = 0;
+    std::size_t fed = 0;
+    std::size_t violations = 0;
+    void check(std::string_view text) {
+      const auto p = labmm::drivers::sim::parse_external_control(text);
+      if (!p) return;
+      ++recognised;
+      const bool ok = p->reverse_port != 0 && p->trajectory_port != 0 &&
+                      p->script_command_port != 0 && text.find(p->host) != std::string_view::npos &&
+                      p->steptime_s > 0.0 && p->steptime_s < 1.0;
+      violations += ok ? 0 : 1;
+    }
+    void on_script_command(std::string_view line) override {
+      ++commands;
+      violations += (line.size() > fed || line.find('\n') != std::string_view::npos) ? 1 : 0;
+    }
     void on_program(std::string, std::string text) override {
-      n += labmm::drivers::sim::parse_external_control(text) ? 1 : 0;
+      ++programs;
+      violations += text.size() > fed ? 1 : 0;
+      check(text);
     }
   } sink;
   labmm::drivers::sim::ScriptAssembler a(sink);
   const std::size_t n = cases();
   for (std::size_t c = 0; c < n; ++c) {
     const Bytes in = mutate(seeds, rng);
-    a.feed(std::string_view(reinterpret_cast<const char*>(in.data()), in.size()));
-    (void)labmm::drivers::sim::parse_external_control(
-        std::string_view(reinterpret_cast<const char*>(in.data()), in.size()));
+    const std::string_view text(reinterpret_cast<const char*>(in.data()), in.size());
+    sink.fed += in.size();
+    a.feed(text);
+    sink.check(text);
     if (c % 16 == 0) {
       a.reset();
+      sink.fed = 0;
     }
   }
-  EXPECT_GT(sink.n, 0U);
+  std::printf("script: %zu commands, %zu programs, %zu recognised as external control\n",
+              sink.commands, sink.programs, sink.recognised);
+  EXPECT_EQ(sink.violations, 0U);
+  EXPECT_GT(sink.commands, 0U);
+  EXPECT_GT(sink.recognised, n / 100);
 }
 
 // The stateful parsers: the driver's clients and the emulator's servers fed mutated streams.
@@ -284,15 +456,49 @@ TEST(UrFuzz, DriverClientsOnMutatedStreams) {
   std::array<std::byte, 1 << 14> sink{};
   const std::size_t n = cases();
   std::int64_t t = 0;
+  // Whatever the controller sends, the clients stay consistent: the RTDE client writes only
+  // well-formed frames of the types a client sends; the primary and dashboard clients, asked
+  // nothing, write nothing; counters never run backwards; protocol is 1 or 2; a stream the
+  // client counts as skipped was a package it counted.
+  RtdeStream sent{rtde::next_frame, {}, 0, 0, 0};
+  std::uint64_t other_bytes = 0;
+  std::uint64_t last_packages = 0;
+  std::uint64_t streamed = 0;
+  std::uint64_t inconsistent = 0;
+  const auto drain = [&] {
+    for (;;) {
+      const auto got = r.server().read_some(sink).bytes;
+      if (got == 0) break;
+      sent.feed(std::span<const std::byte>(sink).first(got), client_rtde_type);
+    }
+    for (auto* ch : {&p, &d}) {
+      for (;;) {
+        const auto got = ch->server().read_some(sink).bytes;
+        if (got == 0) break;
+        other_bytes += got;
+      }
+    }
+  };
+  const auto check = [&] {
+    if (rc.protocol() != 1 && rc.protocol() != 2) ++inconsistent;
+    if (rc.packages() < last_packages || rc.skipped() > rc.packages()) ++inconsistent;
+    if (pc.failed() && pc.connected()) ++inconsistent;
+    if (dc.ready() && !dc.connected()) ++inconsistent;
+    last_packages = rc.packages();
+    streamed += rc.streaming() ? 1 : 0;
+  };
   for (std::size_t c = 0; c < n; ++c) {
     if (c % 32 == 0) {
+      drain();
       for (auto* ch : {&r, &p, &d}) {
         ch->server().close();
         ch->server().open_step();
       }
+      sent.reset();
       rc.start(t);
       pc.start(t);
       dc.start();
+      last_packages = rc.packages();
     }
     for (auto* ch : {&r, &p, &d}) {
       ch->server().open_step();
@@ -306,14 +512,23 @@ TEST(UrFuzz, DriverClientsOnMutatedStreams) {
     r.server().write_some(a);
     p.server().write_some(b);
     d.server().write_some(e);
-    while (r.server().read_some(sink).bytes > 0) {
-    }
+    drain();
+    check();
     t += 2'000'000;
     rc.step(t);
     pc.step(t);
     dc.step(t);
+    check();
   }
-  SUCCEED();
+  drain();
+  std::printf("driver clients: %llu RTDE frames sent (%llu bytes), %llu steps streaming\n",
+              static_cast<unsigned long long>(sent.frames),
+              static_cast<unsigned long long>(sent.bytes),
+              static_cast<unsigned long long>(streamed));
+  EXPECT_EQ(sent.invalid, 0U) << "the RTDE client wrote a malformed frame";
+  EXPECT_EQ(other_bytes, 0U) << "the primary or dashboard client wrote unasked";
+  EXPECT_EQ(inconsistent, 0U);
+  EXPECT_GT(sent.frames, n / 32);  // every restart sends at least the protocol request
 }
 
 TEST(UrFuzz, EmulatorServersOnMutatedStreams) {
@@ -332,6 +547,15 @@ TEST(UrFuzz, EmulatorServersOnMutatedStreams) {
   std::array<std::byte, 1 << 16> sink{};
   const std::size_t n = cases();
   std::int64_t t = 0;
+  // Whatever a client sends, the emulator answers only in well-formed frames (RTDE of the
+  // controller's types; primary) and in dashboard lines no longer than a reply can be.
+  RtdeStream rtde_out{rtde::next_frame, {}, 0, 0, 0};
+  PrimaryStream primary_out{primary::next_frame, {}, 0, 0, 0};
+  constexpr std::size_t kLongestReplyBytes = 1024;
+  std::size_t line_bytes = 0;
+  std::uint64_t lines = 0;
+  std::uint64_t long_lines = 0;
+  const auto any_type = [](std::uint8_t) { return true; };
   for (std::size_t c = 0; c < n; ++c) {
     emu.step(t);
     for (auto* ch : {&link.rtde, &link.dashboard, &link.primary}) {
@@ -345,14 +569,42 @@ TEST(UrFuzz, EmulatorServersOnMutatedStreams) {
     t += 2'000'000;
     emu.step(t);
     for (auto* ch : {&link.rtde, &link.dashboard, &link.primary}) {
-      while (ch->client().read_some(sink).bytes > 0) {
+      for (;;) {
+        const auto got = ch->client().read_some(sink).bytes;
+        if (got == 0) break;
+        const auto piece = std::span<const std::byte>(sink).first(got);
+        if (ch == &link.rtde) rtde_out.feed(piece, controller_rtde_type);
+        if (ch == &link.primary) primary_out.feed(piece, any_type);
+        if (ch == &link.dashboard) {
+          for (const std::byte b : piece) {
+            if (b == std::byte{'\n'}) {
+              ++lines;
+              line_bytes = 0;
+            } else if (++line_bytes == kLongestReplyBytes + 1) {
+              ++long_lines;
+            }
+          }
+        }
       }
       if (!ch->client().is_open() || c % 64 == 0) {
         ch->client().close();
+        if (ch == &link.rtde) rtde_out.reset();
+        if (ch == &link.primary) primary_out.reset();
+        if (ch == &link.dashboard) line_bytes = 0;
       }
     }
   }
+  std::printf("emulator: %llu RTDE frames, %llu primary frames, %llu dashboard lines out\n",
+              static_cast<unsigned long long>(rtde_out.frames),
+              static_cast<unsigned long long>(primary_out.frames),
+              static_cast<unsigned long long>(lines));
   EXPECT_GT(emu.cycles(), n);
+  EXPECT_EQ(rtde_out.invalid, 0U) << "the emulator wrote a malformed RTDE frame";
+  EXPECT_EQ(primary_out.invalid, 0U) << "the emulator wrote a malformed primary frame";
+  EXPECT_EQ(long_lines, 0U) << "a dashboard reply longer than " << kLongestReplyBytes << " bytes";
+  EXPECT_GT(rtde_out.frames, 0U);
+  EXPECT_GT(primary_out.frames, 0U);
+  EXPECT_GT(lines, 0U);
 }
 
 }  // namespace
