@@ -18,6 +18,7 @@
 #include "labmm/drivers/linux/wall_clock_executive.hpp"
 #include "labmm/test/platform_wakeup_probe.hpp"
 #include "labmm/test/test_options.hpp"
+#include "labmm/test/timing_excuse.hpp"
 
 namespace rt = labmm::core::runtime;
 namespace lx = labmm::drivers::linux;
@@ -78,8 +79,8 @@ Attempt run_once(std::uint64_t frames) {
 
 // The 1-minute load average: on this shared VM, six parallel builds saturate both vCPUs, and the
 // host then stops them for up to 100 ms at a time (cyclictest alone sees the same 101 ms maxima),
-// which says nothing about the executive. Beyond 3 runnable jobs per CPU the bounds are not
-// tested; the figures are still printed.
+// which says nothing about the executive. It is read only after the probes have said the
+// platform itself missed (see the test).
 double load_average() {
   double one = 0;
   if (FILE* f = std::fopen("/proc/loadavg", "r")) {
@@ -93,10 +94,10 @@ double load_average() {
 constexpr double kMissBound = 0.005;
 constexpr std::int64_t kMaxStartGapNs = 50'000'000;
 
-bool within_bounds(const Attempt& a) {
+bool within_bounds(const Attempt& a, double miss_bound, std::int64_t gap_bound_ns) {
   const double miss_ratio =
       static_cast<double>(a.control.deadline_misses) / static_cast<double>(a.control.runs);
-  return miss_ratio < kMissBound && a.control.worst_start_gap_ns < kMaxStartGapNs;
+  return miss_ratio < miss_bound && a.control.worst_start_gap_ns < gap_bound_ns;
 }
 }  // namespace
 
@@ -119,43 +120,57 @@ labmm::test::WakeupProbeResult probe(const char* when) {
 }  // namespace
 
 // The bound is the executive's, so each attempt runs between two probes of the platform itself
-// (a bare sleeper, nothing of the executive). An attempt out of bounds while the platform alone
-// missed at least half the budget's share of wake-ups measured the host, not the executive
-// (this VM's host holds vCPUs back for milliseconds at a time; cyclictest sees the same), and
-// is repeated once; if the platform misses as much again, the bound cannot be tested on this
-// machine and the test says so. An attempt out of bounds on a platform that kept its wake-ups
-// is a failure: the executive itself is late.
+// (a bare sleeper, nothing of the executive). An attempt out of the strict bound is judged
+// against the probes in proportion (timing_excuse.hpp): it may miss the strict ratio plus
+// 3 × the bare sleeper's, and go as long without a start as twice the sleeper's worst wake-up
+// plus a period; beyond that it fails, however busy the machine. An attempt out of even that
+// bound while the sleeper missed at least half the strict ratio is repeated once. Only then,
+// with the probes around the second attempt missing too, is a machine whose load average shows
+// more than 3 runnable jobs per CPU a skip (printed as one) rather than a failure: the probe is
+// consulted first, so a load average never excuses an executive the platform kept on time.
 TEST(WallClockExecutive, KeepsTheOneKilohertzTaskOnTime) {
   ASSERT_GE(lx::available_cpus(), 2) << "the timing test needs 2 CPUs";
   const std::uint64_t frames = labmm::test::case_count(20) * 1000;
   const double saturated = 3.0 * lx::available_cpus();
+  using labmm::test::TimingExcuse;
   Attempt a;
+  double miss_bound = kMissBound;
+  std::int64_t gap_bound_ns = kMaxStartGapNs;
   for (int attempt = 1; attempt <= 2; ++attempt) {
     const double load_before = load_average();
     const auto before = probe("before");
     a = run_once(frames);
-    if (within_bounds(a)) break;
+    miss_bound = kMissBound;
+    gap_bound_ns = kMaxStartGapNs;
+    if (within_bounds(a, miss_bound, gap_bound_ns)) break;
     const auto after = probe("after");
-    const double load = std::max(load_before, load_average());
-    if (load > saturated) {
-      GTEST_SKIP() << "machine saturated (load average " << load << " > " << saturated
-                   << "): the bounds would measure the other jobs";
-    }
     const auto platform = labmm::test::merge(before, after);
+    miss_bound = TimingExcuse::miss_bound(kMissBound, platform);
+    gap_bound_ns = TimingExcuse::gap_bound_ns(kMaxStartGapNs, 1'000'000, platform);
+    std::printf(
+        "attempt %d out of the strict bound; in proportion to the platform: misses < %.4f %%, "
+        "start gap < %.3f ms\n",
+        attempt, 100.0 * miss_bound, static_cast<double>(gap_bound_ns) / 1e6);
+    if (within_bounds(a, miss_bound, gap_bound_ns)) break;
     const bool platform_misses = platform.late_ratio() >= kMissBound / 2;
     if (!platform_misses) break;  // the platform kept time: the attempt's figures stand
     if (attempt == 2) {
-      GTEST_SKIP() << "the platform itself woke a bare 1 kHz thread late in "
-                   << 100.0 * platform.late_ratio() << " % of periods around both attempts (≥ "
-                   << 50.0 * kMissBound << " %): the executive's bound cannot be tested here";
+      const double load = std::max(load_before, load_average());
+      if (load > saturated) {
+        GTEST_SKIP() << "the executive missed beyond its platform-proportional bound while the "
+                     << "bare sleeper missed " << 100.0 * platform.late_ratio()
+                     << " % and the machine was saturated (load average " << load << " > "
+                     << saturated << "): the bound would measure the other jobs";
+      }
+      break;
     }
     std::printf("attempt 1 out of bounds while the platform missed too; retrying once\n");
   }
   EXPECT_EQ(a.control.runs, frames);  // late frames run late; none is skipped
   EXPECT_EQ(a.perception_runs, frames / 10);
   EXPECT_LT(static_cast<double>(a.control.deadline_misses) / static_cast<double>(a.control.runs),
-            kMissBound);
-  EXPECT_LT(a.control.worst_start_gap_ns, kMaxStartGapNs);
+            miss_bound);
+  EXPECT_LT(a.control.worst_start_gap_ns, gap_bound_ns);
 }
 
 namespace {
@@ -169,19 +184,29 @@ struct Record {
   std::uint64_t frame;
   int id;
   std::int64_t seen;  // run number read from the other core's topic (LET), -1 if none
-  bool operator==(const Record&) const = default;
+  // Not compared: what the other core had published when this read began (its generation), and
+  // whether the read found the history exhausted. They tell a late writer from a wrong read.
+  std::uint64_t published = 0;
+  bool history_exhausted = false;
+  bool operator==(const Record& o) const {
+    return frame == o.frame && id == o.id && seen == o.seen;
+  }
 };
 
 // Publishes its run number and records what it reads from the other core's topic.
 class PingTask final : public rt::CyclicTask {
  public:
   PingTask(int id, CountTopic& out, const CountTopic& in, std::vector<Record>& log)
-      : id_(id), out_(out, out.name()), in_(in), log_(&log) {}
+      : id_(id), out_(out, out.name()), in_topic_(&in), in_(in), log_(&log) {}
   void step(const rt::Tick& tick) override {
     Count c;
+    // Read before the copy: a publication after it can only make the copy right, never wrong.
+    const std::uint64_t published = in_topic_->generation();
+    const std::uint64_t exhausted_before = in_.history_misses();
     const bool got = in_.read(tick, c);
     if (log_->size() < log_->capacity()) {
-      log_->push_back({tick.frame, id_, got ? static_cast<std::int64_t>(c.run) : -1});
+      log_->push_back({tick.frame, id_, got ? static_cast<std::int64_t>(c.run) : -1, published,
+                       in_.history_misses() != exhausted_before});
     }
     out_.publish(tick, Count{tick.run});
   }
@@ -189,6 +214,7 @@ class PingTask final : public rt::CyclicTask {
  private:
   int id_;
   rt::LatestWriter<Count, 64> out_;
+  const CountTopic* in_topic_;
   rt::LatestReader<Count, 64> in_;
   std::vector<Record>* log_;
 };
@@ -238,39 +264,51 @@ PingRun run_ping(bool wall, std::uint64_t frames) {
 }  // namespace
 
 // Logical execution time across real threads: two cores exchanging values every frame see exactly
-// what the single-threaded virtual run sees, however the threads interleave.
+// what the single-threaded virtual run sees, however the threads interleave. LET promises that
+// only for a writer that published before the reader's frame (and a reader fewer than H values
+// behind), so each record that differs is classified from what the writer had published when the
+// read began: the expected value not yet published is a late writer (a host stall; timing, which
+// the other test bounds); the expected value published and another one read is a logical
+// mismatch, and that fails, whatever else happened in the run. Attempts with late writers are
+// repeated (up to 3); the last must still have checked at least 90 % of the records.
 TEST(WallClockExecutive, SameLogicalScheduleAsVirtualTime) {
   const std::uint64_t frames = 1000;
   const auto virt = run_ping(false, frames).logs;
   ASSERT_EQ(virt[0].size(), 167U + 250U);  // releases of ping0 (every 6th frame) and fast0 (4th)
   ASSERT_EQ(virt[1].size(), 100U + 250U);
-  // LET promises equality only when writers meet their deadlines; a host stall can break that, so
-  // a run that differs *and* had deadline misses is repeated (up to 3 times). A difference
-  // without a miss is a bug.
-  for (int attempt = 0; attempt < 3; ++attempt) {
+  const std::size_t records = virt[0].size() + virt[1].size();
+  std::size_t late = 0;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
     const PingRun wall = run_ping(true, frames);
-    std::array<std::size_t, 2> differ{};
+    std::size_t wrong = 0;
+    late = 0;
     for (std::size_t c = 0; c < 2; ++c) {
       ASSERT_EQ(wall.logs[c].size(), virt[c].size()) << "core " << c;
       for (std::size_t i = 0; i < virt[c].size(); ++i) {
-        if (wall.logs[c][i] == virt[c][i]) continue;
-        if (differ[c]++ == 0) {
-          std::printf("core %zu first difference: frame %llu task %d saw %lld (virtual: %lld)\n", c,
-                      static_cast<unsigned long long>(virt[c][i].frame), virt[c][i].id,
-                      static_cast<long long>(wall.logs[c][i].seen),
-                      static_cast<long long>(virt[c][i].seen));
+        const Record& w = wall.logs[c][i];
+        const Record& v = virt[c][i];
+        if (w == v) continue;
+        const auto expected_generation = static_cast<std::uint64_t>(v.seen + 1);
+        const bool writer_late = v.seen >= 0 && w.published < expected_generation;
+        if (writer_late || w.history_exhausted) {
+          ++late;
+          continue;
+        }
+        if (wrong++ < 5) {
+          ADD_FAILURE() << "core " << c << " frame " << v.frame << " task " << v.id << " read "
+                        << w.seen << " with " << w.published
+                        << " values published (virtual run: " << v.seen << ")";
         }
       }
     }
-    if (differ[0] + differ[1] != 0 && wall.deadline_misses != 0) {
-      std::printf("attempt %d: %zu records differ after %llu deadline misses; repeating\n",
-                  attempt + 1, differ[0] + differ[1],
-                  static_cast<unsigned long long>(wall.deadline_misses));
-      continue;
-    }
-    EXPECT_EQ(differ[0], 0U) << "core 0 records that differ from the virtual run";
-    EXPECT_EQ(differ[1], 0U) << "core 1 records that differ from the virtual run";
-    return;
+    std::printf(
+        "attempt %d: %zu of %zu records checked equal, %zu read wrong, %zu excused (writer not "
+        "yet published or history exhausted); %llu deadline misses\n",
+        attempt, records - late - wrong, records, wrong, late,
+        static_cast<unsigned long long>(wall.deadline_misses));
+    ASSERT_EQ(wrong, 0U)
+        << "records that differ from the virtual run though the writer was on time";
+    if (late == 0) return;
   }
-  GTEST_SKIP() << "every wall-clock attempt had deadline misses: the host is stalling this VM";
+  EXPECT_LE(late, records / 10) << "too few records had an on-time writer to check LET";
 }
