@@ -2,9 +2,9 @@
 // construction: this binary links the shared counting allocator (every form of the global operator
 // new and delete) and counts allocations and frees over sliced and whole selections in the lab
 // scene (after one warm-up selection). FCL's mesh distance does allocate: the second test shows
-// that it is the only thing that does. NLopt is used through its C API; its C work arrays (malloc)
-// are not seen here and are documented in docs/grasp.md. A control allocation proves the counter
-// works.
+// that it is the only thing that does. NLopt is used through its C API: the counter sees its C
+// work arrays (malloc) too; they are counted apart, printed and bounded (docs/grasp.md). A control
+// allocation proves the counter works.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -25,6 +25,18 @@ namespace {
 std::int64_t events() {
   return labmm::test::allocation_count() + labmm::test::deallocation_count();
 }
+// The C allocator's share: NLopt's C API mallocs COBYLA's work arrays in every nlopt_optimize.
+std::int64_t c_events() {
+  return labmm::test::c_allocation_count() + labmm::test::c_deallocation_count();
+}
+// Through operator new/delete: labmm's own code (and FCL's), which must allocate nothing.
+std::int64_t cxx_events() {
+  return events() - c_events();
+}
+// NLopt's mallocs + frees per selection may not exceed this: COBYLA's work arrays are a few per
+// local run (measured 65 mallocs per sliced selection, 21 per whole one); one per evaluation
+// (about 207 a selection) would be a regression.
+constexpr std::int64_t kMaxNloptEventsPerSelection = 160;
 // The control allocation escapes through here, so the compiler cannot drop the new/delete pair.
 void* volatile g_sink = nullptr;
 }  // namespace
@@ -63,7 +75,8 @@ TEST(GraspSelector, StepDoesNotAllocate) {
   robot::Joints q = selector.select(table_request(rng, family, nullptr, 0.85)).score.q_rad;
 
   lab.clearance.reset_stats();
-  const std::int64_t before = events();
+  const std::int64_t before = cxx_events();
+  const std::int64_t c_before = c_events();
   int ok = 0;
   const auto cases = labmm::test::case_count(20);
   for (std::uint64_t i = 0; i < cases; ++i) {
@@ -75,8 +88,13 @@ TEST(GraspSelector, StepDoesNotAllocate) {
     ok += selector.result().ok() ? 1 : 0;
     if (selector.result().ok()) q = selector.result().score.q_rad;
   }
-  const std::int64_t during = events() - before;
+  const std::int64_t during = cxx_events() - before;
+  const std::int64_t c_during = c_events() - c_before;
+  std::printf("%llu sliced selections: %lld operator new/delete, %lld C mallocs + frees (NLopt)\n",
+              static_cast<unsigned long long>(cases), static_cast<long long>(during),
+              static_cast<long long>(c_during));
   EXPECT_EQ(during, 0);
+  EXPECT_LE(c_during, kMaxNloptEventsPerSelection * static_cast<std::int64_t>(cases));
   EXPECT_GT(ok, 0);
   EXPECT_GT(lab.clearance.stats().object_tests, 0U);  // the narrow phase really ran
 
@@ -101,14 +119,17 @@ TEST(GraspSelector, OnlyFclMeshDistancesAllocate) {
   int with_mesh = 0;
   int without_mesh = 0;
   std::int64_t mesh_events = 0;
+  std::int64_t c_total = 0;
   std::uint64_t mesh_tests = 0;
   const auto cases = labmm::test::case_count(20);
   for (std::uint64_t i = 0; i < cases; ++i) {
     const grasp::GraspRequest r = table_request(rng, family, nullptr, 0.85);
     const std::uint64_t m0 = lab.clearance.stats().mesh_tests;
-    const std::int64_t e0 = events();
+    const std::int64_t e0 = cxx_events();
+    const std::int64_t c0 = c_events();
     selector.select(r);
-    const std::int64_t e = events() - e0;
+    const std::int64_t e = cxx_events() - e0;
+    c_total += c_events() - c0;
     const std::uint64_t m = lab.clearance.stats().mesh_tests - m0;
     if (m == 0) {
       ++without_mesh;
@@ -120,6 +141,9 @@ TEST(GraspSelector, OnlyFclMeshDistancesAllocate) {
     }
   }
   EXPECT_GT(without_mesh, 0);
+  std::printf("C allocator (NLopt): %.1f mallocs + frees per whole selection\n",
+              static_cast<double>(c_total) / static_cast<double>(cases));
+  EXPECT_LE(c_total, kMaxNloptEventsPerSelection * static_cast<std::int64_t>(cases));
   if (with_mesh > 0) {
     std::printf(
         "FCL: %d of %d selections reached the flask, %.1f mesh tests each, %.1f "
