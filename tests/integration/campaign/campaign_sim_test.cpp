@@ -1,6 +1,7 @@
 // `labmm campaign` with its real child, `labmm sim --randomize --json --seed <trial seed>`: a
 // two-trial campaign completes, every record holds a §3 document for its own trial seed, and
-// the summary carries the figures (fractions in 0..1). Slow:
+// the summary's figures meet bounds a regression would break (both trials grasped, tracking,
+// precision and recall near 1, sub-millimetre pose error; none null). Slow:
 // each trial is a whole simulated mission (about 4 s of CPU), so CI runs two. And a campaign of
 // the fork server interrupted by SIGINT leaves no child behind and resumes.
 #include <gtest/gtest.h>
@@ -40,11 +41,29 @@ TEST(CampaignSim, ATwoTrialCampaignOfTheRealMissionCompletes) {
   EXPECT_EQ(s["trials"], 2);
   EXPECT_EQ(s["failed_trials"], 0) << run.err;
   EXPECT_EQ(s["session"]["children"], "fork") << run.err;  // the fork server ran them
-  for (const char* k : {"tracking_accuracy", "grasp_success_rate", "precision", "recall"}) {
-    if (s[k].is_null()) continue;  // no frames of that kind in two trials
-    EXPECT_GE(s[k].get<double>(), 0.0) << k;
-    EXPECT_LE(s[k].get<double>(), 1.0) << k;
+  // Campaign seed 3 draws the object in both trials (by design of the test: its trials are
+  // possible scenes with the book present), so every figure has data: a null is a failure. The
+  // bounds are the labmm goals (docs/campaign.md) or looser; the figures measured were 1.0, 1.0,
+  // 1.0, 1.0 and a 0.23 mm mean error, so a regression in perception, tracking or grasping
+  // breaks them, and a broken scorer that reports no frames does too.
+  for (const char* k :
+       {"tracking_accuracy", "grasp_success_rate", "precision", "recall", "pose_error_mm_mean",
+        "pose_error_mm_p95", "detection_latency_ms_p50", "perception_fps"}) {
+    ASSERT_TRUE(s[k].is_number()) << k << " is " << s[k].dump();
   }
+  EXPECT_EQ(s["grasp_trials"], 2);
+  EXPECT_EQ(s["absent_trials"], 0);
+  EXPECT_EQ(s["outcomes"]["success"], 2) << s["outcomes"].dump();
+  EXPECT_EQ(s["grasp_success_rate"].get<double>(), 1.0);
+  EXPECT_GE(s["tracking_accuracy"].get<double>(), 0.95);
+  EXPECT_GE(s["tracking_frames"].get<int>(), 50);
+  EXPECT_GE(s["precision"].get<double>(), 0.99);
+  EXPECT_GE(s["recall"].get<double>(), 0.95);
+  EXPECT_GE(s["detection_counts"]["true_positives"].get<int>(), 300);
+  EXPECT_LE(s["pose_error_mm_mean"].get<double>(), 1.0);
+  EXPECT_LE(s["pose_error_mm_p95"].get<double>(), 1.5);
+  // Loose: a latency on a shared machine (the goal is 5 ms; 2.5 ms measured).
+  EXPECT_LE(s["detection_latency_ms_p50"].get<double>(), 20.0);
   EXPECT_GT(s["perception_fps"].get<double>(), 0.0);
   std::ifstream log(dir / "c" / "trials.jsonl");
   int lines = 0;

@@ -1,8 +1,10 @@
-# The mission end to end in the simulation (SimCell), in virtual time. CI runs the default scene
-# (about 23 s simulated); a soak passes --cases N for N-1 randomised trials more.
+# The mission end to end in the simulation (SimCell), in virtual time: the default scene (about
+# 23 s simulated) and, with --cases 31, 30 randomised trials more (about 3 s of CPU each, so
+# about 100 s on one core), whose success rate is bounded: at most one of the ~27 with the object
+# may fail (see the test). A soak passes a larger --cases.
 if(TARGET labmm_firmware AND TARGET labmm_sim)
   labmm_add_test(NAME mission_sim_test SOURCES mission_sim_test.cpp LABELS integration
-                 LIBS labmm_firmware ARGS --cases 1 TIMEOUT 600)
+                 LIBS labmm_firmware ARGS --cases 31 TIMEOUT 600)
 endif()
 # The device and mission tasks allocate nothing after init (counting allocator, 7 s simulated).
 if(TARGET labmm_firmware AND TARGET labmm_sim)

@@ -1,8 +1,8 @@
 // The whole mission in the simulation (SimCell + MissionSystem + VirtualExecutive), through
 // `labmm sim`'s in-process trial runner: the default scene must succeed (lifted ≥ 5 cm, held
-// 2 s, gripper reporting the object) with sub-millimetre pose error; with --cases N > 1 the
-// next N−1 randomised trials (sample_trial, seeds 2..N) run too and their success rate is
-// reported and bounded (a soak: `mission_sim_test --cases 20`).
+// 2 s, gripper reporting the object) with sub-millimetre pose error; and the next N−1 randomised
+// trials (sample_trial, seeds 2..N; CI's N is 31) run too, their success rate reported and
+// bounded (a soak: `mission_sim_test --cases 200`).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -78,8 +78,15 @@ TEST(MissionSim, AbsentObjectIsReportedNotFoundWithoutFalsePositives) {
   EXPECT_LT(j["sim_time_s"].get<double>(), 8.0);
 }
 
+// The bound: with --cases N (CI: 31, so 30 randomised trials, about 27 with the object) at most
+// one trial with the object may fail (rate ≥ 0.96). The 1000-trial campaigns grasped 899 of 899
+// (Wilson 95 % lower bound 99.57 %, docs/campaign.md), so on these fixed seeds a correct build
+// grasps them all; a regression to the source project's 96.7 % would fail about one trial in 30
+// and one to 90 % about three: the bound catches the second surely and the first often. An
+// absent object must be reported lost, never grasped. Fewer than 20 trials with the object is
+// too few for the rate to mean anything, and fails.
 TEST(MissionSim, RandomisedTrialsMostlySucceed) {
-  const std::uint64_t n = labmm::test::case_count(1);
+  const std::uint64_t n = labmm::test::case_count(31);
   if (n < 2) GTEST_SKIP() << "randomised trials run with --cases N > 1";
   int ok = 0;
   std::uint64_t absent = 0;
@@ -89,12 +96,20 @@ TEST(MissionSim, RandomisedTrialsMostlySucceed) {
                  j["outcome"].get<std::string>().c_str());
     if (!j["object_present"].get<bool>()) {
       ++absent;
+      EXPECT_EQ(j["outcome"], "lost_object") << "seed " << s;
+      EXPECT_FALSE(j["grasp_success"].get<bool>()) << "seed " << s;
+      EXPECT_EQ(j["perception"]["false_positives"].get<int>(), 0) << "seed " << s;
       continue;
     }
     ok += j["grasp_success"].get<bool>() ? 1 : 0;
   }
-  const double rate = static_cast<double>(ok) / static_cast<double>(n - 1 - absent);
-  std::fprintf(stderr, "success rate %.3f over %llu randomised trials with the object\n", rate,
-               static_cast<unsigned long long>(n - 1 - absent));
-  EXPECT_GE(rate, 0.8);
+  const std::uint64_t with_object = n - 1 - absent;
+  const double rate = static_cast<double>(ok) / static_cast<double>(with_object);
+  std::fprintf(
+      stderr, "success rate %.3f over %llu randomised trials with the object (%llu absent)\n", rate,
+      static_cast<unsigned long long>(with_object), static_cast<unsigned long long>(absent));
+  if (n >= 31) {
+    EXPECT_GE(with_object, 20U) << "too few trials with the object for a rate";
+  }
+  EXPECT_GE(rate, 0.96);
 }
