@@ -5,19 +5,26 @@
 // would overlap an instrument are drawn again, so objects stand beside the balance and the
 // hotplate, not in them). The clearance is SceneClearance: planners/collision's capsules and the
 // planner's scene, the fingers exempt against the table under the object, bounded at 5 cm. For
-// each pose a dense grid over the family (yaw every 1° over one symmetry period, offset at 3
-// levels, tilt on an 11×11 lattice inside the cone) × every IK branch gives the reference: the
-// largest Yoshikawa manipulability with every constraint met. A choice counts only when every
-// constraint holds when checked again from scratch, the clearance with two plain
-// ArmCollisionCheckers. Figures:
+// each pose a dense grid over the family (yaw every 0.5° over one symmetry period, offset at 5
+// levels, tilt on a 13×13 lattice inside the cone) × every IK branch, its clearance from two plain
+// ArmCollisionCheckers (not the SceneClearance under test), gives the reference: the largest
+// Yoshikawa manipulability with every constraint met. A choice counts only when every constraint
+// holds when checked again from scratch, the clearance with the same checker pair. Figures:
 //   grasp_within_2pct          selections within 2 % of the grid optimum, every constraint met
 //   grasp_fixed_within_2pct    the same for the fixed (canonical) grasp on its best branch
 //   grasp_within_5pct, grasp_fixed_within_5pct
 //   grasp_ms_per_selection     CPU per selection (median of 5 rounds over the 200 poses)
 //   grasp_evaluations_mean, grasp_clearance_queries_mean   per selection
 //   grasp_multistart_peer_*    the plain multistart (8 branches × 3 starts × 40 COBYLA
-//                              evaluations, issue 9's throwaway scheme), same objective and data
+//                              evaluations, issue 9's throwaway scheme), same objective and data,
+//                              and the selector's set-up (once per selection, one NLopt object)
 //   grasp_vs_multistart_time_ratio  CPU per selection, ours / the peer's (below 1: faster)
+//   grasp_multistart_peer_evaluate_setup_ms_per_selection, grasp_vs_multistart_evaluate_setup_
+//   time_ratio                 the peer as first measured (evaluate() and its set-up on every
+//                              evaluation), same run
+//   grasp_within_2pct_of_old_grid  against the old reference (1°, 3 offsets, 11×11, screened with
+//                              SceneClearance); grasp_reference_above_old_grid_poses: poses where
+//                              the new reference found a better optimum
 // Where the time goes, on the configurations the selector actually queried (same run):
 //   grasp_clearance_us_checker     ArmCollisionChecker::clearance() twice (the full arm against the
 //                                  scene without the table, the arm without fingers against the
@@ -185,22 +192,31 @@ struct GridResult {
   double best_manipulability = 0.0;  // 0: nothing feasible
 };
 
+// The grid's density: yaw steps over the half turn, offset levels, tilt lattice per axis.
+struct GridDensity {
+  int yaw = 180;
+  int offset = 3;
+  int tilt = 11;
+};
+
 GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& frames,
                        grasp::ClearanceModel& clearance, const grasp::GraspFamily& f,
-                       const grasp::SelectorConfig& cfg, const robot::Pose& T_o) {
+                       const grasp::SelectorConfig& cfg, const robot::Pose& T_o,
+                       const GridDensity& density) {
   GridResult r;
   clearance.set_object(T_o);
   const robot::Pose T_tcp_flange = frames.T_flange_tcp.inverse(Eigen::Isometry);
-  const int n_yaw = 180;
-  const int n_tilt = 11;
+  const int n_yaw = density.yaw;
+  const int n_offset = density.offset;
+  const int n_tilt = density.tilt;
   const double tol = f.tilt_tolerance_rad;
   for (int iy = 0; iy < n_yaw; ++iy) {
-    for (int io = 0; io < 3; ++io) {
+    for (int io = 0; io < n_offset; ++io) {
       for (int ix = 0; ix < n_tilt; ++ix) {
         for (int it = 0; it < n_tilt; ++it) {
           grasp::GraspParams p;
           p.yaw_rad = std::numbers::pi * iy / n_yaw;
-          p.offset_m = f.offset_min_m + 0.5 * io * (f.offset_max_m - f.offset_min_m);
+          p.offset_m = f.offset_min_m + io * (f.offset_max_m - f.offset_min_m) / (n_offset - 1);
           p.tilt_x_rad = -tol + 2.0 * tol * ix / (n_tilt - 1);
           p.tilt_y_rad = -tol + 2.0 * tol * it / (n_tilt - 1);
           if (grasp::tilt_angle_rad(p) > tol) continue;
@@ -224,8 +240,136 @@ GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& fra
 
 // The peer: the plain multistart of issue 9's throwaway measurement: for each of the 8 branches,
 // 3 seeded yaw starts (tilt 0, offset 0), LN_COBYLA with 40 evaluations each, same objective and
-// constraints, evaluated through the selector's public evaluate().
-struct PeerData {
+// constraints. It gets the selector's set-up: the object handed to the clearance and the TCP to
+// flange transform once per selection, one NLopt object for the whole run (the selector keeps its
+// own in its Impl), and each evaluation is what the selector's is — IK, the branch's solution
+// scored (score_configuration), the clearance when the cheap checks pass. Only the choice is
+// composed into poses, once, at the end (evaluate()), as the selector publishes once.
+class MultistartPeer {
+ public:
+  MultistartPeer(const robot::ArmModel& model, const robot::ArmFrames& frames,
+                 grasp::ClearanceModel* clearance, const grasp::SelectorConfig& cfg)
+      : model_(&model),
+        clearance_(clearance),
+        cfg_(cfg),
+        T_tcp_flange_(frames.T_flange_tcp.inverse(Eigen::Isometry)),
+        opt_(nlopt_create(NLOPT_LN_COBYLA, 4)) {
+    const double tol[3] = {1e-6, 1e-6, 1e-9};
+    nlopt_set_max_objective(opt_, objective, this);
+    nlopt_add_inequality_mconstraint(opt_, 3, constraints, this, tol);
+    nlopt_set_maxeval(opt_, 40);
+  }
+  ~MultistartPeer() { nlopt_destroy(opt_); }
+  MultistartPeer(const MultistartPeer&) = delete;
+  MultistartPeer& operator=(const MultistartPeer&) = delete;
+
+  grasp::GraspChoice select(grasp::GraspSelector& publisher, const grasp::GraspRequest& req,
+                            std::uint64_t seed) {
+    const grasp::GraspFamily& f = req.families[0];
+    family_ = &f;
+    T_o_ = req.T_base_object;
+    if (clearance_ != nullptr) clearance_->set_object(T_o_);
+    robot::SplitMixRng rng(seed);
+    const double t = f.tilt_tolerance_rad;
+    const double dx[4] = {0.3, 0.005, t / 3, t / 3};
+    nlopt_set_initial_step(opt_, dx);
+    bool found = false;
+    double best_objective = 0.0;
+    grasp::GraspParams best_params{};
+    int best_branch = -1;
+    for (int b = 0; b < 8; ++b) {
+      for (int k = 0; k < 3; ++k) {
+        double x[4] = {rng.uniform(0.0, std::numbers::pi), 0.0, 0.0, 0.0};
+        const double lb[4] = {x[0] - std::numbers::pi / 2, f.offset_min_m, -t, -t};
+        const double ub[4] = {x[0] + std::numbers::pi / 2, f.offset_max_m, t, t};
+        nlopt_set_lower_bounds(opt_, lb);
+        nlopt_set_upper_bounds(opt_, ub);
+        branch_ = b;
+        have_last_ = false;
+        run_found_ = false;
+        nlopt_srand(seed);
+        double fopt = 0.0;
+        nlopt_optimize(opt_, x, &fopt);
+        if (run_found_ && (!found || run_best_.objective > best_objective)) {
+          found = true;
+          best_objective = run_best_.objective;
+          best_params = run_best_params_;
+          best_branch = b;
+        }
+      }
+    }
+    if (!found) return grasp::GraspChoice{};
+    return publisher.evaluate(req, 0, best_params, best_branch);
+  }
+
+ private:
+  void eval(const double* x) {
+    if (have_last_ && std::memcmp(last_x_, x, sizeof last_x_) == 0) return;
+    std::memcpy(last_x_, x, sizeof last_x_);
+    have_last_ = true;
+    const grasp::GraspParams p{x[0], x[1], x[2], x[3]};
+    last_ok_ = false;
+    const robot::IkSolutions sol =
+        robot::solve_ik(*model_, grasp::grasp_pose(*family_, T_o_, p) * T_tcp_flange_);
+    for (int k = 0; k < sol.count; ++k) {
+      const robot::Joints& q = sol.q[static_cast<std::size_t>(k)];
+      if (grasp::branch_of(*model_, q) != branch_) continue;
+      last_ = grasp::score_configuration(*model_, q, nullptr, cfg_.weights, cfg_.constraints);
+      last_clearance_ = std::numeric_limits<double>::infinity();
+      if (last_.failed == grasp::Infeasible::kNone && clearance_ != nullptr) {
+        last_clearance_ = clearance_->clearance_m(last_.q_rad);
+        if (last_clearance_ < cfg_.constraints.min_clearance_m) {
+          last_.failed = grasp::Infeasible::kCollision;
+        }
+      }
+      last_ok_ = last_.failed == grasp::Infeasible::kNone && grasp::params_within(*family_, p);
+      break;
+    }
+    if (last_ok_ && grasp::tilt_angle_rad(p) <= family_->tilt_tolerance_rad &&
+        (!run_found_ || last_.objective > run_best_.objective)) {
+      run_found_ = true;
+      run_best_ = last_;
+      run_best_params_ = p;
+    }
+  }
+  static double objective(unsigned, const double* x, double*, void* data) {
+    auto& d = *static_cast<MultistartPeer*>(data);
+    d.eval(x);
+    return d.last_ok_ ? d.last_.objective : -1e3;
+  }
+  static void constraints(unsigned, double* result, unsigned, const double* x, double*,
+                          void* data) {
+    auto& d = *static_cast<MultistartPeer*>(data);
+    d.eval(x);
+    const double cone = std::cos(d.family_->tilt_tolerance_rad) - std::cos(x[2]) * std::cos(x[3]);
+    result[0] = d.last_ok_ ? d.cfg_.constraints.min_clearance_m - d.last_clearance_ : 1.0;
+    result[1] =
+        d.last_ok_ ? d.cfg_.constraints.singular_floor - d.last_.margins.min_normalised : 1.0;
+    result[2] = cone;
+  }
+
+  const robot::ArmModel* model_;
+  grasp::ClearanceModel* clearance_;
+  grasp::SelectorConfig cfg_;
+  robot::Pose T_tcp_flange_;
+  nlopt_opt opt_;
+  const grasp::GraspFamily* family_ = nullptr;
+  robot::Pose T_o_ = robot::Pose::Identity();
+  int branch_ = 0;
+  bool have_last_ = false;
+  double last_x_[4] = {};
+  grasp::ConfigScore last_{};
+  double last_clearance_ = 0.0;
+  bool last_ok_ = false;
+  bool run_found_ = false;
+  grasp::ConfigScore run_best_{};
+  grasp::GraspParams run_best_params_{};
+};
+
+// The peer as it was first measured: every evaluation through the selector's public evaluate(),
+// which redoes a selection's set-up each time (the object handed to the clearance, the request
+// copied, the choice's poses composed). Kept to show what that set-up cost, side by side.
+struct OldPeerData {
   grasp::GraspSelector* selector;
   const grasp::GraspRequest* request;
   const grasp::GraspFamily* family;
@@ -236,7 +380,7 @@ struct PeerData {
   double last_x[4];
 };
 
-void peer_eval(PeerData& d, const double* x) {
+void old_peer_eval(OldPeerData& d, const double* x) {
   if (std::memcmp(d.last_x, x, sizeof(double) * 4) == 0 && d.last.evaluations >= 0) return;
   std::memcpy(d.last_x, x, sizeof(double) * 4);
   grasp::GraspParams p{x[0], x[1], x[2], x[3]};
@@ -248,15 +392,16 @@ void peer_eval(PeerData& d, const double* x) {
   }
 }
 
-double peer_objective(unsigned, const double* x, double*, void* data) {
-  auto& d = *static_cast<PeerData*>(data);
-  peer_eval(d, x);
+double old_peer_objective(unsigned, const double* x, double*, void* data) {
+  auto& d = *static_cast<OldPeerData*>(data);
+  old_peer_eval(d, x);
   return d.last.ok() ? d.last.score.objective : -1e3;
 }
 
-void peer_constraints(unsigned, double* result, unsigned, const double* x, double*, void* data) {
-  auto& d = *static_cast<PeerData*>(data);
-  peer_eval(d, x);
+void old_peer_constraints(unsigned, double* result, unsigned, const double* x, double*,
+                          void* data) {
+  auto& d = *static_cast<OldPeerData*>(data);
+  old_peer_eval(d, x);
   grasp::GraspParams p{x[0], x[1], x[2], x[3]};
   const double cone =
       std::cos(d.family->tilt_tolerance_rad) - std::cos(p.tilt_x_rad) * std::cos(p.tilt_y_rad);
@@ -266,17 +411,17 @@ void peer_constraints(unsigned, double* result, unsigned, const double* x, doubl
   result[2] = cone;
 }
 
-grasp::GraspChoice peer_select(grasp::GraspSelector& selector, const grasp::GraspRequest& req,
-                               const grasp::GraspFamily& f, const grasp::SelectorConfig& cfg,
-                               std::uint64_t seed) {
+grasp::GraspChoice old_peer_select(grasp::GraspSelector& selector, const grasp::GraspRequest& req,
+                                   const grasp::GraspFamily& f, const grasp::SelectorConfig& cfg,
+                                   std::uint64_t seed) {
   robot::SplitMixRng rng(seed);
   grasp::GraspChoice best;
   nlopt_opt o = nlopt_create(NLOPT_LN_COBYLA, 4);
   const double t = f.tilt_tolerance_rad;
   const double tol[3] = {1e-6, 1e-6, 1e-9};
-  PeerData d{&selector, &req, &f, &cfg, 0, {}, {}, {}};
-  nlopt_set_max_objective(o, peer_objective, &d);
-  nlopt_add_inequality_mconstraint(o, 3, peer_constraints, &d, tol);
+  OldPeerData d{&selector, &req, &f, &cfg, 0, {}, {}, {}};
+  nlopt_set_max_objective(o, old_peer_objective, &d);
+  nlopt_add_inequality_mconstraint(o, 3, old_peer_constraints, &d, tol);
   for (int b = 0; b < 8; ++b) {
     for (int k = 0; k < 3; ++k) {
       double x[4] = {rng.uniform(0.0, std::numbers::pi), 0.0, 0.0, 0.0};
@@ -382,16 +527,27 @@ int main(int argc, char** argv) {
   std::vector<robot::Pose> T_objects;
   for (int i = 0; i < poses; ++i) T_objects.push_back(object_pose(rng, scene));
 
+  // The reference optimum comes from outside the model under test: a grid twice as dense in yaw
+  // (every 0.5°), with 5 offset levels and a 13 × 13 tilt lattice, screened with the checker pair
+  // (CheckerClearance), not SceneClearance. The old grid (1°, 3 levels, 11 × 11, screened with
+  // SceneClearance, the selector's own clearance) is kept beside it for the before/after figure.
+  const GridDensity reference_density{360, 5, 13};
+  const GridDensity old_density{180, 3, 11};
   std::vector<double> grid_best(static_cast<std::size_t>(poses), -1.0);
+  std::vector<double> old_grid_best(static_cast<std::size_t>(poses), -1.0);
   if (!grid_cache.empty()) {
     if (FILE* f = std::fopen(grid_cache.c_str(), "r")) {
-      for (double& g : grid_best) {
-        if (std::fscanf(f, "%lf", &g) != 1) g = -1.0;
+      for (std::size_t i = 0; i < grid_best.size(); ++i) {
+        if (std::fscanf(f, "%lf %lf", &grid_best[i], &old_grid_best[i]) != 2) {
+          grid_best[i] = old_grid_best[i] = -1.0;
+        }
       }
       std::fclose(f);
     }
   }
   int within2 = 0, within5 = 0, fixed2 = 0, fixed5 = 0, peer2 = 0, grid_infeasible = 0;
+  int within2_old = 0, reference_above_old = 0;
+  MultistartPeer peer(model, frames, &clearance, cfg);
   int violations = 0, support_not_table = 0;
   long evaluations = 0;
   long queries = 0;
@@ -412,13 +568,18 @@ int main(int argc, char** argv) {
       ++support_not_table;
     }
     GridResult g;
+    GridResult g_old;
     if (grid_best[static_cast<std::size_t>(i)] >= 0.0) {
       g.best_manipulability = grid_best[static_cast<std::size_t>(i)];
+      g_old.best_manipulability = old_grid_best[static_cast<std::size_t>(i)];
     } else {
-      g = grid_search(model, frames, clearance, family, cfg, T_o);
+      g = grid_search(model, frames, checker, family, cfg, T_o, reference_density);
+      g_old = grid_search(model, frames, clearance, family, cfg, T_o, old_density);
       grid_best[static_cast<std::size_t>(i)] = g.best_manipulability;
+      old_grid_best[static_cast<std::size_t>(i)] = g_old.best_manipulability;
     }
-    const grasp::GraspChoice pc = peer_select(selector, req, family, cfg, seed);
+    reference_above_old += g.best_manipulability > g_old.best_manipulability * (1 + 1e-9) ? 1 : 0;
+    const grasp::GraspChoice pc = peer.select(selector, req, seed);
     const bool peer_met = constraints_met(model, frames, checker, family, cfg, T_o, pc);
     const grasp::GraspChoice fixed = selector.evaluate(req, 0, grasp::GraspParams{});
     const bool met = constraints_met(model, frames, checker, family, cfg, T_o, c);
@@ -439,6 +600,10 @@ int main(int argc, char** argv) {
       continue;
     }
     const double ratio = met ? c.score.manipulability / g.best_manipulability : 0.0;
+    within2_old += g_old.best_manipulability <= 0.0 ||
+                           (met && c.score.manipulability >= 0.98 * g_old.best_manipulability)
+                       ? 1
+                       : 0;
     worst_ratio = std::min(worst_ratio, ratio);
     within2 += ratio >= 0.98 ? 1 : 0;
     within5 += ratio >= 0.95 ? 1 : 0;
@@ -456,7 +621,9 @@ int main(int argc, char** argv) {
 
   if (!grid_cache.empty()) {
     if (FILE* f = std::fopen(grid_cache.c_str(), "w")) {
-      for (const double g : grid_best) std::fprintf(f, "%.17g\n", g);
+      for (std::size_t k = 0; k < grid_best.size(); ++k) {
+        std::fprintf(f, "%.17g %.17g\n", grid_best[k], old_grid_best[k]);
+      }
       std::fclose(f);
     }
   }
@@ -488,19 +655,29 @@ int main(int argc, char** argv) {
   // no clearance at all (3).
   grasp::GraspSelector plain(model, frames, &clearance, cfg);
   const double ms = ms_per_selection(plain, family, T_objects, 5);
+  // The peer with the selector's set-up, and as first measured (evaluate() per evaluation),
+  // alternating by round so that neither always runs first.
+  MultistartPeer timed_peer(model, frames, &clearance, cfg);
   std::vector<double> peer_rounds;
-  for (int r = 0; r < 3; ++r) {
+  std::vector<double> old_peer_rounds;
+  for (int r = 0; r < 6; ++r) {
+    const bool old = (r % 2) == 1;
     const double t0 = cpu_seconds();
     for (const robot::Pose& T_o : T_objects) {
       grasp::GraspRequest req;
       req.T_base_object = T_o;
       req.families = &family;
       req.family_count = 1;
-      peer_select(plain, req, family, cfg, seed);
+      if (old) {
+        old_peer_select(plain, req, family, cfg, seed);
+      } else {
+        timed_peer.select(plain, req, seed);
+      }
     }
-    peer_rounds.push_back((cpu_seconds() - t0) * 1e3 / poses);
+    (old ? old_peer_rounds : peer_rounds).push_back((cpu_seconds() - t0) * 1e3 / poses);
   }
   std::sort(peer_rounds.begin(), peer_rounds.end());
+  std::sort(old_peer_rounds.begin(), old_peer_rounds.end());
   grasp::GraspSelector with_checker(model, frames, &checker, cfg);
   const double ms_checker = ms_per_selection(with_checker, family, T_objects, 3);
   grasp::GraspSelector no_scene(model, frames, nullptr, cfg);
@@ -538,6 +715,13 @@ int main(int argc, char** argv) {
               static_cast<double>(peer2) / poses);
   std::printf("RESULT grasp_multistart_peer_ms_per_selection %.4f ms\n", peer_rounds[1]);
   std::printf("RESULT grasp_vs_multistart_time_ratio %.3f x\n", ms / peer_rounds[1]);
+  std::printf("RESULT grasp_multistart_peer_evaluate_setup_ms_per_selection %.4f ms\n",
+              old_peer_rounds[1]);
+  std::printf("RESULT grasp_vs_multistart_evaluate_setup_time_ratio %.3f x\n",
+              ms / old_peer_rounds[1]);
+  std::printf("RESULT grasp_within_2pct_of_old_grid %.4f fraction\n",
+              static_cast<double>(within2_old) / poses);
+  std::printf("RESULT grasp_reference_above_old_grid_poses %d poses\n", reference_above_old);
   std::printf("RESULT grasp_ms_per_selection %.4f ms\n", ms);
   return 0;
 }

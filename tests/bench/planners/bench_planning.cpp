@@ -1,7 +1,10 @@
 // bench_planning: labmm's RRT-Connect and RRT* against OMPL 1.5's RRTConnect and RRTstar, on the
 // default lab scene, with the same collision checker (labmm's, wrapped as OMPL's validity
 // checker and motion validator at the same 0.05 rad resolution) and the same seeded queries
-// (over the table <-> into a shelf). Times are CPU time of the planning thread.
+// (over the table <-> into a shelf). Times are CPU time of the planning thread. OMPL's RRTConnect
+// runs as OMPL's own SimpleSetup runs it between queries (one planner, clear(), a new problem,
+// setup(), all outside the timed region), with its default range, labmm's step as its range, and
+// a sweep of ranges; the headline ratio is against OMPL's best of them.
 //
 //   bench_planning [--queries N] [--seed S] [--ompl-rrtconnect-s T] [--ompl-rrtstar-s T]
 //                  [--rrtstar-iterations N] [--step R]
@@ -92,8 +95,7 @@ namespace og = ompl::geometric;
 
 // Stops a planner after budget_s of this thread's CPU time (OMPL's timed condition counts wall
 // time, which on a loaded machine gives the peer less CPU than labmm gets).
-ob::PlannerTerminationCondition cpu_time_condition(double budget_s) {
-  const double start = cpu_ms();
+ob::PlannerTerminationCondition cpu_time_condition(double budget_s, double start) {
   return ob::PlannerTerminationCondition(
       [start, budget_s] { return cpu_ms() - start >= budget_s * 1e3; });
 }
@@ -193,6 +195,50 @@ ob::ProblemDefinitionPtr make_problem(const OmplSetup& o, const mo::PlanRequest&
   return pdef;
 }
 
+// One configuration of OMPL's RRTConnect. Reused (as labmm's planners are, and as OMPL's own
+// SimpleSetup does between queries: clear(), a new problem, setup()), everything but solve() runs
+// outside the timed region; `fresh` builds a new planner per query instead (the benchmark's old
+// set-up, kept to show what it cost). range_rad 0: OMPL's default (0.2 × the space's extent).
+struct OmplRc {
+  OmplRc(std::string name, double range, bool fresh_planner)
+      : stats(std::move(name)), range_rad(range), fresh(fresh_planner) {}
+  MethodStats stats;
+  double range_rad;
+  bool fresh;
+  std::shared_ptr<og::RRTConnect> planner;
+};
+
+void run_ompl_rrtconnect(OmplRc& o, const OmplSetup& setup, const mo::PlanRequest& request,
+                         double budget_s, const mo::MotionValidator& mv) {
+  auto pdef = make_problem(setup, request);
+  if (o.fresh || !o.planner) {
+    o.planner = std::make_shared<og::RRTConnect>(setup.si);
+    if (o.range_rad > 0.0) o.planner->setRange(o.range_rad);
+  } else {
+    o.planner->clear();
+  }
+  o.planner->setProblemDefinition(pdef);
+  o.planner->setup();
+  const std::uint64_t c0 = mv.state_checks();
+  const double t0 = cpu_ms();
+  const ob::PlannerStatus st = o.planner->solve(cpu_time_condition(budget_s, t0));
+  const double t1 = cpu_ms();
+  o.stats.ms.push_back(t1 - t0);
+  o.stats.checks.push_back(static_cast<double>(mv.state_checks() - c0));
+  if (st == ob::PlannerStatus::EXACT_SOLUTION) {
+    ++o.stats.solved;
+    auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    o.stats.raw_len.push_back(path->length());
+    og::PathSimplifier simplifier(setup.si);
+    simplifier.reduceVertices(*path);
+    simplifier.shortcutPath(*path);
+    o.stats.smooth_len.push_back(path->length());
+    o.stats.final_cost.push_back(path->length());
+  } else {
+    o.stats.final_cost.push_back(std::numeric_limits<double>::infinity());
+  }
+}
+
 #endif
 
 struct Args {
@@ -250,7 +296,6 @@ int main(int argc, char** argv) {
 
   MethodStats rc{"labmm RRT-Connect"};
   MethodStats rs{"labmm RRT*"};
-  MethodStats orc{"OMPL RRTConnect"};
   MethodStats ors{"OMPL RRTstar"};
   std::vector<double> topp_ms;
   std::vector<double> durations;
@@ -262,6 +307,23 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(args.seed);
   const OmplSetup ompl_setup = make_ompl(limits, &mv);
+  // OMPL's RRTConnect: its default range, labmm's step, and a sweep; OMPL's best of them is the
+  // peer of the headline ratio. The fresh-per-query default is the old set-up, side by side.
+  std::vector<OmplRc> ompl_rc;
+  ompl_rc.emplace_back("OMPL RC fresh dflt", 0.0, true);
+  ompl_rc.emplace_back("OMPL RC default", 0.0, false);
+  ompl_rc.emplace_back("OMPL RC same step", args.step, false);
+  for (const double r : {0.5, 1.0, 2.0, 3.0}) {
+    if (std::abs(r - args.step) > 1e-9) {
+      ompl_rc.emplace_back("OMPL RC range " + std::to_string(r).substr(0, 3), r, false);
+    }
+  }
+  {
+    og::RRTConnect probe(ompl_setup.si);
+    probe.setup();
+    std::fprintf(stderr, "OMPL RRTConnect default range %.3f rad; labmm step %.3f rad\n",
+                 probe.getRange(), args.step);
+  }
 #endif
 
   // One planner per method for the whole run, as the planning task owns one: start() reuses the
@@ -348,30 +410,11 @@ int main(int argc, char** argv) {
       }
     }
 #if LABMM_HAVE_OMPL
-    // OMPL RRTConnect, defaults (range 0.2 of the space's extent), then OMPL's simplifier.
-    {
-      auto pdef = make_problem(ompl_setup, request);
-      auto planner = std::make_shared<og::RRTConnect>(ompl_setup.si);
-      planner->setProblemDefinition(pdef);
-      planner->setup();
-      const std::uint64_t c0 = mv.state_checks();
-      const double t0 = cpu_ms();
-      const ob::PlannerStatus st = planner->solve(cpu_time_condition(args.ompl_rrtconnect_s));
-      const double t1 = cpu_ms();
-      orc.ms.push_back(t1 - t0);
-      orc.checks.push_back(static_cast<double>(mv.state_checks() - c0));
-      if (st == ob::PlannerStatus::EXACT_SOLUTION) {
-        ++orc.solved;
-        auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-        orc.raw_len.push_back(path->length());
-        og::PathSimplifier simplifier(ompl_setup.si);
-        simplifier.reduceVertices(*path);
-        simplifier.shortcutPath(*path);
-        orc.smooth_len.push_back(path->length());
-        orc.final_cost.push_back(path->length());
-      } else {
-        orc.final_cost.push_back(std::numeric_limits<double>::infinity());
-      }
+    // OMPL RRTConnect in each configuration (the order rotated per query, so that none always
+    // runs first on a fresh query), then OMPL's simplifier.
+    for (std::size_t k = 0; k < ompl_rc.size(); ++k) {
+      OmplRc& o = ompl_rc[(k + static_cast<std::size_t>(qi)) % ompl_rc.size()];
+      run_ompl_rrtconnect(o, ompl_setup, request, args.ompl_rrtconnect_s, mv);
     }
     // OMPL RRTstar, defaults, for a fixed CPU budget (1 s: the time labmm RRT* must stay within).
     {
@@ -381,7 +424,7 @@ int main(int argc, char** argv) {
       planner->setup();
       const std::uint64_t c0 = mv.state_checks();
       const double t0 = cpu_ms();
-      const ob::PlannerStatus st = planner->solve(cpu_time_condition(args.ompl_rrtstar_s));
+      const ob::PlannerStatus st = planner->solve(cpu_time_condition(args.ompl_rrtstar_s, t0));
       const double t1 = cpu_ms();
       ors.ms.push_back(t1 - t0);
       ors.checks.push_back(static_cast<double>(mv.state_checks() - c0));
@@ -399,18 +442,38 @@ int main(int argc, char** argv) {
       }
     }
 #endif
-    std::fprintf(stderr, "query %2d %-15s goals %d  rc %7.2f ms  rrt* %7.2f ms%s\n", qi,
-                 queries[static_cast<std::size_t>(qi)].kind.c_str(),
-                 static_cast<int>(request.goals.size()), rc.ms.back(), rs.ms.back(),
+    std::fprintf(
+        stderr, "query %2d %-15s goals %d  rc %7.2f ms  rrt* %7.2f ms%s\n", qi,
+        queries[static_cast<std::size_t>(qi)].kind.c_str(), static_cast<int>(request.goals.size()),
+        rc.ms.back(), rs.ms.back(),
 #if LABMM_HAVE_OMPL
-                 (std::string("  ompl rc ") + std::to_string(orc.ms.back()) + " ms").c_str()
+        (std::string("  ompl rc (same step) ") + std::to_string(ompl_rc[2].stats.ms.back()) + " ms")
+            .c_str()
 #else
-                 ""
+        ""
 #endif
     );
   }
 
-  for (const MethodStats* m : {&rc, &rs, &orc, &ors}) {
+  std::vector<const MethodStats*> methods = {&rc, &rs, &ors};
+#if LABMM_HAVE_OMPL
+  for (const OmplRc& o : ompl_rc) methods.push_back(&o.stats);
+  // OMPL's best RRTConnect: the most queries solved, then the lowest median time.
+  const OmplRc* best_rc = nullptr;
+  const OmplRc* same_rc = nullptr;
+  for (const OmplRc& o : ompl_rc) {
+    if (!o.fresh && std::abs(o.range_rad - args.step) < 1e-9) same_rc = &o;
+    if (o.fresh) continue;
+    if (best_rc == nullptr || o.stats.solved > best_rc->stats.solved ||
+        (o.stats.solved == best_rc->stats.solved &&
+         quantile(o.stats.ms, 0.5) < quantile(best_rc->stats.ms, 0.5))) {
+      best_rc = &o;
+    }
+  }
+  const MethodStats& orc = best_rc->stats;
+  std::fprintf(stderr, "OMPL's best RRTConnect: %s\n", orc.name.c_str());
+#endif
+  for (const MethodStats* m : methods) {
     if (!m->ms.empty()) {
       print(*m, n);
     }
@@ -419,7 +482,7 @@ int main(int argc, char** argv) {
   std::vector<double> ratio;
   for (int qi = 0; qi < n; ++qi) {
     double best = std::numeric_limits<double>::infinity();
-    for (const MethodStats* m : {&rc, &rs, &orc, &ors}) {
+    for (const MethodStats* m : methods) {
       if (static_cast<int>(m->final_cost.size()) > qi) {
         best = std::min(best, m->final_cost[static_cast<std::size_t>(qi)]);
       }
@@ -463,10 +526,31 @@ int main(int argc, char** argv) {
   std::printf("RESULT ompl_rrtstar_success %.3f fraction\n", ors.solved / fn);
   std::printf("RESULT ompl_rrtstar_ms_p50 %.3f ms\n", quantile(ors.ms, 0.5));
   std::printf("RESULT ompl_rrtstar_length_raw_p50 %.3f rad\n", quantile(ors.raw_len, 0.5));
+  // Each OMPL RRTConnect configuration, then the ratios: against OMPL's best (the headline), the
+  // same range as labmm's step, and the old fresh-planner default set-up (for comparison).
+  for (const OmplRc& o : ompl_rc) {
+    std::string key = o.fresh ? "fresh_default" : o.range_rad > 0.0 ? "range_" : "default";
+    if (!o.fresh && o.range_rad > 0.0) {
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%.1f", o.range_rad);
+      key += buf;
+      std::replace(key.begin(), key.end(), '.', 'p');
+    }
+    std::printf("RESULT ompl_rrtconnect_%s_success %.3f fraction\n", key.c_str(),
+                o.stats.solved / fn);
+    std::printf("RESULT ompl_rrtconnect_%s_ms_p50 %.3f ms\n", key.c_str(),
+                quantile(o.stats.ms, 0.5));
+    std::printf("RESULT ompl_rrtconnect_%s_ms_p90 %.3f ms\n", key.c_str(),
+                quantile(o.stats.ms, 0.9));
+  }
   std::printf("RESULT rrtconnect_median_vs_ompl %.3f x\n",
               quantile(rc.ms, 0.5) / quantile(orc.ms, 0.5));
   std::printf("RESULT rrtconnect_p90_vs_ompl %.3f x\n",
               quantile(rc.ms, 0.9) / quantile(orc.ms, 0.9));
+  std::printf("RESULT rrtconnect_median_vs_ompl_same_range %.3f x\n",
+              quantile(rc.ms, 0.5) / quantile(same_rc->stats.ms, 0.5));
+  std::printf("RESULT rrtconnect_median_vs_ompl_fresh_default %.3f x\n",
+              quantile(rc.ms, 0.5) / quantile(ompl_rc[0].stats.ms, 0.5));
 #endif
   std::printf("RESULT rrtstar_cost_vs_best %.3f x\n", quantile(ratio, 0.5));
   std::printf("RESULT rrtstar_cost_vs_best_p90 %.3f x\n", quantile(ratio, 0.9));

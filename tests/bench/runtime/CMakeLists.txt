@@ -1,11 +1,13 @@
 # Runtime benchmarks. Each is built only when its peers are found (./toolchain/dev bench installs
-# them): bench_rings against Boost.Lockfree and moodycamel::ConcurrentQueue, bench_exec_jitter
-# against cyclictest (rt-tests).
-if(LABMM_HAVE_BOOST_LOCKFREE AND LABMM_CONCURRENTQUEUE_DIR)
+# them): bench_rings against the SPSC queues of Boost.Lockfree and moodycamel (readerwriterqueue),
+# bench_exec_jitter against cyclictest (rt-tests).
+find_path(LABMM_READERWRITERQUEUE_DIR readerwriterqueue/readerwriterqueue.h)
+if(LABMM_HAVE_BOOST_LOCKFREE AND LABMM_READERWRITERQUEUE_DIR)
   labmm_add_benchmark(NAME bench_rings SOURCES bench_rings.cpp LIBS labmm_linux)
   if(TARGET bench_rings)
-    target_include_directories(bench_rings SYSTEM PRIVATE ${Boost_INCLUDE_DIRS} ${LABMM_CONCURRENTQUEUE_DIR})
-    # concurrentqueue.h trips GCC 12's -Wnull-dereference after inlining; a SYSTEM include does
+    target_include_directories(bench_rings SYSTEM PRIVATE ${Boost_INCLUDE_DIRS}
+                               ${LABMM_READERWRITERQUEUE_DIR})
+    # The peers' headers trip GCC 12's -Wnull-dereference after inlining; a SYSTEM include does
     # not hide middle-end warnings, so it is turned off for this peer-only target.
     set_source_files_properties(bench_rings.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
   endif()

@@ -1,5 +1,8 @@
-// bench_rings: labmm's Ring<T, N> against boost::lockfree::spsc_queue and
-// moodycamel::ConcurrentQueue, in the same run, producer and consumer pinned to CPUs 0 and 1.
+// bench_rings: labmm's Ring<T, N> against the peers' SPSC queues, boost::lockfree::spsc_queue
+// (compile-time capacity) and moodycamel::ReaderWriterQueue (pre-sized, try_enqueue), in the same
+// run, producer and consumer pinned to CPUs 0 and 1. The harness's shared words (ready, stop,
+// the consumer's counters) sit on cache lines of their own; --compare-harness also runs the
+// packed layout of before, side by side, to show what measuring the harness cost.
 //   throughput: for --seconds the producer pushes 64-bit values as fast as it can and the
 //               consumer pops them (checking their order); million items per second.
 //   round trip: a ping queue and a pong queue; one thread sends a value and waits for its echo.
@@ -10,7 +13,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include <concurrentqueue/concurrentqueue.h>
+#include <readerwriterqueue/readerwriterqueue.h>
 #include <boost/lockfree/spsc_queue.hpp>
 
 #include <algorithm>
@@ -23,6 +26,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "labmm/core/runtime/ring.hpp"
@@ -49,12 +53,12 @@ struct BoostSpsc {
 };
 struct Moodycamel {
   static constexpr const char* kName = "moodycamel";
-  // try_enqueue never allocates: the queue is pre-sized and pushes fail when full, like a ring.
-  moodycamel::ConcurrentQueue<std::uint64_t> q{kCapacity};
-  moodycamel::ProducerToken ptok{q};
-  moodycamel::ConsumerToken ctok{q};
-  bool push(std::uint64_t v) { return q.try_enqueue(ptok, v); }
-  bool pop(std::uint64_t& v) { return q.try_dequeue(ctok, v); }
+  // The author's single-producer single-consumer queue (readerwriterqueue), not his MPMC
+  // ConcurrentQueue: pre-sized, and try_enqueue never allocates (it fails when full, like a
+  // ring), as its README recommends for real-time use.
+  moodycamel::ReaderWriterQueue<std::uint64_t> q{kCapacity};
+  bool push(std::uint64_t v) { return q.try_enqueue(v); }
+  bool pop(std::uint64_t& v) { return q.try_dequeue(v); }
 };
 
 // Pinned, and nice -20 rather than SCHED_FIFO: both threads spin, and a spinning FIFO thread is
@@ -84,24 +88,76 @@ std::int64_t now_ns() {
       .count();
 }
 
+// The harness's own shared words. Padded: each on a cache line of its own, so the producer's
+// read of `stop` and the consumer's stores of its counters share no line with each other or with
+// a queue; the counters are the consumer's locals until it stops. Packed: the layout the
+// benchmark had before (adjacent words the consumer writes on every pop, beside the `stop` the
+// producer reads on every push), kept with --compare-harness to show what it cost.
+struct alignas(64) PaddedFlag {
+  std::atomic<bool> v{false};
+};
+struct alignas(64) PaddedCount {
+  std::atomic<int> v{0};
+};
+
 // Items moved in `seconds`: the consumer pops (checking order) until the time is up, then stops
 // the producer. Bounded in time, so a slow peer on a loaded machine does not stretch the run.
-template <typename Q>
+template <typename Q, bool kPacked>
 double throughput_mitems(double seconds) {
   auto q = std::make_unique<Q>();
-  std::atomic<int> ready{0};
-  std::atomic<bool> stop{false};
-  std::uint64_t bad = 0;
-  std::uint64_t popped = 0;
+  struct Packed {
+    std::atomic<int> ready{0};
+    std::atomic<bool> stop{false};
+    std::uint64_t bad = 0;
+    std::uint64_t popped = 0;
+  };
+  struct Padded {
+    PaddedCount ready;
+    PaddedFlag stop;
+  };
+  auto shared = std::make_unique<std::conditional_t<kPacked, Packed, Padded>>();
+  const auto ready = [&]() -> std::atomic<int>& {
+    if constexpr (kPacked) {
+      return shared->ready;
+    } else {
+      return shared->ready.v;
+    }
+  };
+  const auto stop = [&]() -> std::atomic<bool>& {
+    if constexpr (kPacked) {
+      return shared->stop;
+    } else {
+      return shared->stop.v;
+    }
+  };
+  std::uint64_t bad_out = 0;
+  std::uint64_t popped_out = 0;
   std::int64_t t0 = 0;
   std::int64_t t1 = 0;
   const auto span_ns = static_cast<std::int64_t>(seconds * 1e9);
   std::thread consumer([&] {
     pin(1);
-    ready.fetch_add(1);
-    while (ready.load() < 2) {
+    ready().fetch_add(1);
+    while (ready().load() < 2) {
     }
-    t0 = now_ns();
+    std::uint64_t local_bad = 0;
+    std::uint64_t local_popped = 0;
+    std::uint64_t& bad = [&]() -> std::uint64_t& {
+      if constexpr (kPacked) {
+        return shared->bad;
+      } else {
+        return local_bad;
+      }
+    }();
+    std::uint64_t& popped = [&]() -> std::uint64_t& {
+      if constexpr (kPacked) {
+        return shared->popped;
+      } else {
+        return local_popped;
+      }
+    }();
+    const std::int64_t start = now_ns();
+    std::int64_t end = start;
     std::uint64_t v = 0;
     for (std::uint64_t k = 0;; ++k) {
       if (q->pop(v)) {
@@ -110,15 +166,19 @@ double throughput_mitems(double seconds) {
       } else {
         relax();
       }
-      if ((k & 4095) == 0 && (t1 = now_ns()) - t0 >= span_ns) break;
+      if ((k & 4095) == 0 && (end = now_ns()) - start >= span_ns) break;
     }
-    stop.store(true);
+    stop().store(true);
+    t0 = start;
+    t1 = end;
+    bad_out = bad;
+    popped_out = popped;
   });
   pin(0);
-  ready.fetch_add(1);
-  while (ready.load() < 2) {
+  ready().fetch_add(1);
+  while (ready().load() < 2) {
   }
-  for (std::uint64_t i = 0; !stop.load(std::memory_order_relaxed);) {
+  for (std::uint64_t i = 0; !stop().load(std::memory_order_relaxed);) {
     if (q->push(i)) {
       ++i;
     } else {
@@ -126,12 +186,12 @@ double throughput_mitems(double seconds) {
     }
   }
   consumer.join();
-  if (bad != 0) {
+  if (bad_out != 0) {
     std::fprintf(stderr, "bench_rings: %s delivered %llu values out of order\n", Q::kName,
-                 static_cast<unsigned long long>(bad));
+                 static_cast<unsigned long long>(bad_out));
     std::exit(1);
   }
-  return static_cast<double>(popped) / (static_cast<double>(t1 - t0) / 1e3);
+  return static_cast<double>(popped_out) / (static_cast<double>(t1 - t0) / 1e3);
 }
 
 struct Rtt {
@@ -179,8 +239,14 @@ struct Figures {
 };
 
 template <typename Q>
-void measure(Figures& f, double seconds, std::uint64_t trips) {
-  f.mitems.push_back(throughput_mitems<Q>(seconds));
+void measure(Figures& f, Figures& packed, bool compare_harness, double seconds,
+             std::uint64_t trips) {
+  if (compare_harness) {
+    packed.mitems.push_back(throughput_mitems<Q, true>(seconds));
+    std::fprintf(stderr, "  %-11s %8.1f Mitems/s  (packed harness)\n", Q::kName,
+                 packed.mitems.back());
+  }
+  f.mitems.push_back(throughput_mitems<Q, false>(seconds));
   const Rtt r = round_trip<Q>(trips);
   f.p50.push_back(r.p50_ns);
   f.p99.push_back(r.p99_ns);
@@ -193,8 +259,15 @@ int main(int argc, char** argv) {
   double seconds = 1.0;
   std::uint64_t trips = 200'000;
   int repeats = 5;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
+  bool compare_harness = false;
+  for (int i = 1; i < argc; i += 2) {
+    std::string a = argv[i];
+    if (a == "--compare-harness") {
+      compare_harness = true;
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc) a.clear();
     if (a == "--seconds")
       seconds = std::atof(argv[i + 1]);
     else if (a == "--trips")
@@ -202,7 +275,9 @@ int main(int argc, char** argv) {
     else if (a == "--repeats")
       repeats = std::atoi(argv[i + 1]);
     else {
-      std::fprintf(stderr, "usage: bench_rings [--seconds S] [--trips N] [--repeats N]\n");
+      std::fprintf(stderr,
+                   "usage: bench_rings [--seconds S] [--trips N] [--repeats N] "
+                   "[--compare-harness]\n");
       return 2;
     }
   }
@@ -210,7 +285,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_rings: needs 2 CPUs\n");
     return 1;
   }
-  Figures ours, boost, moody;
+  Figures ours, boost, moody, ours_packed, boost_packed, moody_packed;
   for (int r = 0; r < repeats; ++r) {
     std::fprintf(stderr, "repeat %d/%d (%.1f s of throughput, %llu round trips)\n", r + 1, repeats,
                  seconds, static_cast<unsigned long long>(trips));
@@ -218,16 +293,24 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 3; ++k) {
       switch ((r + k) % 3) {
         case 0:
-          measure<LabmmRing>(ours, seconds, trips);
+          measure<LabmmRing>(ours, ours_packed, compare_harness, seconds, trips);
           break;
         case 1:
-          measure<BoostSpsc>(boost, seconds, trips);
+          measure<BoostSpsc>(boost, boost_packed, compare_harness, seconds, trips);
           break;
         default:
-          measure<Moodycamel>(moody, seconds, trips);
+          measure<Moodycamel>(moody, moody_packed, compare_harness, seconds, trips);
           break;
       }
     }
+  }
+  if (compare_harness) {
+    std::printf("RESULT ring_throughput_packed_harness_mitems_per_s %.1f Mitems/s\n",
+                median(ours_packed.mitems));
+    std::printf("RESULT boost_throughput_packed_harness_mitems_per_s %.1f Mitems/s\n",
+                median(boost_packed.mitems));
+    std::printf("RESULT moodycamel_throughput_packed_harness_mitems_per_s %.1f Mitems/s\n",
+                median(moody_packed.mitems));
   }
   std::printf("RESULT ring_throughput_mitems_per_s %.1f Mitems/s\n", median(ours.mitems));
   std::printf("RESULT boost_throughput_mitems_per_s %.1f Mitems/s\n", median(boost.mitems));

@@ -13,9 +13,11 @@
 // search features; since the tracker branch also main's refiner and tracked frames, 04dd8fd:
 // RefineOptions::legacy(), the full pyramid every frame, the whole frame to grey) and prints its
 // figures with a `baseline_` prefix and the ratios against it: the A/B comparison, side by side in
-// one process. --no-source skips the source's method (quicker runs; its figures are then
-// meaningless). Every latency is also given in thread CPU time (`*_cpu_ms_*`), the figure that a
-// machine shared with other builds does not inflate.
+// one process. The source's method and the baseline each run before labmm on every other frame
+// and after it on the others (whoever runs first meets other caches). --no-source skips the
+// source's method (quicker runs; then no seed_method_ line and no ratio against it is printed).
+// Every latency is also given in thread CPU time (`*_cpu_ms_*`), the figure that a machine shared
+// with other builds does not inflate.
 //
 // Figures (RESULT lines, last): see docs/vision.md.
 
@@ -155,7 +157,7 @@ int main(int argc, char** argv) {
     if (a == "--baseline") {
       baseline = true;
     } else if (a == "--no-source") {
-      run_source = false;  // quicker iterations; the seed_method_ figures are then empty
+      run_source = false;  // quicker iterations; no seed_method_ lines or ratios are printed
     } else if ((a == "--frames" || a == "--sequences" || a == "--seed") && i + 1 < argc) {
       const long long v = std::atoll(argv[++i]);
       if (v < 0) {
@@ -234,6 +236,19 @@ int main(int argc, char** argv) {
       base.redetect_cpu_ms.push_back(tb.cpu_ms());
       score_frame(base, db, gt, gt.present ? &base_det.template_at(gt.object_index) : nullptr);
     };
+    // The source's method alternates with labmm the same way (first on odd frames, last on even).
+    Detection ds;
+    auto run_source_method = [&] {
+      const Stopwatch ts;
+      ds = seed_det.detect(view);
+      src.redetect_ms.push_back(ts.wall_ms());
+      src.redetect_cpu_ms.push_back(ts.cpu_ms());
+      src.present += gt.present ? 1 : 0;
+      src.detections += ds.detected ? 1 : 0;
+    };
+    if (run_source && f % 2 == 1) {
+      run_source_method();
+    }
     if (baseline && f % 2 == 1) {
       run_baseline();
     }
@@ -244,17 +259,13 @@ int main(int argc, char** argv) {
     if (baseline && f % 2 == 0) {
       run_baseline();
     }
-    const Stopwatch ts;
-    const Detection ds = run_source ? seed_det.detect(view) : Detection{};
-    src.redetect_ms.push_back(ts.wall_ms());
-    src.redetect_cpu_ms.push_back(ts.cpu_ms());
-
-    for (auto* pr : {&lab, &src}) {
-      pr->present += gt.present ? 1 : 0;
+    if (run_source && f % 2 == 0) {
+      run_source_method();
     }
+
+    lab.present += gt.present ? 1 : 0;
     const PlanarTemplate* tpl = gt.present ? &labmm_det.template_at(gt.object_index) : nullptr;
     lab.detections += d.detected ? 1 : 0;
-    src.detections += ds.detected ? 1 : 0;
     if (gt.present && gt.occluded_fraction > 0.0) {
       ++occluded_present;
     }
@@ -344,6 +355,19 @@ int main(int argc, char** argv) {
           }
         }
       };
+      Detection ds;
+      auto run_source_method = [&] {
+        const Stopwatch ts;
+        ds = seed_det.detect(view);
+        src.update_ms.push_back(ts.wall_ms());
+        src.update_cpu_ms.push_back(ts.cpu_ms());
+        src.present += gt.present ? 1 : 0;
+        src.detections += ds.detected ? 1 : 0;
+        src.track_frames += gt.present ? 1 : 0;
+      };
+      if (run_source && frame_index % 2 == 1) {
+        run_source_method();
+      }
       if (baseline && frame_index % 2 == 1) {
         run_baseline();
       }
@@ -364,18 +388,14 @@ int main(int argc, char** argv) {
       if (baseline && frame_index % 2 == 0) {
         run_baseline();
       }
-      const Stopwatch ts;
-      const Detection ds = run_source ? seed_det.detect(view) : Detection{};
-      src.update_ms.push_back(ts.wall_ms());
-      src.update_cpu_ms.push_back(ts.cpu_ms());
+      if (run_source && frame_index % 2 == 0) {
+        run_source_method();
+      }
       const PlanarTemplate* tpl = gt.present ? &labmm_det.template_at(gt.object_index) : nullptr;
       lab.present += gt.present ? 1 : 0;
-      src.present += gt.present ? 1 : 0;
       lab.detections += u.detection.detected ? 1 : 0;
-      src.detections += ds.detected ? 1 : 0;
       if (gt.present) {
         ++lab.track_frames;
-        ++src.track_frames;
       }
       const bool lab_ok = tpl != nullptr && detection_correct(u.detection, gt, *tpl);
       if ((gt.present && !lab_ok) || (!gt.present && u.detection.detected)) {
@@ -433,11 +453,14 @@ int main(int argc, char** argv) {
       percentile(est_b.rot_deg, 0.5), mean(est_c.pos_mm), percentile(est_c.rot_deg, 0.5),
       percentile(depth_scale_err, 0.5));
   print_method("", lab, true);
-  print_method("seed_method_", src, true);
-  std::printf("RESULT pose_update_vs_seed_method_ratio %.4f x\n",
-              percentile(lab.update_ms, 0.5) / percentile(src.update_ms, 0.5));
-  std::printf("RESULT redetect_vs_seed_method_ratio %.4f x\n",
-              percentile(lab.redetect_ms, 0.5) / percentile(src.redetect_ms, 0.5));
+  // Only what was measured: with --no-source the source's method never ran, so it has no lines.
+  if (run_source) {
+    print_method("seed_method_", src, true);
+    std::printf("RESULT pose_update_vs_seed_method_ratio %.4f x\n",
+                percentile(lab.update_ms, 0.5) / percentile(src.update_ms, 0.5));
+    std::printf("RESULT redetect_vs_seed_method_ratio %.4f x\n",
+                percentile(lab.redetect_ms, 0.5) / percentile(src.redetect_ms, 0.5));
+  }
   if (baseline) {
     print_method("baseline_", base, true);
     std::printf("RESULT pose_update_p99_vs_baseline_ratio %.4f x\n",
