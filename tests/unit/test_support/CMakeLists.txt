@@ -4,3 +4,5 @@ labmm_add_test(NAME test_options_test SOURCES test_options_test.cpp LABELS unit)
 # replaces the allocator, so not in the sanitizer trees (labmm_add_test leaves it out there).
 labmm_add_test(NAME counting_allocator_test SOURCES counting_allocator_test.cpp LABELS unit
                LIBS labmm_test_counting_allocator)
+# The timing tests' proportional excuse (header-only arithmetic).
+labmm_add_test(NAME timing_excuse_test SOURCES timing_excuse_test.cpp LABELS unit)
