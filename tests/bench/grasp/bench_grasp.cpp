@@ -199,6 +199,10 @@ struct GridDensity {
   int tilt = 11;
 };
 
+// The grid's optimum: every grid point × IK branch that passes the cheap checks (reach, joint
+// limits, singularity floor) is scored, then the clearance is asked in decreasing manipulability
+// until one is clear — the same optimum as checking every candidate, with the expensive checker
+// queried only for candidates better than it.
 GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& frames,
                        grasp::ClearanceModel& clearance, const grasp::GraspFamily& f,
                        const grasp::SelectorConfig& cfg, const robot::Pose& T_o,
@@ -210,30 +214,47 @@ GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& fra
   const int n_offset = density.offset;
   const int n_tilt = density.tilt;
   const double tol = f.tilt_tolerance_rad;
-  for (int iy = 0; iy < n_yaw; ++iy) {
-    for (int io = 0; io < n_offset; ++io) {
-      for (int ix = 0; ix < n_tilt; ++ix) {
-        for (int it = 0; it < n_tilt; ++it) {
-          grasp::GraspParams p;
-          p.yaw_rad = std::numbers::pi * iy / n_yaw;
-          p.offset_m = f.offset_min_m + io * (f.offset_max_m - f.offset_min_m) / (n_offset - 1);
-          p.tilt_x_rad = -tol + 2.0 * tol * ix / (n_tilt - 1);
-          p.tilt_y_rad = -tol + 2.0 * tol * it / (n_tilt - 1);
-          if (grasp::tilt_angle_rad(p) > tol) continue;
-          const robot::IkSolutions sol =
-              robot::solve_ik(model, grasp::grasp_pose(f, T_o, p) * T_tcp_flange);
-          for (int k = 0; k < sol.count; ++k) {
-            const grasp::ConfigScore s = grasp::score_configuration(
-                model, sol.q[static_cast<std::size_t>(k)], nullptr, cfg.weights, cfg.constraints);
-            if (s.failed != grasp::Infeasible::kNone || s.manipulability <= r.best_manipulability) {
-              continue;
-            }
-            if (clearance.clearance_m(s.q_rad) < cfg.constraints.min_clearance_m) continue;
-            r.best_manipulability = s.manipulability;
-          }
-        }
-      }
+  const auto params_at = [&](int index) {
+    const int it = index % n_tilt;
+    const int ix = (index / n_tilt) % n_tilt;
+    const int io = (index / (n_tilt * n_tilt)) % n_offset;
+    const int iy = index / (n_tilt * n_tilt * n_offset);
+    grasp::GraspParams p;
+    p.yaw_rad = std::numbers::pi * iy / n_yaw;
+    p.offset_m = f.offset_min_m + io * (f.offset_max_m - f.offset_min_m) / (n_offset - 1);
+    p.tilt_x_rad = -tol + 2.0 * tol * ix / (n_tilt - 1);
+    p.tilt_y_rad = -tol + 2.0 * tol * it / (n_tilt - 1);
+    return p;
+  };
+  struct Candidate {
+    double manipulability;
+    int index;
+    int solution;
+  };
+  std::vector<Candidate> candidates;
+  const int points = n_yaw * n_offset * n_tilt * n_tilt;
+  for (int index = 0; index < points; ++index) {
+    const grasp::GraspParams p = params_at(index);
+    if (grasp::tilt_angle_rad(p) > tol) continue;
+    const robot::IkSolutions sol =
+        robot::solve_ik(model, grasp::grasp_pose(f, T_o, p) * T_tcp_flange);
+    for (int k = 0; k < sol.count; ++k) {
+      const grasp::ConfigScore s = grasp::score_configuration(
+          model, sol.q[static_cast<std::size_t>(k)], nullptr, cfg.weights, cfg.constraints);
+      if (s.failed == grasp::Infeasible::kNone) candidates.push_back({s.manipulability, index, k});
     }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.manipulability > b.manipulability;
+  });
+  for (const Candidate& c : candidates) {
+    const robot::IkSolutions sol =
+        robot::solve_ik(model, grasp::grasp_pose(f, T_o, params_at(c.index)) * T_tcp_flange);
+    const grasp::ConfigScore s = grasp::score_configuration(
+        model, sol.q[static_cast<std::size_t>(c.solution)], nullptr, cfg.weights, cfg.constraints);
+    if (clearance.clearance_m(s.q_rad) < cfg.constraints.min_clearance_m) continue;
+    r.best_manipulability = s.manipulability;
+    break;
   }
   return r;
 }
