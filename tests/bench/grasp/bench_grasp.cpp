@@ -206,9 +206,10 @@ struct GridDensity {
 GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& frames,
                        grasp::ClearanceModel& clearance, const grasp::GraspFamily& f,
                        const grasp::SelectorConfig& cfg, const robot::Pose& T_o,
-                       const GridDensity& density) {
+                       const GridDensity& density, grasp::ClearanceModel* prefilter = nullptr) {
   GridResult r;
   clearance.set_object(T_o);
+  if (prefilter != nullptr) prefilter->set_object(T_o);
   const robot::Pose T_tcp_flange = frames.T_flange_tcp.inverse(Eigen::Isometry);
   const int n_yaw = density.yaw;
   const int n_offset = density.offset;
@@ -252,6 +253,11 @@ GridResult grid_search(const robot::ArmModel& model, const robot::ArmFrames& fra
         robot::solve_ik(model, grasp::grasp_pose(f, T_o, params_at(c.index)) * T_tcp_flange);
     const grasp::ConfigScore s = grasp::score_configuration(
         model, sol.q[static_cast<std::size_t>(c.solution)], nullptr, cfg.weights, cfg.constraints);
+    // The prefilter sees a subset of the scene (the checker pair without the mesh), so its
+    // clearance is never below the full one: a collision there is a collision here.
+    if (prefilter != nullptr && prefilter->clearance_m(s.q_rad) < cfg.constraints.min_clearance_m) {
+      continue;
+    }
     if (clearance.clearance_m(s.q_rad) < cfg.constraints.min_clearance_m) continue;
     r.best_manipulability = s.manipulability;
     break;
@@ -540,6 +546,10 @@ int main(int argc, char** argv) {
   unbounded_cfg.reach_m = std::numeric_limits<double>::infinity();
   grasp::SceneClearance unbounded(scene, arm, link_frames, unbounded_cfg);
   CheckerClearance checker(scene, "table_top", arm, link_frames, ccfg.self_credit_m);
+  col::Scene boxes = scene;  // the same without the flask: FCL's share of the checker's time
+  std::erase_if(boxes.objects,
+                [](const col::SceneObject& o) { return o.kind != col::SceneObject::Kind::kBox; });
+  CheckerClearance checker_boxes(boxes, "table_top", arm, link_frames, ccfg.self_credit_m);
   RecordingClearance recording(clearance);
   const grasp::GraspFamily family = grasp::define_grasp(0.01, 0.05, 0.10);
   grasp::GraspSelector selector(model, frames, &recording, cfg);
@@ -594,7 +604,7 @@ int main(int argc, char** argv) {
       g.best_manipulability = grid_best[static_cast<std::size_t>(i)];
       g_old.best_manipulability = old_grid_best[static_cast<std::size_t>(i)];
     } else {
-      g = grid_search(model, frames, checker, family, cfg, T_o, reference_density);
+      g = grid_search(model, frames, checker, family, cfg, T_o, reference_density, &checker_boxes);
       g_old = grid_search(model, frames, clearance, family, cfg, T_o, old_density);
       grid_best[static_cast<std::size_t>(i)] = g.best_manipulability;
       old_grid_best[static_cast<std::size_t>(i)] = g_old.best_manipulability;
@@ -661,10 +671,6 @@ int main(int argc, char** argv) {
   double checksum = 0.0;
   const std::vector<robot::Joints> qs = recording.kept;
   const double us_checker = us_per_query(checker, qs, T_objects[0], checksum);
-  col::Scene boxes = scene;  // the same without the flask: FCL's share of the checker's time
-  std::erase_if(boxes.objects,
-                [](const col::SceneObject& o) { return o.kind != col::SceneObject::Kind::kBox; });
-  CheckerClearance checker_boxes(boxes, "table_top", arm, link_frames, ccfg.self_credit_m);
   const double us_checker_boxes = us_per_query(checker_boxes, qs, T_objects[0], checksum);
   const double us_unbounded = us_per_query(unbounded, qs, T_objects[0], checksum);
   clearance.reset_stats();
