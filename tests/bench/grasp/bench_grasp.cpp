@@ -623,6 +623,11 @@ int main(int argc, char** argv) {
         ++within2;
         ++within5;
       }
+      if (g_old.best_manipulability <= 0.0
+              ? (!c.ok() || met)
+              : (met && c.score.manipulability >= 0.98 * g_old.best_manipulability)) {
+        ++within2_old;
+      }
       if (!fixed.ok()) {
         ++fixed2;
         ++fixed5;
@@ -631,10 +636,11 @@ int main(int argc, char** argv) {
       continue;
     }
     const double ratio = met ? c.score.manipulability / g.best_manipulability : 0.0;
-    within2_old += g_old.best_manipulability <= 0.0 ||
-                           (met && c.score.manipulability >= 0.98 * g_old.best_manipulability)
-                       ? 1
-                       : 0;
+    if (g_old.best_manipulability <= 0.0
+            ? (!c.ok() || met)
+            : (met && c.score.manipulability >= 0.98 * g_old.best_manipulability)) {
+      ++within2_old;
+    }
     worst_ratio = std::min(worst_ratio, ratio);
     within2 += ratio >= 0.98 ? 1 : 0;
     within5 += ratio >= 0.95 ? 1 : 0;
@@ -660,6 +666,9 @@ int main(int argc, char** argv) {
   }
   if (quick) {
     std::printf("RESULT grasp_within_2pct %.4f fraction\n", static_cast<double>(within2) / poses);
+    std::printf("RESULT grasp_within_2pct_of_old_grid %.4f fraction\n",
+                static_cast<double>(within2_old) / poses);
+    std::printf("RESULT grasp_reference_above_old_grid_poses %d poses\n", reference_above_old);
     std::printf("RESULT grasp_evaluations_mean %.1f evaluations\n",
                 static_cast<double>(evaluations) / poses);
     std::printf("RESULT grasp_clearance_queries_mean %.1f queries\n",
