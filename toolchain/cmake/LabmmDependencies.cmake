@@ -29,7 +29,7 @@ find_package(orocos_kdl REQUIRED)   # independent FK/IK reference for core/robot
 # only when it is found. Without the option every LABMM_HAVE_* stays OFF, whatever the machine
 # has installed.
 set(LABMM_HAVE_BOOST_LOCKFREE OFF)
-set(LABMM_HAVE_CONCURRENTQUEUE OFF)
+set(LABMM_HAVE_READERWRITERQUEUE OFF)
 set(LABMM_HAVE_OMPL OFF)
 set(LABMM_HAVE_VISP OFF)
 set(LABMM_HAVE_CYCLICTEST OFF)
@@ -38,9 +38,10 @@ if(LABMM_WITH_PEERS)
   if(Boost_FOUND AND EXISTS "${Boost_INCLUDE_DIRS}/boost/lockfree/spsc_queue.hpp")
     set(LABMM_HAVE_BOOST_LOCKFREE ON)
   endif()
-  find_path(LABMM_CONCURRENTQUEUE_DIR concurrentqueue/concurrentqueue.h)  # <concurrentqueue/concurrentqueue.h>
-  if(LABMM_CONCURRENTQUEUE_DIR)
-    set(LABMM_HAVE_CONCURRENTQUEUE ON)
+  # moodycamel's SPSC queue (<readerwriterqueue/readerwriterqueue.h>).
+  find_path(LABMM_READERWRITERQUEUE_DIR readerwriterqueue/readerwriterqueue.h)
+  if(LABMM_READERWRITERQUEUE_DIR)
+    set(LABMM_HAVE_READERWRITERQUEUE ON)
   endif()
   find_package(ompl QUIET)
   if(ompl_FOUND)
@@ -62,5 +63,5 @@ if(LABMM_WITH_PEERS)
   endif()
 endif()
 # The same list as a file, for `./toolchain/dev test`'s peer tree to check.
-file(WRITE "${CMAKE_BINARY_DIR}/labmm-peers.txt" "boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE}\nconcurrentqueue=${LABMM_HAVE_CONCURRENTQUEUE}\nompl=${LABMM_HAVE_OMPL}\nvisp=${LABMM_HAVE_VISP}\ncyclictest=${LABMM_HAVE_CYCLICTEST}\n")
-message(STATUS "labmm peers (LABMM_WITH_PEERS=${LABMM_WITH_PEERS}): boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE} concurrentqueue=${LABMM_HAVE_CONCURRENTQUEUE} ompl=${LABMM_HAVE_OMPL} visp=${LABMM_HAVE_VISP} cyclictest=${LABMM_HAVE_CYCLICTEST}")
+file(WRITE "${CMAKE_BINARY_DIR}/labmm-peers.txt" "boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE}\nreaderwriterqueue=${LABMM_HAVE_READERWRITERQUEUE}\nompl=${LABMM_HAVE_OMPL}\nvisp=${LABMM_HAVE_VISP}\ncyclictest=${LABMM_HAVE_CYCLICTEST}\n")
+message(STATUS "labmm peers (LABMM_WITH_PEERS=${LABMM_WITH_PEERS}): boost.lockfree=${LABMM_HAVE_BOOST_LOCKFREE} readerwriterqueue=${LABMM_HAVE_READERWRITERQUEUE} ompl=${LABMM_HAVE_OMPL} visp=${LABMM_HAVE_VISP} cyclictest=${LABMM_HAVE_CYCLICTEST}")

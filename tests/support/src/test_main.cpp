@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   const auto& o = labmm::test::options();
   std::printf("labmm test options: --cases %llu --seed %llu\n",
               static_cast<unsigned long long>(o.cases), static_cast<unsigned long long>(o.seed));
+  std::fflush(stdout);  // before any test can crash: the seed replays the failure
   const int rc = RUN_ALL_TESTS();
   // A skip must never read as a pass: this line makes CTest report the binary as skipped (its
   // SKIP_REGULAR_EXPRESSION). A failure wins over a skip, so it is printed only without one.
