@@ -181,3 +181,41 @@ TEST(BulletArm, TorqueLimitedChangesAreLeftToTheMotors) {
 }
 
 }  // namespace
+
+namespace {
+
+// Steps the cell for 20 ms with the arm commanded still, then reads the tool-contact hook.
+bool tool_contact_after_a_moment(sw::BulletPhysics& physics) {
+  labmm::drivers::sim::Joints q{};
+  labmm::drivers::sim::Joints qd{};
+  sw::Actuation a;
+  a.finger_opening_m = 0.05;
+  a.finger_target_m = 0.05;
+  for (int k = 0; k < 20; ++k) {
+    if (k % 2 == 0) physics.step(labmm::drivers::sim::Joints{}, 0.002, q, qd);
+    physics.advance(k * 1'000'000LL, 0.001, a);
+  }
+  return physics.tool_in_contact();
+}
+
+// The UR emulator's tool contact reads the Bullet world's contacts: the hand in free space
+// touches nothing; with the table top raised through the hand, it touches the table.
+TEST(BulletArm, ToolContactComesFromTheWorldsContacts) {
+  const sw::Scenario free_space;
+  const sw::CellGeometry g(free_space);
+  sw::BulletPhysics clear(free_space, g, {});
+  EXPECT_FALSE(tool_contact_after_a_moment(clear));
+
+  sw::Scenario s;
+  const Eigen::Vector3d flange =
+      g.world_T_flange(clear.world_T_base(), free_space.robot.arm_q_rad).translation();
+  s.table.x_m = flange.x();
+  s.table.y_m = flange.y();
+  s.table.height_m = flange.z() + 0.5 * s.table.top_thickness_m;  // the top's slab through it
+  s.instruments.clear();
+  const sw::CellGeometry g_raised(s);
+  sw::BulletPhysics touching(s, g_raised, {});
+  EXPECT_TRUE(tool_contact_after_a_moment(touching));
+}
+
+}  // namespace

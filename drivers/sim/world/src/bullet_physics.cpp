@@ -560,6 +560,30 @@ struct BulletPhysics::Impl {
     return false;
   }
 
+  // The tool (the Hand-E's body on the last arm link, its fingers) touches something that is not
+  // the robot: a contact point within the tolerance in Bullet's manifolds, as the fingers' own
+  // test. The UR emulator's tool-contact detection reads it.
+  bool tool_touches_anything() const {
+    const std::array<const btCollisionObject*, 3> tool{robot->getLink(kArmLinks - 1).m_collider,
+                                                       finger_colliders[0], finger_colliders[1]};
+    const auto is_tool = [&](const btCollisionObject* o) {
+      return std::find(tool.begin(), tool.end(), o) != tool.end();
+    };
+    const int n = world->getDispatcher()->getNumManifolds();
+    for (int i = 0; i < n; ++i) {
+      const btPersistentManifold* m = world->getDispatcher()->getManifoldByIndexInternal(i);
+      const btCollisionObject* a = m->getBody0();
+      const btCollisionObject* b = m->getBody1();
+      if (!is_tool(a) && !is_tool(b)) continue;
+      const btCollisionObject* other = is_tool(a) ? b : a;
+      if (btMultiBodyLinkCollider::upcast(other) != nullptr) continue;  // the robot itself
+      for (int k = 0; k < m->getNumContacts(); ++k) {
+        if (m->getContactPoint(k).getDistance() < kContactToleranceM) return true;
+      }
+    }
+    return false;
+  }
+
   void advance(std::int64_t t_ns, double dt, const Actuation& a) {
     // Base: the wheels' body twist, under the base's acceleration limits.
     const core::robot::BaseTwist want = kinematics.twist(a.wheel_radps);
@@ -764,6 +788,10 @@ Eigen::Isometry3d BulletPhysics::bullet_world_T_flange() const {
 
 double BulletPhysics::finger_position_m(int finger) const {
   return impl_->robot->getJointPos(kArmLinks + finger);
+}
+
+bool BulletPhysics::tool_in_contact() const {
+  return impl_->tool_touches_anything();
 }
 
 bool BulletPhysics::finger_touches_object(int finger) const {

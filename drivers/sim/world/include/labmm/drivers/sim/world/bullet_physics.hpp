@@ -39,6 +39,8 @@ class BulletPhysics final : public CellPhysics {
 
   // ArmPlant: the commanded velocities become the joint motors' targets; q, qd are Bullet's.
   void step(const Joints& qd_cmd_rad_s, double dt_s, Joints& q_rad, Joints& qd_rad_s) override;
+  // The Hand-E's body or a finger has a contact point with something that is not the robot.
+  bool tool_in_contact() const override;
   // FingerContact
   double closing_contact_m(std::int64_t now_ns) const override;
   double opening_contact_m(std::int64_t now_ns) const override;
