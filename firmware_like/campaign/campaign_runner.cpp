@@ -427,9 +427,13 @@ int merge_campaigns(const MergeOptions& o) {
     ctx.details.push_back(std::to_string(missing.size()) + " of " +
                           std::to_string(*o.expected_trials) + " trials missing");
   }
+  // The same completeness fields as a campaign's own summary, so a sharded campaign's merged
+  // summary equals the single-machine one field for field.
   json identity = {{"campaign_seed", seed ? json(*seed) : json(nullptr)},
                    {"scenario", scenario},
-                   {"merged_from", o.dirs}};
+                   {"merged_from", o.dirs},
+                   {"interrupted", false},
+                   {"trials_not_run", missing.size()}};
   if (o.expected_trials) identity["missing_trials"] = missing;
   write_outputs(o.out_dir, records, ctx, identity, o.json);
   if (!missing.empty()) {

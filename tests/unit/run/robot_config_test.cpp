@@ -140,7 +140,7 @@ TEST_F(RobotConfigTest, BadAddressesAreNamed) {
 
 TEST_F(RobotConfigTest, OutOfRangeValuesAreNamedWithTheRange) {
   expect_refused(with("port_offset: 1800", "port_offset: 40000"), "robot.arm.port_offset",
-                 "40000 is outside [0, 30000]");
+                 "40000 is outside [0, 15531]");
   expect_refused(with("fps: 30", "fps: 0"), "robot.camera.fps", "outside");
   expect_refused(with("slave_id: 9", "slave_id: 248"), "robot.gripper.slave_id", "outside");
   expect_refused(with("slave_id: 9", "slave_id: 9, baud: 12345"), "robot.gripper.baud");
