@@ -3,9 +3,9 @@
 // `campaign` rather than a `--slurm` flag: its options (partition, time, memory, array cap) mean
 // nothing to a local run and a local run's (--shard, --merge, --jobs) nothing to it, so neither
 // option set has to refuse the other's.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -35,16 +35,38 @@ std::string this_binary() {
   return ec ? "labmm" : p.string();
 }
 
+// Digit groups separated by `sep`: how many, or 0 if a group is empty or not all digits.
+int digit_groups(const std::string& text, char sep) {
+  int groups = 0;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find(sep, start), text.size());
+    if (end == start) return 0;
+    for (std::size_t i = start; i < end; ++i) {
+      if (text[i] < '0' || text[i] > '9') return 0;
+    }
+    ++groups;
+    if (end == text.size()) return groups;
+    start = end + 1;
+  }
+}
+
 // sbatch --time: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS.
 bool slurm_time(const std::string& t) {
-  static const std::regex re(R"(^(\d+|\d+:\d+|\d+:\d+:\d+|\d+-\d+|\d+-\d+:\d+|\d+-\d+:\d+:\d+)$)");
-  return std::regex_match(t, re);
+  const std::size_t dash = t.find('-');
+  if (dash == std::string::npos) {
+    const int n = digit_groups(t, ':');
+    return n >= 1 && n <= 3;
+  }
+  const int days = digit_groups(t.substr(0, dash), ':');
+  const int rest = digit_groups(t.substr(dash + 1), ':');
+  return days == 1 && rest >= 1 && rest <= 3;
 }
 
 // sbatch --mem: a number with an optional K, M, G or T suffix.
 bool slurm_mem(const std::string& m) {
-  static const std::regex re(R"(^\d+[KMGT]?$)");
-  return std::regex_match(m, re);
+  const bool suffix = !m.empty() && std::string("KMGT").find(m.back()) != std::string::npos;
+  return digit_groups(suffix ? m.substr(0, m.size() - 1) : m, ':') == 1;
 }
 
 // An integer option's lower bound, with a message that says so (CLI11 prefixes the option name).
