@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <new>
 
+#ifndef LABMM_SANITIZER_BUILD
 // glibc's own allocator under its exported second names: the replacements below forward to
 // them, so nothing here calls the interposed malloc (no recursion, no double count).
 extern "C" {
@@ -14,6 +15,16 @@ void* __libc_realloc(void* p, std::size_t n);          // NOLINT(bugprone-reserv
 void* __libc_memalign(std::size_t a, std::size_t n);   // NOLINT(bugprone-reserved-identifier)
 void __libc_free(void* p);                             // NOLINT(bugprone-reserved-identifier)
 }
+#define LABMM_RAW_MALLOC(n) __libc_malloc(n)
+#define LABMM_RAW_MEMALIGN(a, n) __libc_memalign((a), (n))
+#define LABMM_RAW_FREE(p) __libc_free(p)
+#else
+// ASan and TSan interpose malloc themselves and own every block: operator new forwards to their
+// malloc, and the C allocator is not replaced (its share reads 0 in the sanitizer trees).
+#define LABMM_RAW_MALLOC(n) std::malloc(n)
+#define LABMM_RAW_MEMALIGN(a, n) std::aligned_alloc((a), ((n) + (a)-1) / (a) * (a))
+#define LABMM_RAW_FREE(p) std::free(p)
+#endif
 
 namespace {
 std::atomic<std::int64_t> g_allocations{0};
@@ -24,11 +35,11 @@ std::atomic<std::int64_t> g_c_deallocations{0};
 void count_allocation() {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
-void count_c_allocation() {
+[[maybe_unused]] void count_c_allocation() {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   g_c_allocations.fetch_add(1, std::memory_order_relaxed);
 }
-void count_c_free(const void* p) {
+[[maybe_unused]] void count_c_free(const void* p) {
   if (p == nullptr) return;
   g_deallocations.fetch_add(1, std::memory_order_relaxed);
   g_c_deallocations.fetch_add(1, std::memory_order_relaxed);
@@ -36,22 +47,23 @@ void count_c_free(const void* p) {
 
 void* counted_alloc(std::size_t n) {
   count_allocation();
-  if (void* p = __libc_malloc(n == 0 ? 1 : n)) return p;
+  if (void* p = LABMM_RAW_MALLOC(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 
 void* counted_alloc_aligned(std::size_t n, std::align_val_t alignment) {
   count_allocation();
-  if (void* p = __libc_memalign(static_cast<std::size_t>(alignment), n == 0 ? 1 : n)) return p;
+  if (void* p = LABMM_RAW_MEMALIGN(static_cast<std::size_t>(alignment), n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 
 void counted_free(void* p) {
   if (p != nullptr) g_deallocations.fetch_add(1, std::memory_order_relaxed);
-  __libc_free(p);
+  LABMM_RAW_FREE(p);
 }
 }  // namespace
 
+#ifndef LABMM_SANITIZER_BUILD
 // The C allocator too (glibc supports replacing it: malloc, free, calloc, realloc and the aligned
 // forms), so allocations of C libraries — OpenCV's cv::fastMalloc, NLopt's work arrays,
 // libmodbus, Bullet's btAlignedAlloc — are counted like labmm's own operator new. A realloc of a
@@ -96,6 +108,7 @@ int posix_memalign(void** out, std::size_t a, std::size_t n) {
   return 0;
 }
 }
+#endif  // LABMM_SANITIZER_BUILD
 
 namespace labmm::test {
 std::int64_t allocation_count() {

@@ -5,8 +5,8 @@
 // aligned_alloc, posix_memalign: C libraries such as OpenCV, NLopt and libmodbus allocate there)
 // in its own translation unit, so the compiler never sees a replaced new and the matching free
 // together (GCC's -Wmismatched-new-delete misfires when they are inlined into one function).
-// Not for the sanitizer trees: ASan and TSan interpose malloc themselves, so tests that link
-// this are left out of them.
+// In the sanitizer trees, whose ASan and TSan own malloc, only operator new/delete are replaced
+// (forwarding to their malloc) and the C allocator's share reads 0.
 #include <cstdint>
 
 namespace labmm::test {
