@@ -21,6 +21,12 @@ bool resolve_ipv4(const std::string& host, std::uint32_t& addr_be) {
     addr_be = a.s_addr;
     return true;
   }
+  // "localhost" is the loopback address whatever /etc/hosts says (RFC 6761 6.3: a minimal
+  // system may have no hosts file, and the name must not go to DNS).
+  if (host == "localhost") {
+    addr_be = htonl(INADDR_LOOPBACK);
+    return true;
+  }
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_STREAM;
